@@ -1,0 +1,72 @@
+// `hippo bench`: speed figures measured in one run (never in unit tests).
+#include <algorithm>
+#include <chrono>
+#include <iostream>
+
+#include "commands.h"
+#include "hippo/util/files.h"
+#include <nlohmann/json.hpp>
+#include "hippo/io/mesh_io.h"
+#include "hippo/synth/procedural.h"
+#include "hippo/synth/rasterizer.h"
+#include "hippo/synth/synth.h"
+#include "hippo/synth/trajectory.h"
+
+namespace hippo::cli {
+
+namespace {
+
+double MedianMs(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+void AddBench(CLI::App& app) {
+  auto* bench = app.add_subcommand("bench", "benchmarks");
+  bench->require_subcommand(1);
+  auto mesh_path = std::make_shared<std::string>();
+  auto repeats = std::make_shared<int>(30);
+  auto* synth = bench->add_subcommand("synth", "render time of one 640×480 frame, one thread");
+  synth->add_option("--mesh", *mesh_path, "textured mesh; default: a 16k-vertex demo object");
+  synth->add_option("--repeats", *repeats, "frames to time")->capture_default_str();
+  synth->callback([mesh_path, repeats] {
+    Mesh mesh = mesh_path->empty() ? MakeDemoObject(52) : ReadMesh(*mesh_path);
+    if (!mesh.HasVertexNormals()) mesh.ComputeVertexNormals();
+    const Mesh table = MakeTable();
+    Intrinsics cam;
+    cam.width = 640, cam.height = 480, cam.fx = cam.fy = 615, cam.cx = 319.5, cam.cy = 239.5;
+    const double dist = 2.5 * BoundingRadius(mesh) / std::tan(std::atan(240.0 / 615));
+    Rasterizer raster(cam);
+    std::vector<double> raster_ms, full_ms;
+    for (int k = 0; k < *repeats; ++k) {
+      const double az = 2 * M_PI * k / *repeats;
+      const Eigen::Vector3d c = 0.5 * (mesh.GetMinBound() + mesh.GetMaxBound());
+      const Eigen::Isometry3d cam_from_world =
+          LookAt(c + dist * Eigen::Vector3d(std::cos(az) * 0.87, std::sin(az) * 0.87, 0.5), c).inverse();
+      const auto t0 = std::chrono::steady_clock::now();
+      raster.Clear();
+      raster.Add(mesh, cam_from_world);
+      raster.Add(table, cam_from_world * Eigen::Translation3d(0, 0, mesh.GetMinBound().z()));
+      const auto t1 = std::chrono::steady_clock::now();
+      const RenderResult r = raster.Resolve();
+      const auto t2 = std::chrono::steady_clock::now();
+      raster_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+      full_ms.push_back(std::chrono::duration<double, std::milli>(t2 - t0).count());
+    }
+    const double full = MedianMs(full_ms);
+    nlohmann::json j = {{"mesh", mesh_path->empty() ? "demo object (subdiv 52)" : *mesh_path},
+                        {"vertices", mesh.vertices_.size()},
+                        {"triangles", mesh.triangles_.size()},
+                        {"textured", HasTexture(mesh)},
+                        {"image", "640x480"},
+                        {"rasterise_ms_median", MedianMs(raster_ms)},
+                        {"render_ms_median", full},
+                        {"budget_ms", 50.0},
+                        {"budget_over_measured", 50.0 / full}};
+    std::cout << j.dump(1) << "\n";
+  });
+}
+
+}  // namespace hippo::cli

@@ -1,0 +1,27 @@
+// hippo: model-free 6D object pose estimation and tracking from RGB-D video.
+// Exit codes: 0 success, 1 internal error, 2 bad input or options.
+#include <iostream>
+
+#include "commands.h"
+#include "hippo/util/error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"hippo: model-free, zero-shot 6D object pose estimation and tracking (HIPPo)"};
+  app.require_subcommand(1);
+  hippo::cli::AddDemo(app);
+  hippo::cli::AddSynth(app);
+  hippo::cli::AddEval(app);
+  hippo::cli::AddBench(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const hippo::InputError& e) {
+    std::cerr << "hippo: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "hippo: internal error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

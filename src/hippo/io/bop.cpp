@@ -1,0 +1,326 @@
+#include "hippo/io/bop.h"
+
+#include <cstdio>
+
+#include "hippo/io/image_io.h"
+#include "hippo/util/error.h"
+#include "hippo/util/files.h"
+#include "hippo/util/json_file.h"
+
+namespace hippo {
+
+using nlohmann::json;
+
+namespace {
+
+int KeyToId(const std::string& key, const std::string& where) {
+  try {
+    size_t used = 0;
+    const int id = std::stoi(key, &used);
+    if (used == key.size()) return id;
+  } catch (const std::exception&) {
+  }
+  throw InputError(where + ": key '" + key + "' is not an integer id");
+}
+
+std::vector<double> Numbers(const json& j, const char* key, size_t n, const std::string& where) {
+  auto v = j.at(key).get<std::vector<double>>();
+  Require(v.size() == n, where,
+          std::string(key) + " has " + std::to_string(v.size()) + " values, expected " +
+              std::to_string(n));
+  for (double x : v) Require(std::isfinite(x), where, std::string(key) + " holds a non-finite value");
+  return v;
+}
+
+}  // namespace
+
+Eigen::Isometry3d PoseFromBop(const std::vector<double>& R, const std::vector<double>& t_mm) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) T.linear()(r, c) = R[3 * r + c];
+    T.translation()[r] = t_mm[r] * 1e-3;
+  }
+  return T;
+}
+
+void PoseToBop(const Eigen::Isometry3d& T, std::vector<double>* R, std::vector<double>* t_mm) {
+  R->resize(9);
+  t_mm->resize(3);
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) (*R)[3 * r + c] = T.linear()(r, c);
+    (*t_mm)[r] = T.translation()[r] * 1e3;
+  }
+}
+
+std::string BopImageName(int im_id, const std::string& ext) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%06d", im_id);
+  return buf + ext;
+}
+
+std::string BopMaskName(int im_id, int gt_index) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%06d_%06d.png", im_id, gt_index);
+  return buf;
+}
+
+std::string BopModelName(int obj_id) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "obj_%06d.ply", obj_id);
+  return buf;
+}
+
+FrameMap ReadSceneCamera(const fs::path& path) {
+  const json j = ReadJsonFile(path);
+  FrameMap out;
+  Require(j.is_object(), path.string(), "expected an object keyed by image id");
+  for (const auto& [key, cam] : j.items()) {
+    const std::string where = path.string() + " [" + key + "]";
+    const int id = KeyToId(key, path.string());
+    WithJsonContext(where, [&] {
+      const auto K = Numbers(cam, "cam_K", 9, where);
+      BopCamera c;
+      for (int i = 0; i < 9; ++i) c.K(i / 3, i % 3) = K[i];
+      c.depth_scale = cam.value("depth_scale", 1.0);
+      Require(std::isfinite(c.depth_scale) && c.depth_scale > 0, where, "depth_scale must be > 0");
+      out[id] = c;
+      return 0;
+    });
+  }
+  return out;
+}
+
+GtMap ReadSceneGt(const fs::path& path) {
+  const json j = ReadJsonFile(path);
+  GtMap out;
+  Require(j.is_object(), path.string(), "expected an object keyed by image id");
+  for (const auto& [key, list] : j.items()) {
+    const std::string where = path.string() + " [" + key + "]";
+    const int id = KeyToId(key, path.string());
+    WithJsonContext(where, [&] {
+      for (const auto& e : list) {
+        BopGt g;
+        g.obj_id = e.at("obj_id").get<int>();
+        g.cam_from_model = PoseFromBop(Numbers(e, "cam_R_m2c", 9, where), Numbers(e, "cam_t_m2c", 3, where));
+        out[id].push_back(g);
+      }
+      return 0;
+    });
+  }
+  return out;
+}
+
+GtInfoMap ReadSceneGtInfo(const fs::path& path) {
+  const json j = ReadJsonFile(path);
+  GtInfoMap out;
+  for (const auto& [key, list] : j.items()) {
+    const std::string where = path.string() + " [" + key + "]";
+    const int id = KeyToId(key, path.string());
+    WithJsonContext(where, [&] {
+      for (const auto& e : list) {
+        BopGtInfo g;
+        g.bbox_obj = e.at("bbox_obj").get<std::array<int, 4>>();
+        g.bbox_visib = e.at("bbox_visib").get<std::array<int, 4>>();
+        g.px_count_all = e.at("px_count_all").get<int>();
+        g.px_count_valid = e.at("px_count_valid").get<int>();
+        g.px_count_visib = e.at("px_count_visib").get<int>();
+        g.visib_fract = e.at("visib_fract").get<double>();
+        out[id].push_back(g);
+      }
+      return 0;
+    });
+  }
+  return out;
+}
+
+std::map<int, ModelInfo> ReadModelsInfo(const fs::path& path) {
+  const json j = ReadJsonFile(path);
+  std::map<int, ModelInfo> out;
+  for (const auto& [key, e] : j.items()) {
+    const std::string where = path.string() + " [" + key + "]";
+    const int id = KeyToId(key, path.string());
+    WithJsonContext(where, [&] {
+      ModelInfo m;
+      m.diameter = e.at("diameter").get<double>() * 1e-3;
+      m.min = Eigen::Vector3d(e.at("min_x").get<double>(), e.at("min_y").get<double>(),
+                              e.at("min_z").get<double>()) * 1e-3;
+      m.size = Eigen::Vector3d(e.at("size_x").get<double>(), e.at("size_y").get<double>(),
+                               e.at("size_z").get<double>()) * 1e-3;
+      if (e.contains("symmetries_discrete")) {
+        for (const auto& s : e.at("symmetries_discrete")) {
+          const auto v = s.get<std::vector<double>>();
+          Require(v.size() == 16, where, "a discrete symmetry needs 16 values");
+          Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+          for (int r = 0; r < 3; ++r) {
+            for (int c = 0; c < 3; ++c) T.linear()(r, c) = v[4 * r + c];
+            T.translation()[r] = v[4 * r + 3] * 1e-3;
+          }
+          m.symmetries_discrete.push_back(T);
+        }
+      }
+      if (e.contains("symmetries_continuous")) {
+        for (const auto& s : e.at("symmetries_continuous")) {
+          const auto a = s.at("axis").get<std::vector<double>>();
+          const auto o = s.at("offset").get<std::vector<double>>();
+          Require(a.size() == 3 && o.size() == 3, where, "continuous symmetry needs axis and offset");
+          m.symmetries_continuous.emplace_back(Eigen::Vector3d(a[0], a[1], a[2]),
+                                               Eigen::Vector3d(o[0], o[1], o[2]) * 1e-3);
+        }
+      }
+      out[id] = m;
+      return 0;
+    });
+  }
+  return out;
+}
+
+void WriteSceneCamera(const fs::path& path, const FrameMap& cameras) {
+  json j = json::object();
+  for (const auto& [id, c] : cameras) {
+    std::vector<double> K(9);
+    for (int i = 0; i < 9; ++i) K[i] = c.K(i / 3, i % 3);
+    j[std::to_string(id)] = {{"cam_K", K}, {"depth_scale", c.depth_scale}};
+  }
+  WriteJsonFile(path, j);
+}
+
+void WriteSceneGt(const fs::path& path, const GtMap& gt) {
+  json j = json::object();
+  for (const auto& [id, list] : gt) {
+    json arr = json::array();
+    for (const BopGt& g : list) {
+      std::vector<double> R, t;
+      PoseToBop(g.cam_from_model, &R, &t);
+      arr.push_back({{"cam_R_m2c", R}, {"cam_t_m2c", t}, {"obj_id", g.obj_id}});
+    }
+    j[std::to_string(id)] = arr;
+  }
+  WriteJsonFile(path, j);
+}
+
+void WriteSceneGtInfo(const fs::path& path, const GtInfoMap& info) {
+  json j = json::object();
+  for (const auto& [id, list] : info) {
+    json arr = json::array();
+    for (const BopGtInfo& g : list) {
+      arr.push_back({{"bbox_obj", g.bbox_obj},
+                     {"bbox_visib", g.bbox_visib},
+                     {"px_count_all", g.px_count_all},
+                     {"px_count_valid", g.px_count_valid},
+                     {"px_count_visib", g.px_count_visib},
+                     {"visib_fract", g.visib_fract}});
+    }
+    j[std::to_string(id)] = arr;
+  }
+  WriteJsonFile(path, j);
+}
+
+void WriteModelsInfo(const fs::path& path, const std::map<int, ModelInfo>& info) {
+  json j = json::object();
+  for (const auto& [id, m] : info) {
+    json e = {{"diameter", m.diameter * 1e3}, {"min_x", m.min.x() * 1e3}, {"min_y", m.min.y() * 1e3},
+              {"min_z", m.min.z() * 1e3},      {"size_x", m.size.x() * 1e3}, {"size_y", m.size.y() * 1e3},
+              {"size_z", m.size.z() * 1e3}};
+    for (const auto& T : m.symmetries_discrete) {
+      std::vector<double> v(16, 0.0);
+      for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) v[4 * r + c] = T.linear()(r, c);
+        v[4 * r + 3] = T.translation()[r] * 1e3;
+      }
+      v[15] = 1;
+      e["symmetries_discrete"].push_back(v);
+    }
+    for (const auto& [axis, offset] : m.symmetries_continuous) {
+      e["symmetries_continuous"].push_back(
+          {{"axis", {axis.x(), axis.y(), axis.z()}},
+           {"offset", {offset.x() * 1e3, offset.y() * 1e3, offset.z() * 1e3}}});
+    }
+    j[std::to_string(id)] = e;
+  }
+  WriteJsonFile(path, j);
+}
+
+BopScene BopScene::Open(const fs::path& dir) {
+  Require(fs::is_directory(dir), dir.string(), "scene folder not found");
+  BopScene s;
+  s.dir_ = dir;
+  s.cameras_ = ReadSceneCamera(dir / "scene_camera.json");
+  if (fs::exists(dir / "scene_gt.json")) s.gt_ = ReadSceneGt(dir / "scene_gt.json");
+  if (fs::exists(dir / "scene_gt_info.json")) s.gt_info_ = ReadSceneGtInfo(dir / "scene_gt_info.json");
+  const std::string name = fs::weakly_canonical(dir).filename().string();
+  try {
+    s.scene_id_ = std::stoi(name);
+  } catch (const std::exception&) {
+    s.scene_id_ = 0;  // a folder not named by its id (e.g. ycbv_real) is scene 0
+  }
+  return s;
+}
+
+std::vector<int> BopScene::ImageIds() const {
+  std::vector<int> ids;
+  for (const auto& [id, cam] : cameras_) ids.push_back(id);
+  return ids;
+}
+
+RgbdFrame BopScene::LoadFrame(int im_id) const {
+  auto cam = cameras_.find(im_id);
+  Require(cam != cameras_.end(), (dir_ / "scene_camera.json").string(),
+          "no entry for image " + std::to_string(im_id));
+  RgbdFrame f;
+  f.im_id = im_id;
+  fs::path rgb = dir_ / "rgb" / BopImageName(im_id, ".png");
+  if (!fs::exists(rgb)) rgb = dir_ / "rgb" / BopImageName(im_id, ".jpg");
+  f.color = ReadColorImage(rgb);
+  const fs::path depth_path = dir_ / "depth" / BopImageName(im_id, ".png");
+  const Image<uint16_t> raw = ReadPng16(depth_path);
+  Require(raw.SameSize(f.color.width, f.color.height), depth_path.string(),
+          "depth is " + std::to_string(raw.width) + "x" + std::to_string(raw.height) +
+              " but the colour image " + rgb.string() + " is " + std::to_string(f.color.width) +
+              "x" + std::to_string(f.color.height));
+  f.camera = Intrinsics::FromK(cam->second.K, raw.width, raw.height);
+  f.camera.Check();
+  const float to_m = float(cam->second.depth_scale * 1e-3);
+  f.depth = DepthImage(raw.width, raw.height, 1);
+  for (size_t i = 0; i < raw.data.size(); ++i) f.depth.data[i] = raw.data[i] * to_m;
+  return f;
+}
+
+MaskImage BopScene::LoadMask(int im_id, int gt_index, bool visible) const {
+  const fs::path p = dir_ / (visible ? "mask_visib" : "mask") / BopMaskName(im_id, gt_index);
+  return ReadMaskImage(p);
+}
+
+std::optional<int> BopScene::GtIndex(int im_id, int obj_id) const {
+  auto it = gt_.find(im_id);
+  if (it == gt_.end()) return std::nullopt;
+  for (size_t i = 0; i < it->second.size(); ++i)
+    if (it->second[i].obj_id == obj_id) return int(i);
+  return std::nullopt;
+}
+
+std::optional<fs::path> BopScene::FindModel(int obj_id) const {
+  for (const fs::path& base : {dir_ / "models", dir_.parent_path() / "models",
+                               dir_.parent_path().parent_path() / "models"}) {
+    const fs::path p = base / BopModelName(obj_id);
+    if (fs::exists(p)) return p;
+  }
+  return std::nullopt;
+}
+
+std::vector<fs::path> FindScenes(const fs::path& path) {
+  Require(fs::is_directory(path), path.string(), "folder not found");
+  if (fs::exists(path / "scene_camera.json")) return {path};
+  std::vector<fs::path> scenes;
+  for (const fs::path& base : {path / "test", path}) {
+    if (!fs::is_directory(base)) continue;
+    for (const auto& e : fs::directory_iterator(base))
+      if (e.is_directory() && fs::exists(e.path() / "scene_camera.json")) scenes.push_back(e.path());
+    if (!scenes.empty()) break;
+  }
+  std::sort(scenes.begin(), scenes.end());
+  Require(!scenes.empty(), path.string(),
+          "no BOP scene here (expected scene_camera.json, or test/<scene_id>/scene_camera.json)");
+  return scenes;
+}
+
+}  // namespace hippo

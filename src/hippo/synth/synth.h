@@ -1,0 +1,46 @@
+#pragma once
+// `hippo synth`: renders a BOP-format test scene of one object standing on a
+// textured table along a camera trajectory, with optional sensor noise.
+#include <filesystem>
+#include <string>
+
+#include "hippo/synth/rasterizer.h"
+#include "hippo/synth/sensor_noise.h"
+#include "hippo/synth/trajectory.h"
+#include "hippo/types/mesh.h"
+
+namespace hippo {
+
+struct SynthOptions {
+  TrajectoryOptions trajectory;  // distance_m <= 0: fit the object in view
+  int width = 0, height = 0;     // [px]; 0: 512×512 for loop16, else 640×480
+  double focal_px = 0;           // fx = fy [px]; 0: 0.96 × width (D435 colour-like)
+  bool table = true;             // textured table plane under the object
+  double table_size_m = 1.2;
+  std::string up_axis = "z";     // model axis that points up: x y z -x -y -z
+  int obj_id = 1;
+  double depth_scale = 0.1;      // BOP depth unit [mm per PNG count]
+  DepthNoiseOptions depth_noise;
+  ColorNoiseOptions color_noise;
+  ShadeOptions shade;
+  unsigned seed = 0;             // noise seed (trajectory has its own)
+  int threads = 2;               // frames rendered in parallel
+  void Check() const;
+};
+
+struct SynthResult {
+  int num_frames = 0;
+  double render_ms_mean = 0;  // rasterise + shade per frame, one thread [ms]
+  double total_s = 0;         // including noise and file writing [s]
+};
+
+// Writes rgb/ depth/ mask/ mask_visib/ scene_camera.json scene_gt.json
+// scene_gt_info.json and models/ (obj_XXXXXX.ply in mm, models_info.json)
+// into `out_dir`, which appears only when everything was written.
+SynthResult SynthesizeScene(const Mesh& model, const SynthOptions& options,
+                            const std::filesystem::path& out_dir);
+
+// The model's bounding-sphere radius about its AABB centre [m].
+double BoundingRadius(const Mesh& mesh);
+
+}  // namespace hippo

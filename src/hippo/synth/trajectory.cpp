@@ -1,0 +1,77 @@
+#include "hippo/synth/trajectory.h"
+
+#include <cmath>
+#include <random>
+
+#include "hippo/util/error.h"
+
+namespace hippo {
+
+void TrajectoryOptions::Check() const {
+  Require(kind == "loop16" || kind == "orbit" || kind == "handheld", "trajectory",
+          "unknown kind '" + kind + "' (loop16, orbit, handheld)");
+  Require(num_frames > 0 && num_frames <= 100000, "trajectory", "num_frames must be in [1, 100000]");
+  Require(std::isfinite(distance_m) && distance_m > 0.05, "trajectory", "distance must be > 0.05 m");
+  Require(elevation_deg > -89 && elevation_deg < 89, "trajectory", "elevation must be in (-89, 89) deg");
+  Require(std::abs(elevation_deg) + std::abs(elevation_amp_deg) < 89, "trajectory",
+          "elevation swing reaches the pole");
+  Require(distance_amp >= 0 && distance_amp < 0.9, "trajectory", "distance_amp must be in [0, 0.9)");
+  Require(jitter_m >= 0 && jitter_roll_deg >= 0, "trajectory", "jitter must be >= 0");
+}
+
+Eigen::Isometry3d LookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target) {
+  const Eigen::Vector3d z = (target - eye).normalized();   // forward
+  const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();  // right
+  const Eigen::Vector3d y = z.cross(x);                    // down
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear().col(0) = x;
+  T.linear().col(1) = y;
+  T.linear().col(2) = z;
+  T.translation() = eye;
+  return T;
+}
+
+std::vector<Eigen::Isometry3d> MakeTrajectory(const TrajectoryOptions& o,
+                                              const Eigen::Vector3d& target) {
+  o.Check();
+  const double deg = M_PI / 180.0;
+  const bool loop = o.kind == "loop16";
+  const int n = loop ? 16 : o.num_frames;
+  std::mt19937 rng(o.seed);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  // Low-pass (AR(1)) jitter: a hand shakes smoothly, not independently per frame.
+  const double a = 0.85, b = std::sqrt(1 - a * a);
+  Eigen::Vector3d jp = Eigen::Vector3d::Zero(), jt = Eigen::Vector3d::Zero();
+  double jr = 0;
+  std::vector<Eigen::Isometry3d> out;
+  for (int k = 0; k < n; ++k) {
+    const double phase = double(k) / n;
+    const double az = 2 * M_PI * phase;
+    double el = o.elevation_deg * deg, dist = o.distance_m;
+    if (!loop) {
+      el += o.elevation_amp_deg * deg * std::sin(4 * M_PI * phase);
+      dist *= 1 + o.distance_amp * std::sin(2 * M_PI * phase + 0.5);
+    }
+    Eigen::Vector3d eye =
+        target + dist * Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
+                                        std::sin(el));
+    Eigen::Vector3d look = target;
+    double roll = 0;
+    if (o.kind == "handheld") {
+      for (int i = 0; i < 3; ++i) {
+        jp[i] = a * jp[i] + b * gauss(rng);
+        jt[i] = a * jt[i] + b * gauss(rng);
+      }
+      jr = a * jr + b * gauss(rng);
+      eye += o.jitter_m * jp;
+      look += o.jitter_m * jt;
+      roll = o.jitter_roll_deg * deg * jr;
+    }
+    Eigen::Isometry3d T = LookAt(eye, look);
+    T.linear() = T.linear() * Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    out.push_back(T);
+  }
+  return out;
+}
+
+}  // namespace hippo

@@ -1,0 +1,22 @@
+#include "hippo/types/frame.h"
+
+#include <string>
+
+#include "hippo/util/error.h"
+
+namespace hippo {
+
+void RgbdFrame::Check() const {
+  camera.Check();
+  const std::string where = "frame " + std::to_string(im_id);
+  auto size_str = [](int w, int h) { return std::to_string(w) + "x" + std::to_string(h); };
+  const std::string cam = size_str(camera.width, camera.height);
+  Require(color.empty() || (color.SameSize(camera.width, camera.height) && color.channels == 3),
+          where, "colour image is " + size_str(color.width, color.height) + ", camera is " + cam);
+  Require(depth.SameSize(camera.width, camera.height), where,
+          "depth image is " + size_str(depth.width, depth.height) + ", camera is " + cam);
+  Require(mask.empty() || mask.SameSize(camera.width, camera.height), where,
+          "mask is " + size_str(mask.width, mask.height) + ", camera is " + cam);
+}
+
+}  // namespace hippo

@@ -1,0 +1,33 @@
+#pragma once
+// Where tests find the shared real data (../shared/data beside the checkout,
+// or $HIPPO_DATA_DIR). Tests that need it skip with a clear message.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+namespace hippo::test {
+
+inline std::filesystem::path SharedData() {
+  if (const char* env = std::getenv("HIPPO_DATA_DIR")) return env;
+  return std::filesystem::path(HIPPO_SOURCE_DIR) / ".." / "shared" / "data";
+}
+
+// A fresh, empty temporary folder for one test.
+inline std::filesystem::path TempDir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("hippo_test_" + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+}  // namespace hippo::test
+
+// Skips the test when the shared data folder `sub` is absent.
+#define HIPPO_REQUIRE_SHARED(sub)                                                      \
+  do {                                                                                 \
+    if (!std::filesystem::exists(::hippo::test::SharedData() / (sub)))                 \
+      GTEST_SKIP() << "shared data not found: " << (::hippo::test::SharedData() / (sub)) \
+                   << " (clone with ../shared beside it, or set HIPPO_DATA_DIR)";      \
+  } while (0)
