@@ -34,8 +34,11 @@ Mesh ReadMesh(const fs::path& path, const MeshReadOptions& options) {
 Eigen::Vector3d SampleTexture(const open3d::geometry::Image& tex, double u, double v) {
   // OBJ convention: v = 0 is the bottom row. Wrap-around addressing.
   const int w = tex.width_, h = tex.height_, ch = tex.num_of_channels_;
-  const double x = (u - std::floor(u)) * w - 0.5;
-  const double y = (1.0 - (v - std::floor(v))) * h - 0.5;
+  // Coordinates inside [0, 1] are used as they are (v = 1 is the top row);
+  // only those outside wrap around.
+  auto wrap = [](double t) { return (t >= 0 && t <= 1) ? t : t - std::floor(t); };
+  const double x = wrap(u) * w - 0.5;
+  const double y = (1.0 - wrap(v)) * h - 0.5;
   const int x0 = int(std::floor(x)), y0 = int(std::floor(y));
   const double fx = x - x0, fy = y - y0;
   auto px = [&](int xi, int yi, int c) {

@@ -150,13 +150,17 @@ Mesh ReadObj(const fs::path& path, bool load_texture) {
   // a 1x1 texture of its Kd colour so that every triangle samples a texture.
   bool any_map = false;
   for (const auto& name : mat_order) any_map |= mats.count(name) && !mats[name].map_kd.empty();
-  if (load_texture && any_map && all_corners_have_uv) {
+  // A texture file that is not there leaves the whole mesh untextured, as the
+  // PLY reader does for BOP models shipped without their texture.
+  bool all_maps_exist = true;
+  for (const auto& name : mat_order)
+    if (mats.count(name) && !mats[name].map_kd.empty())
+      all_maps_exist &= fs::exists(path.parent_path() / mats[name].map_kd);
+  if (load_texture && any_map && all_maps_exist && all_corners_have_uv) {
     for (const auto& name : mat_order) {
       const Material m = mats.count(name) ? mats[name] : Material{};
-      const fs::path tex = path.parent_path() / m.map_kd;
       if (!m.map_kd.empty()) {
-        Require(fs::exists(tex), where, "texture '" + tex.string() + "' (material " + name + ") not found");
-        mesh.textures_.push_back(ToOpen3d(ReadColorImage(tex)));
+        mesh.textures_.push_back(ToOpen3d(ReadColorImage(path.parent_path() / m.map_kd)));
       } else {
         mesh.textures_.push_back(SolidTexture(m.kd));
       }

@@ -146,6 +146,13 @@ Mesh ReadPly(const fs::path& path) {
   if (body < data.size() && data[body] == '\r') ++body;
   if (body < data.size() && data[body] == '\n') ++body;
   BodyReader reader(where, data.data() + body, data.data() + data.size(), format);
+  // Counts in the header must fit in the body (each value takes at least one
+  // byte) so that a corrupt header cannot ask for terabytes.
+  for (const Element& e : elements) {
+    const size_t min_bytes = e.count * std::max<size_t>(1, e.props.size());
+    Require(e.count <= data.size() && min_bytes <= data.size() - body, where,
+            "element '" + e.name + "' count " + std::to_string(e.count) + " exceeds the file size");
+  }
 
   Mesh mesh;
   std::vector<Eigen::Vector2d> vertex_uv;
