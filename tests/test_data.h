@@ -3,9 +3,12 @@
 // or $HIPPO_DATA_DIR). Tests that need it skip with a clear message.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace hippo::test {
 
@@ -14,11 +17,22 @@ inline std::filesystem::path SharedData() {
   return std::filesystem::path(HIPPO_SOURCE_DIR) / ".." / "shared" / "data";
 }
 
-// A fresh, empty temporary folder for one test.
+// A fresh, empty temporary folder for one test. The process id keeps tests
+// that ctest runs in parallel (one process per test) out of each other's way.
 inline std::filesystem::path TempDir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("hippo_test_" + name);
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("hippo_test_" + std::to_string(::getpid()) + "_" + name);
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
+  // Removed when the test process exits, unless HIPPO_KEEP_TEST_DIRS is set.
+  static std::vector<std::filesystem::path> made;
+  if (made.empty() && !std::getenv("HIPPO_KEEP_TEST_DIRS")) {
+    std::atexit([] {
+      std::error_code ec;
+      for (const auto& d : made) std::filesystem::remove_all(d, ec);
+    });
+  }
+  made.push_back(dir);
   return dir;
 }
 

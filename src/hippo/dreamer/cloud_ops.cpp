@@ -1,0 +1,180 @@
+#include "hippo/dreamer/cloud_ops.h"
+
+#include <algorithm>
+#include <cmath>
+#include <Eigen/Eigenvalues>
+#include <nanoflann.hpp>
+
+#include "hippo/util/error.h"
+
+namespace hippo {
+
+void SorOptions::Check() const {
+  Require(neighbours >= 2 && neighbours <= 200, "SOR", "neighbours must be in [2, 200]");
+  Require(std::isfinite(k) && k > 0, "SOR", "k must be > 0");
+}
+
+PointCloud BackprojectMasked(const RgbdFrame& f, const MaskImage& mask, int stride) {
+  PointCloud c;
+  const bool color = !f.color.empty();
+  for (int y = 0; y < f.depth.height; y += stride)
+    for (int x = 0; x < f.depth.width; x += stride) {
+      const float z = f.depth.at(x, y);
+      if (!mask.at(x, y) || !(z > 0)) continue;
+      c.points_.push_back(f.camera.Backproject(x, y, z));
+      if (color)
+        c.colors_.emplace_back(f.color.at(x, y, 0) / 255.0, f.color.at(x, y, 1) / 255.0,
+                               f.color.at(x, y, 2) / 255.0);
+    }
+  return c;
+}
+
+namespace {
+struct CloudAdaptor {
+  const std::vector<Eigen::Vector3d>& pts;
+  size_t kdtree_get_point_count() const { return pts.size(); }
+  double kdtree_get_pt(size_t i, size_t d) const { return pts[i][d]; }
+  template <class B>
+  bool kdtree_get_bbox(B&) const { return false; }
+};
+using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, CloudAdaptor>,
+                                                 CloudAdaptor, 3, size_t>;
+}  // namespace
+
+std::vector<size_t> SorInliers(const PointCloud& cloud, const SorOptions& o) {
+  o.Check();
+  const size_t n = cloud.points_.size();
+  std::vector<size_t> keep;
+  if (!o.enabled || n <= size_t(o.neighbours)) {
+    keep.resize(n);
+    for (size_t i = 0; i < n; ++i) keep[i] = i;
+    return keep;
+  }
+  CloudAdaptor adaptor{cloud.points_};
+  Tree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+  tree.buildIndex();
+  const size_t kq = size_t(o.neighbours) + 1;  // the point itself comes first
+  std::vector<size_t> idx(kq);
+  std::vector<double> d2(kq);
+  std::vector<double> dist(n);
+  for (size_t i = 0; i < n; ++i) {
+    const size_t found = tree.knnSearch(cloud.points_[i].data(), kq, idx.data(), d2.data());
+    Eigen::Vector3d mu = Eigen::Vector3d::Zero();
+    int m = 0;
+    for (size_t j = 0; j < found; ++j)
+      if (idx[j] != i) mu += cloud.points_[idx[j]], ++m;
+    dist[i] = m ? (cloud.points_[i] - mu / m).norm() : 0.0;
+  }
+  double mean = 0, var = 0;
+  for (double d : dist) mean += d / n;
+  for (double d : dist) var += (d - mean) * (d - mean) / n;
+  const double thr = o.k * std::sqrt(var);
+  for (size_t i = 0; i < n; ++i)
+    if (dist[i] <= thr) keep.push_back(i);
+  return keep;
+}
+
+PointCloud SorFilter(const PointCloud& cloud, const SorOptions& o) {
+  const auto keep = SorInliers(cloud, o);
+  return *cloud.SelectByIndex(keep);
+}
+
+std::vector<Eigen::Vector2d> ConvexHull2(std::vector<Eigen::Vector2d> p) {
+  // Andrew's monotone chain.
+  std::sort(p.begin(), p.end(), [](const auto& a, const auto& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  p.erase(std::unique(p.begin(), p.end()), p.end());
+  if (p.size() < 3) return p;
+  auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+  };
+  std::vector<Eigen::Vector2d> h(2 * p.size());
+  size_t k = 0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  for (size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && cross(h[k - 2], h[k - 1], p[i - 1]) <= 0) --k;
+    h[k++] = p[i - 1];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+Rect2 MinAreaRect(const std::vector<Eigen::Vector2d>& points) {
+  const auto hull = ConvexHull2(points);
+  Rect2 best;
+  if (hull.empty()) return best;
+  if (hull.size() < 3) {
+    const Eigen::Vector2d a = hull.front(), b = hull.back();
+    best.center = 0.5 * (a + b);
+    best.dir = (b - a).norm() > 0 ? Eigen::Vector2d((b - a).normalized()) : Eigen::Vector2d::UnitX();
+    best.size = Eigen::Vector2d((b - a).norm(), 0);
+    return best;
+  }
+  double best_area = 1e300;
+  // The minimum rectangle has a side collinear with a hull edge.
+  for (size_t i = 0; i < hull.size(); ++i) {
+    const Eigen::Vector2d e = (hull[(i + 1) % hull.size()] - hull[i]);
+    if (e.norm() == 0) continue;
+    const Eigen::Vector2d u = e.normalized(), v(-u.y(), u.x());
+    double umin = 1e300, umax = -1e300, vmin = 1e300, vmax = -1e300;
+    for (const auto& q : hull) {
+      umin = std::min(umin, q.dot(u)), umax = std::max(umax, q.dot(u));
+      vmin = std::min(vmin, q.dot(v)), vmax = std::max(vmax, q.dot(v));
+    }
+    const double area = (umax - umin) * (vmax - vmin);
+    if (area < best_area) {
+      best_area = area;
+      best.dir = u;
+      best.size = Eigen::Vector2d(umax - umin, vmax - vmin);
+      best.center = 0.5 * (umin + umax) * u + 0.5 * (vmin + vmax) * v;
+    }
+  }
+  return best;
+}
+
+Obb ComputeObb(const std::vector<Eigen::Vector3d>& pts, ObbMethod method) {
+  Require(pts.size() >= 4, "OBB", "needs at least 4 points, got " + std::to_string(pts.size()));
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : pts) mean += p;
+  mean /= double(pts.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const auto& p : pts) cov += (p - mean) * (p - mean).transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  Eigen::Matrix3d axes = eig.eigenvectors();
+  if (axes.determinant() < 0) axes.col(0) = -axes.col(0);
+
+  auto box_in = [&](const Eigen::Matrix3d& R) {
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+    for (const auto& p : pts) {
+      const Eigen::Vector3d q = R.transpose() * p;
+      lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
+    }
+    Obb b;
+    b.axes = R;
+    b.extent = hi - lo;
+    b.center = R * (0.5 * (lo + hi));
+    return b;
+  };
+  Obb best = box_in(axes);
+  if (method == ObbMethod::kPca) return best;
+  for (int up = 0; up < 3; ++up) {
+    const Eigen::Vector3d n = axes.col(up);
+    const Eigen::Vector3d a = axes.col((up + 1) % 3), b = n.cross(a);
+    std::vector<Eigen::Vector2d> q(pts.size());
+    for (size_t i = 0; i < pts.size(); ++i) q[i] = Eigen::Vector2d(pts[i].dot(a), pts[i].dot(b));
+    const Rect2 r = MinAreaRect(q);
+    Eigen::Matrix3d R;
+    R.col(0) = r.dir.x() * a + r.dir.y() * b;
+    R.col(1) = n.cross(R.col(0));
+    R.col(2) = n;
+    const Obb cand = box_in(R);
+    if (cand.extent.prod() < best.extent.prod()) best = cand;
+  }
+  return best;
+}
+
+}  // namespace hippo
