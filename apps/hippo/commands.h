@@ -9,5 +9,13 @@ void AddDemo(CLI::App& app);
 void AddSynth(CLI::App& app);
 void AddEval(CLI::App& app);
 void AddBench(CLI::App& app);
+void AddDream(CLI::App& app);
+void AddStandinPrior(CLI::App& app);
+
+// Thrown by a subcommand to end with a given exit code after printing its
+// own result (e.g. 3: ran, but produced no result; the status says why).
+struct ExitCode {
+  int code;
+};
 
 }  // namespace hippo::cli

@@ -1,5 +1,6 @@
 // hippo: model-free 6D object pose estimation and tracking from RGB-D video.
-// Exit codes: 0 success, 1 internal error, 2 bad input or options.
+// Exit codes: 0 success, 1 internal error, 2 bad input or options, 3 ran
+// but produced no result (the printed status says why).
 #include <iostream>
 
 #include "commands.h"
@@ -12,10 +13,14 @@ int main(int argc, char** argv) {
   hippo::cli::AddSynth(app);
   hippo::cli::AddEval(app);
   hippo::cli::AddBench(app);
+  hippo::cli::AddDream(app);
+  hippo::cli::AddStandinPrior(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  } catch (const hippo::cli::ExitCode& e) {
+    return e.code;
   } catch (const hippo::InputError& e) {
     std::cerr << "hippo: error: " << e.what() << "\n";
     return 2;

@@ -36,6 +36,11 @@ struct MeshWriteOptions {
 void WritePly(const std::filesystem::path& path, const Mesh& mesh,
               const MeshWriteOptions& options = {});
 
+// A PLY point cloud (faces, if any, ignored), coordinates as stored.
+PointCloud ReadPointCloud(const std::filesystem::path& path);
+// Binary PLY point cloud (positions as given, normals and colours if present).
+void WritePointCloud(const std::filesystem::path& path, const PointCloud& cloud);
+
 // Per-vertex colours sampled from the texture (mean over a vertex's corners).
 std::vector<Eigen::Vector3d> BakeVertexColors(const Mesh& mesh);
 
@@ -43,7 +48,7 @@ std::vector<Eigen::Vector3d> BakeVertexColors(const Mesh& mesh);
 Eigen::Vector3d SampleTexture(const open3d::geometry::Image& texture, double u, double v);
 
 namespace detail {
-Mesh ReadPly(const std::filesystem::path& path);
+Mesh ReadPly(const std::filesystem::path& path, bool require_faces = true);
 Mesh ReadObj(const std::filesystem::path& path, bool load_texture);
 }  // namespace detail
 

@@ -93,7 +93,7 @@ class BodyReader {
 
 namespace detail {
 
-Mesh ReadPly(const fs::path& path) {
+Mesh ReadPly(const fs::path& path, bool require_faces) {
   const std::string where = path.string();
   const std::string data = ReadTextFile(path);
   const size_t header_end = data.find("end_header");
@@ -208,7 +208,7 @@ Mesh ReadPly(const fs::path& path) {
   }
   const int nv = int(mesh.vertices_.size());
   Require(nv > 0, where, "mesh has no vertices");
-  Require(!mesh.triangles_.empty(), where, "mesh has no faces");
+  Require(!require_faces || !mesh.triangles_.empty(), where, "mesh has no faces");
   for (const auto& t : mesh.triangles_)
     Require(t.minCoeff() >= 0 && t.maxCoeff() < nv, where, "face index out of range");
   for (const auto& v : mesh.vertices_)
@@ -245,6 +245,40 @@ struct OutVertex {
 };
 
 }  // namespace
+
+PointCloud ReadPointCloud(const fs::path& path) {
+  Mesh m = detail::ReadPly(path, /*require_faces=*/false);
+  PointCloud c;
+  c.points_ = std::move(m.vertices_);
+  c.colors_ = std::move(m.vertex_colors_);
+  c.normals_ = std::move(m.vertex_normals_);
+  return c;
+}
+
+void WritePointCloud(const fs::path& path, const PointCloud& cloud) {
+  const std::string where = path.string();
+  Require(!cloud.points_.empty(), where, "refusing to write an empty point cloud");
+  const bool colors = cloud.HasColors(), normals = cloud.HasNormals();
+  std::ostringstream h;
+  h << "ply\nformat binary_little_endian 1.0\ncomment written by hippo\nelement vertex "
+    << cloud.points_.size() << "\nproperty float x\nproperty float y\nproperty float z\n";
+  if (normals) h << "property float nx\nproperty float ny\nproperty float nz\n";
+  if (colors) h << "property uchar red\nproperty uchar green\nproperty uchar blue\n";
+  h << "end_header\n";
+  std::string body = h.str();
+  auto put = [&body](const auto& value) {
+    body.append(reinterpret_cast<const char*>(&value), sizeof(value));
+  };
+  for (size_t i = 0; i < cloud.points_.size(); ++i) {
+    for (int k = 0; k < 3; ++k) put(float(cloud.points_[i][k]));
+    if (normals)
+      for (int k = 0; k < 3; ++k) put(float(cloud.normals_[i][k]));
+    if (colors)
+      for (int k = 0; k < 3; ++k)
+        put(uint8_t(std::lround(std::clamp(cloud.colors_[i][k], 0.0, 1.0) * 255.0)));
+  }
+  WriteFileAtomic(path, body);
+}
 
 void WritePly(const fs::path& path, const Mesh& mesh, const MeshWriteOptions& options) {
   const std::string where = path.string();

@@ -1,0 +1,138 @@
+// `hippo dream`: the HIPPo Dreamer on one frame of a BOP scene.
+// Exit codes: 0 mesh written, 2 bad input, 3 no mesh (status in the JSON).
+#include <iostream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "hippo/dreamer/dreamer.h"
+#include "hippo/eval/mesh_metrics.h"
+#include "hippo/io/bop.h"
+#include "hippo/io/image_io.h"
+#include "hippo/io/mesh_io.h"
+#include "hippo/io/results_csv.h"
+#include "hippo/util/error.h"
+#include "hippo/util/files.h"
+#include "hippo/util/json_file.h"
+
+namespace hippo::cli {
+
+namespace {
+
+struct DreamArgs {
+  std::string scene, mask = "gt", prior = "builtin", prior_cmd, variant = "hull";
+  std::string mesher = "sdf", out, model, prompt;
+  int im_id = 0, obj_id = 1;
+  bool no_sor = false, eval = false;
+  DreamerOptions o;
+};
+
+std::vector<std::string> SplitWords(const std::string& s) {
+  std::istringstream in(s);
+  std::vector<std::string> w;
+  for (std::string t; in >> t;) w.push_back(t);
+  return w;
+}
+
+}  // namespace
+
+// Returns the mask for `im_id` per --mask: gt (mask_visib), tabletop, or a file.
+MaskImage ChooseMask(const BopScene& scene, const RgbdFrame& frame, const std::string& how,
+                     int obj_id, const std::string& prompt) {
+  if (how == "gt") {
+    const auto k = scene.GtIndex(frame.im_id, obj_id);
+    Require(k.has_value(), (scene.dir() / "scene_gt.json").string(),
+            "object " + std::to_string(obj_id) + " is not in image " + std::to_string(frame.im_id));
+    return scene.LoadMask(frame.im_id, *k, true);
+  }
+  if (how == "tabletop") {
+    Prompt p;
+    if (!prompt.empty()) {
+      int u = 0, v = 0;
+      Require(std::sscanf(prompt.c_str(), "%d,%d", &u, &v) == 2, "--prompt", "expected u,v");
+      p.pixel = Eigen::Vector2i(u, v);
+    }
+    const TabletopResult t = SegmentTabletop(frame, p);
+    Require(t.status == SegmentStatus::kOk, "tabletop segmentation", ToString(t.status));
+    return t.mask;
+  }
+  MaskImage m = ReadMaskImage(how);
+  Require(m.SameSize(frame.camera.width, frame.camera.height), how,
+          "mask is " + std::to_string(m.width) + "x" + std::to_string(m.height) + ", frame is " +
+              std::to_string(frame.camera.width) + "x" + std::to_string(frame.camera.height));
+  return m;
+}
+
+void AddDream(CLI::App& app) {
+  auto* cmd = app.add_subcommand("dream", "complete metric mesh from one RGB-D frame (HIPPo Dreamer)");
+  auto a = std::make_shared<DreamArgs>();
+  cmd->add_option("--scene", a->scene, "BOP scene folder")->required();
+  cmd->add_option("--im-id", a->im_id, "image id")->required();
+  cmd->add_option("--obj-id", a->obj_id, "object id (for gt masks and --eval)")->capture_default_str();
+  cmd->add_option("--mask", a->mask, "gt | tabletop | a mask PNG")->capture_default_str();
+  cmd->add_option("--prompt", a->prompt, "tabletop: pixel u,v on the object");
+  cmd->add_option("--prior", a->prior, "builtin | external")->check(CLI::IsMember({"builtin", "external"}));
+  cmd->add_option("--prior-cmd", a->prior_cmd, "external prior command (words split on spaces, no shell)");
+  cmd->add_option("--prior-timeout", a->o.external.timeout_s, "external prior time limit [s]");
+  cmd->add_option("--variant", a->variant, "builtin prior: hull | mirror-auto | mirror-rect | raw")->capture_default_str();
+  cmd->add_option("--mesher", a->mesher, "sdf | poisson")->check(CLI::IsMember({"sdf", "poisson"}));
+  cmd->add_option("--resolution", a->o.meshing.resolution, "sdf grid cells")->capture_default_str();
+  cmd->add_flag("--no-sor", a->no_sor, "skip the SOR filter (Eq. 2)");
+  cmd->add_option("--sor-k", a->o.sor.k, "SOR threshold k (Eq. 2)")->capture_default_str();
+  cmd->add_flag("--eval", a->eval, "report Chamfer against the GT model (needs GT pose)");
+  cmd->add_option("--model", a->model, "GT model for --eval (default: the scene's models/)");
+  cmd->add_option("--out", a->out, "output folder")->required();
+  cmd->callback([a] {
+    DreamerOptions o = a->o;
+    o.backend = a->prior;
+    o.sor.enabled = !a->no_sor;
+    o.prior.variant = PriorVariantFromString(a->variant);
+    o.meshing.method = a->mesher == "poisson" ? MeshMethod::kPoisson : MeshMethod::kSdf;
+    o.external.command = SplitWords(a->prior_cmd);
+    o.Check();
+    const BopScene scene = BopScene::Open(a->scene);
+    const RgbdFrame frame = scene.LoadFrame(a->im_id);
+    const MaskImage mask = ChooseMask(scene, frame, a->mask, a->obj_id, a->prompt);
+    const DreamerResult r = Dream(frame, mask, o);
+    nlohmann::json j = {{"status", ToString(r.status)}, {"message", r.message}, {"warnings", r.warnings},
+                        {"timings_ms", r.timings_ms}, {"measured_points", r.partial.points_.size()},
+                        {"prior_points", r.prior.points_.size()}, {"scale_s", r.scale}};
+    if (!r.ok()) {
+      std::cout << j.dump(1) << "\n";
+      throw ExitCode{3};
+    }
+    const Eigen::Vector3d ext = r.mesh.GetMaxBound() - r.mesh.GetMinBound();
+    j["mesh"] = {{"vertices", r.mesh.vertices_.size()}, {"triangles", r.mesh.triangles_.size()},
+                 {"watertight", r.mesh.IsWatertight()}, {"extent_mm", {ext.x() * 1e3, ext.y() * 1e3, ext.z() * 1e3}}};
+    if (a->eval) {
+      const auto k = scene.GtIndex(a->im_id, a->obj_id);
+      Require(k.has_value(), a->scene, "--eval needs a GT pose of the object in this image");
+      const auto model_path = a->model.empty() ? scene.FindModel(a->obj_id) : std::optional<fs::path>(a->model);
+      Require(model_path.has_value(), a->scene, "--eval: no GT model found; pass --model");
+      const Mesh gt = ReadMesh(*model_path);
+      const Eigen::Isometry3d gt0 = scene.gt().at(a->im_id)[*k].cam_from_model;
+      const MeshMetrics m = CompareMeshes(TransformedCopy(r.mesh, GtFromPred(gt0, r.cam_from_obj)), gt);
+      j["eval"] = {{"chamfer_x1e3", m.chamfer_x1e3}, {"mean_sym_dist_mm", m.mean_sym_dist_mm},
+                   {"fscore_5mm", m.fscore}};
+    }
+    StagedDir out(a->out);
+    WritePly(out.path() / "mesh.ply", r.mesh);
+    PoseResult pose{scene.scene_id(), a->im_id, a->obj_id, 1.0, r.cam_from_obj, r.timings_ms.at("total") * 1e-3};
+    WriteResultsCsv(out.path() / "pose.csv", {pose});
+    // The clouds behind the mesh, in the object frame (mm), for inspection.
+    for (auto [name, cloud] : {std::pair{"partial.ply", &r.partial}, std::pair{"prior.ply", &r.prior}}) {
+      PointCloud c = *cloud;
+      c.Transform(r.cam_from_obj.inverse().matrix());
+      for (auto& p : c.points_) p *= 1e3;
+      WritePointCloud(out.path() / name, c);
+    }
+    WriteJsonFile(out.path() / "options.json", o.ToJson());
+    WriteJsonFile(out.path() / "timings.json", r.timings_ms);
+    WriteJsonFile(out.path() / "result.json", j);
+    out.Commit();
+    std::cout << j.dump(1) << "\n";
+  });
+}
+
+}  // namespace hippo::cli

@@ -1,0 +1,140 @@
+#include "hippo/dreamer/dreamer.h"
+
+#include <chrono>
+
+#include "hippo/util/error.h"
+
+namespace hippo {
+
+const char* ToString(DreamStatus s) {
+  switch (s) {
+    case DreamStatus::kOk: return "ok";
+    case DreamStatus::kEmptyMask: return "empty_mask";
+    case DreamStatus::kNoDepth: return "no_valid_depth_in_mask";
+    case DreamStatus::kTooFewPoints: return "too_few_points";
+    case DreamStatus::kPriorFailed: return "prior_failed";
+    case DreamStatus::kMeshingFailed: return "meshing_failed";
+  }
+  return "?";
+}
+
+void DreamerOptions::Check() const {
+  Require(backend == "builtin" || backend == "external", "dreamer",
+          "backend must be builtin or external, got '" + backend + "'");
+  cleanup.Check();
+  sor.Check();
+  prior.Check();
+  if (backend == "external") external.Check();
+  scale.Check();
+  meshing.Check();
+  Require(min_points >= 20, "dreamer", "min_points must be >= 20");
+}
+
+nlohmann::json DreamerOptions::ToJson() const {
+  return {{"backend", backend},
+          {"cleanup", {{"erode_px", cleanup.erode_px}, {"outlier_mad", cleanup.outlier_mad},
+                       {"outlier_min_m", cleanup.outlier_min_m}}},
+          {"sor", {{"enabled", sor.enabled}, {"neighbours", sor.neighbours}, {"k", sor.k}}},
+          {"prior", {{"variant", ToString(prior.variant)}, {"min_depth_ratio", prior.min_depth_ratio},
+                     {"free_space_tol_m", prior.free_space_tol_m},
+                     {"bottom_spacing_m", prior.bottom_spacing_m}}},
+          {"external", {{"command", external.command}, {"timeout_s", external.timeout_s}}},
+          {"scale", {{"method", scale.method == AlignMethod::kObbIcp ? "obb-icp" : "similarity"},
+                     {"obb", scale.obb == ObbMethod::kPca ? "pca" : "min-volume"},
+                     {"icp_max_dist_m", scale.icp_max_dist_m}}},
+          {"meshing", {{"method", meshing.method == MeshMethod::kSdf ? "sdf" : "poisson"},
+                       {"resolution", meshing.resolution}, {"poisson_depth", meshing.poisson_depth}}},
+          {"min_points", min_points}};
+}
+
+namespace {
+class Timer {
+ public:
+  explicit Timer(std::map<std::string, double>* out) : out_(out) {}
+  void Lap(const std::string& name) {
+    const auto now = std::chrono::steady_clock::now();
+    (*out_)[name] = std::chrono::duration<double, std::milli>(now - last_).count();
+    last_ = now;
+  }
+
+ private:
+  std::map<std::string, double>* out_;
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+DreamerResult Fail(DreamerResult r, DreamStatus s, const std::string& why) {
+  r.status = s;
+  r.message = why;
+  r.mesh = Mesh();
+  return r;
+}
+}  // namespace
+
+DreamerResult Dream(const RgbdFrame& frame, const MaskImage& mask, const DreamerOptions& o) {
+  o.Check();
+  frame.Check();
+  Require(mask.SameSize(frame.camera.width, frame.camera.height), "mask",
+          "mask is " + std::to_string(mask.width) + "x" + std::to_string(mask.height) +
+              ", frame is " + std::to_string(frame.camera.width) + "x" + std::to_string(frame.camera.height));
+  DreamerResult r;
+  Timer timer(&r.timings_ms);
+  const auto t0 = std::chrono::steady_clock::now();
+  if (CountMask(mask) == 0) return Fail(r, DreamStatus::kEmptyMask, "the mask is empty");
+  if (MaskTouchesBorder(mask))
+    r.warnings.push_back("the mask touches the image border: the object may be cut off, so its size may be underestimated");
+
+  const MaskImage clean = CleanMask(frame, mask, o.cleanup);
+  if (CountMask(clean) == 0)
+    return Fail(r, DreamStatus::kNoDepth, "no valid depth inside the mask (after erosion)");
+  PointCloud raw = BackprojectMasked(frame, clean);
+  timer.Lap("segment_cleanup");
+  r.partial = SorFilter(raw, o.sor);
+  timer.Lap("sor");
+  if (int(r.partial.points_.size()) < o.min_points)
+    return Fail(r, DreamStatus::kTooFewPoints,
+                std::to_string(r.partial.points_.size()) + " measured points (need " +
+                    std::to_string(o.min_points) + ")");
+  r.partial_obb = ComputeObb(r.partial.points_);
+  timer.Lap("obb");
+
+  Mesh prior_mesh;
+  if (o.backend == "builtin") {
+    const auto plane = EstimateSupportPlane(frame, mask);
+    timer.Lap("support_plane");
+    ShapePriorResult sp = BuildShapePrior(r.partial, frame, mask, clean, plane, o.prior);
+    r.prior = std::move(sp.cloud);
+    prior_mesh = std::move(sp.mesh);
+    r.cam_from_obj = sp.cam_from_obj;
+    if (!sp.used_plane) r.warnings.push_back("no support plane found: up is taken as image up");
+    timer.Lap("shape_prior");
+  } else {
+    ExternalPrior ext;
+    try {
+      ext = RunExternalPrior(frame, clean, o.external);
+    } catch (const InputError& e) {
+      return Fail(r, DreamStatus::kPriorFailed, e.what());
+    }
+    timer.Lap("external_prior");
+    const PointCloud first = SorFilter(ext.first_view, o.sor);
+    const PointCloud prior = SorFilter(ext.prior, o.sor);
+    if (first.points_.size() < 10 || prior.points_.size() < 10)
+      return Fail(r, DreamStatus::kPriorFailed, "the external prior returned too few points");
+    const ScaleResult sr = RecoverScale(first, r.partial, frame.camera, o.scale);
+    r.scale = sr.s;
+    r.prior = ApplyScale(prior, sr);
+    if (!r.prior.HasNormals()) EstimateNormals(&r.prior, r.prior.GetCenter(), /*toward=*/false);
+    r.cam_from_obj = Eigen::Isometry3d::Identity();
+    r.cam_from_obj.translation() = r.prior.GetCenter();
+    timer.Lap("scale_align");
+  }
+
+  // The hull prior is a closed mesh already; point priors are meshed here.
+  r.mesh = prior_mesh.triangles_.empty() ? MeshFromPoints(r.prior, o.meshing) : std::move(prior_mesh);
+  if (r.mesh.triangles_.empty()) return Fail(r, DreamStatus::kMeshingFailed, "meshing produced no triangles");
+  r.mesh.Transform(r.cam_from_obj.inverse().matrix());
+  timer.Lap("meshing");
+  r.timings_ms["total"] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+}  // namespace hippo

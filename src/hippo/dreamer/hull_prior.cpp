@@ -1,0 +1,162 @@
+#include "hippo/dreamer/hull_prior.h"
+
+#include <open3d/pipelines/integration/UniformTSDFVolume.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "hippo/util/error.h"
+
+namespace hippo {
+
+void HullOptions::Check() const {
+  Require(resolution >= 8 && resolution <= 512, "hull prior", "resolution must be in [8, 512]");
+  Require(silhouette_dilate_px >= 0 && depth_tol_m >= 0, "hull prior", "bad tolerances");
+}
+
+namespace {
+
+// 1-D squared distance transform of f (Felzenszwalb & Huttenlocher 2012):
+// the lower envelope of the parabolas (q - p)² + f[p].
+void Edt1d(const std::vector<double>& f, std::vector<double>* d, std::vector<int>* v,
+           std::vector<double>* z) {
+  const int n = int(f.size());
+  const double inf = std::numeric_limits<double>::infinity();
+  auto cross = [&](int q, int p) { return ((f[q] + double(q) * q) - (f[p] + double(p) * p)) / (2.0 * (q - p)); };
+  int k = 0;
+  (*v)[0] = 0;
+  (*z)[0] = -inf;
+  (*z)[1] = inf;
+  for (int q = 1; q < n; ++q) {
+    double s = cross(q, (*v)[k]);
+    while (s <= (*z)[k]) {
+      --k;
+      s = cross(q, (*v)[k]);
+    }
+    ++k;
+    (*v)[k] = q;
+    (*z)[k] = s;
+    (*z)[k + 1] = inf;
+  }
+  k = 0;
+  for (int q = 0; q < n; ++q) {
+    while ((*z)[k + 1] < q) ++k;
+    const int p = (*v)[k];
+    (*d)[q] = double(q - p) * (q - p) + f[p];
+  }
+}
+
+// Squared distance of every pixel to the nearest pixel where (mask != 0) == target.
+Image<float> SquaredDistanceTo(const MaskImage& m, bool target) {
+  const int w = m.width, h = m.height;
+  const double far = 1e10;  // larger than any squared image distance, exact in double
+  Image<float> out(w, h, 1, 0.f);
+  const int n = std::max(w, h);
+  std::vector<double> f(n), d(n), z(n + 1);
+  std::vector<int> v(n);
+  for (int x = 0; x < w; ++x) {
+    f.resize(h), d.resize(h);
+    for (int y = 0; y < h; ++y) f[y] = (m.at(x, y) != 0) == target ? 0.0 : far;
+    Edt1d(f, &d, &v, &z);
+    for (int y = 0; y < h; ++y) out.at(x, y) = float(std::min(d[y], far));
+  }
+  for (int y = 0; y < h; ++y) {
+    f.resize(w), d.resize(w);
+    for (int x = 0; x < w; ++x) f[x] = out.at(x, y);
+    Edt1d(f, &d, &v, &z);
+    for (int x = 0; x < w; ++x) out.at(x, y) = float(std::min(d[x], far));
+  }
+  return out;
+}
+
+}  // namespace
+
+Image<float> SignedDistancePx(const MaskImage& mask) {
+  const Image<float> to_in = SquaredDistanceTo(mask, true), to_out = SquaredDistanceTo(mask, false);
+  Image<float> sd(mask.width, mask.height, 1, 0.f);
+  for (size_t i = 0; i < sd.data.size(); ++i)
+    sd.data[i] = mask.data[i] ? -std::sqrt(to_out.data[i]) + 0.5f : std::sqrt(to_in.data[i]) - 0.5f;
+  return sd;
+}
+
+Mesh SymmetricHullMesh(const RgbdFrame& f, const MaskImage& silhouette, const MaskImage& depth_mask,
+                       const HullGeometry& g, const HullOptions& o) {
+  o.Check();
+  const Intrinsics& K = f.camera;
+  const Image<float> sd = SignedDistancePx(silhouette);
+  // Depth bound per silhouette pixel: the trusted depth, or at the eroded rim
+  // and in holes the nearest trusted depth within a few pixels. Without it
+  // the rim's cone would be unbounded towards the camera.
+  DepthImage front(K.width, K.height, 1, 0.f);
+  const int reach = 6;
+  for (int v = 0; v < K.height; ++v)
+    for (int u = 0; u < K.width; ++u) {
+      if (sd.at(u, v) > o.silhouette_dilate_px) continue;
+      if (depth_mask.at(u, v) && f.depth.at(u, v) > 0) {
+        front.at(u, v) = f.depth.at(u, v);
+        continue;
+      }
+      float best = 0, best_r2 = 1e9f;
+      for (int dv = -reach; dv <= reach; ++dv)
+        for (int du = -reach; du <= reach; ++du) {
+          const int uu = u + du, vv = v + dv;
+          if (uu < 0 || vv < 0 || uu >= K.width || vv >= K.height) continue;
+          const float z = f.depth.at(uu, vv), r2 = float(du * du + dv * dv);
+          if (depth_mask.at(uu, vv) && z > 0 && r2 < best_r2) best = z, best_r2 = r2;
+        }
+      front.at(u, v) = best;
+    }
+  const double side = (g.hi - g.lo).maxCoeff();
+  const int res = o.resolution;
+  const double voxel = side / (res - 4);
+  const Eigen::Vector3d origin = 0.5 * (g.lo + g.hi) - Eigen::Vector3d::Constant(0.5 * res * voxel);
+  const double trunc = 2 * voxel;
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(M_PI, g.up).toRotationMatrix();
+  const double big = 10 * voxel;
+
+  // Signed distance [m] of the one-view hull at X: max of "behind the
+  // measured depth", "inside the silhouette" and "above the plane".
+  auto view_hull = [&](const Eigen::Vector3d& X, Eigen::Vector3d* color, double* front_gap) {
+    *front_gap = 1e9;
+    if (X.z() <= 1e-3) return big;
+    const Eigen::Vector2d uv = K.Project(X);
+    const int u = int(std::lround(uv.x())), v = int(std::lround(uv.y()));
+    if (u < 0 || v < 0 || u >= K.width || v >= K.height) return big;
+    double s = (sd.at(u, v) - o.silhouette_dilate_px) * X.z() / K.fx;
+    const double z = front.at(u, v);
+    if (z > 0) {
+      s = std::max(s, z - o.depth_tol_m - X.z());
+      *front_gap = std::abs(z - X.z());
+    }
+    if (!f.color.empty())
+      *color = Eigen::Vector3d(f.color.at(u, v, 0), f.color.at(u, v, 1), f.color.at(u, v, 2));
+    return std::max(s, -(g.up.dot(X) + g.d));
+  };
+
+  open3d::pipelines::integration::UniformTSDFVolume vol(
+      res * voxel, res, trunc, open3d::pipelines::integration::TSDFVolumeColorType::RGB8, origin);
+  int inside = 0;
+  for (int x = 0; x < res; ++x)
+    for (int y = 0; y < res; ++y)
+      for (int z = 0; z < res; ++z) {
+        const Eigen::Vector3d X = origin + voxel * Eigen::Vector3d(x + 0.5, y + 0.5, z + 0.5);
+        const Eigen::Vector3d Xm = R * (X - g.axis_point) + g.axis_point;
+        Eigen::Vector3d c1(128, 128, 128), c2 = c1;
+        double gap1, gap2;
+        double s = std::max(view_hull(X, &c1, &gap1), view_hull(Xm, &c2, &gap2));
+        // The outermost layer is outside, so the surface always closes.
+        if (x == 0 || y == 0 || z == 0 || x == res - 1 || y == res - 1 || z == res - 1) s = std::max(s, trunc);
+        auto& vx = vol.voxels_[(size_t(x) * res + y) * res + z];
+        vx.tsdf_ = float(std::clamp(s / trunc, -1.0, 1.0));
+        vx.weight_ = 1.f;
+        // Texture from the view where the point is nearest the measured
+        // surface: the front itself, or its mirror image for the back.
+        vx.color_ = gap1 <= gap2 ? c1 : c2;
+        inside += s < 0;
+      }
+  if (inside == 0) return Mesh();
+  return *vol.ExtractTriangleMesh();
+}
+
+}  // namespace hippo

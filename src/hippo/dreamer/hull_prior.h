@@ -1,0 +1,40 @@
+#pragma once
+// The symmetric silhouette hull (default builtin prior): the solid that is
+// (a) behind the measured surface and inside the silhouette (the one-view
+// visual hull, i.e. not in observed free space), (b) above the support
+// plane, and (c) the same after a half turn about the vertical axis through
+// the footprint centre. Expressed as a signed-distance-like field on a grid
+// (max of the constraints' signed distances = their intersection) and meshed
+// by marching cubes, so it is closed by construction.
+#include <Eigen/Geometry>
+
+#include "hippo/types/frame.h"
+#include "hippo/types/mesh.h"
+
+namespace hippo {
+
+struct HullGeometry {
+  Eigen::Vector3d up;           // support-plane normal (camera frame)
+  double d = 0;                 // plane: up·x + d = 0
+  Eigen::Vector3d axis_point;   // a point on the symmetry axis (on the plane)
+  Eigen::Vector3d lo, hi;       // grid bounds in the camera frame [m]
+};
+
+struct HullOptions {
+  int resolution = 64;          // grid cells along the longest side
+  int silhouette_dilate_px = 1; // tolerance of the silhouette test [px]
+  double depth_tol_m = 0.004;   // the surface may lie this far in front of the depth [m]
+  void Check() const;
+};
+
+// `silhouette`: the object mask; `depth_mask`: pixels whose depth is trusted
+// (cleaned mask). Returns a coloured mesh in the camera frame (empty when
+// the hull is empty).
+Mesh SymmetricHullMesh(const RgbdFrame& frame, const MaskImage& silhouette, const MaskImage& depth_mask,
+                       const HullGeometry& geometry, const HullOptions& options);
+
+// Exact Euclidean distance transform (Felzenszwalb & Huttenlocher) of a mask:
+// signed distance in pixels to the mask boundary, negative inside.
+Image<float> SignedDistancePx(const MaskImage& mask);
+
+}  // namespace hippo

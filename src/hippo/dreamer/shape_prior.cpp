@@ -1,0 +1,224 @@
+#include "hippo/dreamer/shape_prior.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "hippo/dreamer/cloud_ops.h"
+#include "hippo/dreamer/hull_prior.h"
+#include "hippo/dreamer/mesher.h"
+#include "hippo/util/error.h"
+
+namespace hippo {
+
+const char* ToString(PriorVariant v) {
+  switch (v) {
+    case PriorVariant::kRaw: return "raw";
+    case PriorVariant::kMirrorRect: return "mirror-rect";
+    case PriorVariant::kMirrorAuto: return "mirror-auto";
+    case PriorVariant::kHull: return "hull";
+  }
+  return "?";
+}
+
+PriorVariant PriorVariantFromString(const std::string& s) {
+  if (s == "raw") return PriorVariant::kRaw;
+  if (s == "mirror-rect") return PriorVariant::kMirrorRect;
+  if (s == "mirror-auto") return PriorVariant::kMirrorAuto;
+  if (s == "hull") return PriorVariant::kHull;
+  throw InputError("shape prior: unknown variant '" + s + "' (hull, mirror-auto, mirror-rect, raw)");
+}
+
+void ShapePriorOptions::Check() const {
+  Require(min_depth_ratio >= 0 && min_depth_ratio <= 2, "shape prior", "min_depth_ratio must be in [0, 2]");
+  Require(free_space_tol_m >= 0 && bottom_spacing_m > 0, "shape prior", "bad tolerances");
+  Require(normal_neighbours >= 3, "shape prior", "normal_neighbours must be >= 3");
+}
+
+namespace {
+
+// Algebraic (Kåsa) circle fit; returns centre and radius and the mean
+// absolute radial residual.
+bool FitCircle(const std::vector<Eigen::Vector2d>& q, Eigen::Vector2d* c, double* r, double* res) {
+  if (q.size() < 10) return false;
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  for (const auto& p : q) {
+    const Eigen::Vector3d row(p.x(), p.y(), 1.0);
+    const double rhs = -(p.squaredNorm());
+    A += row * row.transpose();
+    b += row * rhs;
+  }
+  const Eigen::Vector3d s = A.ldlt().solve(b);
+  *c = Eigen::Vector2d(-0.5 * s[0], -0.5 * s[1]);
+  const double r2 = c->squaredNorm() - s[2];
+  if (!(r2 > 0)) return false;
+  *r = std::sqrt(r2);
+  double sum = 0;
+  for (const auto& p : q) sum += std::abs((p - *c).norm() - *r);
+  *res = sum / q.size();
+  return true;
+}
+
+double RectResidual(const std::vector<Eigen::Vector2d>& q, const Rect2& rect) {
+  const Eigen::Vector2d u = rect.dir, v(-u.y(), u.x());
+  double sum = 0;
+  for (const auto& p : q) {
+    const Eigen::Vector2d d = p - rect.center;
+    const double du = 0.5 * rect.size.x() - std::abs(d.dot(u)), dv = 0.5 * rect.size.y() - std::abs(d.dot(v));
+    sum += std::abs(std::min(du, dv));  // distance to the nearest side
+  }
+  return q.empty() ? 1e9 : sum / q.size();
+}
+
+}  // namespace
+
+ShapePriorResult BuildShapePrior(const PointCloud& partial, const RgbdFrame& frame,
+                                 const MaskImage& silhouette, const MaskImage& depth_mask,
+                                 const std::optional<Eigen::Vector4d>& plane,
+                                 const ShapePriorOptions& o) {
+  o.Check();
+  Require(partial.points_.size() >= 20, "shape prior", "needs at least 20 points");
+  ShapePriorResult res;
+  PointCloud obs = partial;
+  EstimateNormals(&obs, Eigen::Vector3d::Zero(), /*toward_viewpoint=*/true, o.normal_neighbours);
+
+  // Up direction and base height.
+  Eigen::Vector3d up;
+  double d;
+  if (plane) {
+    up = plane->head<3>().normalized();
+    d = (*plane)[3] / plane->head<3>().norm();
+    res.used_plane = true;
+  } else {
+    up = Eigen::Vector3d(0, -1, 0);  // image up
+    double lowest = 1e300;
+    for (const auto& p : obs.points_) lowest = std::min(lowest, up.dot(p));
+    d = -lowest;
+  }
+  res.up_cam = up;
+  // Horizontal frame: e1 along the viewing direction projected on the plane.
+  Eigen::Vector3d e1 = Eigen::Vector3d::UnitZ() - up * up.z();
+  if (e1.norm() < 1e-6) e1 = Eigen::Vector3d::UnitX() - up * up.x();
+  e1.normalize();
+  const Eigen::Vector3d e2 = up.cross(e1);
+  std::vector<Eigen::Vector2d> foot, sides;
+  double top = 0;
+  for (size_t i = 0; i < obs.points_.size(); ++i) {
+    const Eigen::Vector3d& p = obs.points_[i];
+    foot.emplace_back(p.dot(e1), p.dot(e2));
+    top = std::max(top, up.dot(p) + d);
+    if (std::abs(obs.normals_[i].dot(up)) < 0.5) sides.push_back(foot.back());
+  }
+
+  // Footprint centre (2-D, plane coordinates).
+  Rect2 rect = MinAreaRect(foot);
+  Eigen::Vector2d centre = rect.center;
+  res.footprint = "rect";
+  if (o.variant == PriorVariant::kMirrorAuto || o.variant == PriorVariant::kHull) {
+    Eigen::Vector2d cc;
+    double r, circ_res;
+    const double rect_res = RectResidual(sides, rect);
+    if (FitCircle(sides, &cc, &r, &circ_res) && circ_res < rect_res &&
+        r < 1.5 * std::max(rect.size.x(), rect.size.y())) {
+      centre = cc;
+      res.footprint = "circle";
+    }
+  }
+  if (res.footprint == "rect" && o.variant != PriorVariant::kRaw) {
+    // Depth behind a face seen head-on is unobserved: assume at least
+    // min_depth_ratio × width, pushing the centre away from the camera.
+    const double width = std::max(rect.size.x(), rect.size.y());
+    double front = 1e300, back = -1e300;
+    for (const auto& q : foot) front = std::min(front, q.x()), back = std::max(back, q.x());
+    const double depth = back - front;
+    const double want = o.min_depth_ratio * width;
+    if (depth < want) centre.x() = std::max(centre.x(), front + 0.5 * want);
+  }
+  const Eigen::Vector3d base_centre = centre.x() * e1 + centre.y() * e2 - d * up;
+
+  res.cam_from_obj.linear().col(0) = e1;
+  res.cam_from_obj.linear().col(1) = up.cross(e1);
+  res.cam_from_obj.linear().col(2) = up;
+  res.cam_from_obj.translation() = base_centre;
+
+  res.cloud = obs;
+  if (o.variant == PriorVariant::kRaw) return res;
+
+  // Half turn about the vertical axis through base_centre.
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(M_PI, up).toRotationMatrix();
+  if (o.variant == PriorVariant::kHull) {
+    HullGeometry g;
+    g.up = up;
+    g.d = d;
+    g.axis_point = base_centre;
+    g.lo = Eigen::Vector3d::Constant(1e300), g.hi = -g.lo;
+    for (const auto& p : obs.points_) {
+      const Eigen::Vector3d m = R * (p - base_centre) + base_centre;
+      const Eigen::Vector3d b = p - (up.dot(p) + d) * up;  // foot on the plane
+      g.lo = g.lo.cwiseMin(p).cwiseMin(m).cwiseMin(b), g.hi = g.hi.cwiseMax(p).cwiseMax(m).cwiseMax(b);
+    }
+    HullOptions ho;
+    ho.resolution = o.hull_resolution;
+    res.mesh = SymmetricHullMesh(frame, silhouette, depth_mask, g, ho);
+    res.cloud.points_ = res.mesh.vertices_;
+    res.cloud.colors_ = res.mesh.vertex_colors_;
+    if (!res.mesh.vertices_.empty()) {
+      res.mesh.ComputeVertexNormals();
+      res.cloud.normals_ = res.mesh.vertex_normals_;
+    }
+    return res;
+  }
+  const Intrinsics& K = frame.camera;
+  for (size_t i = 0; i < obs.points_.size(); ++i) {
+    const Eigen::Vector3d p = R * (obs.points_[i] - base_centre) + base_centre;
+    // Free-space constraint: nothing can be in front of the observed surface.
+    if (p.z() > 0) {
+      const Eigen::Vector2d uv = K.Project(p);
+      const int u = int(std::lround(uv.x())), v = int(std::lround(uv.y()));
+      if (u >= 0 && v >= 0 && u < K.width && v < K.height) {
+        const float z = frame.depth.at(u, v);
+        if (z > 0 && p.z() < z - o.free_space_tol_m) {
+          ++res.carved;
+          continue;
+        }
+      }
+    }
+    res.cloud.points_.push_back(p);
+    res.cloud.normals_.push_back(R * obs.normals_[i]);
+    if (obs.HasColors()) res.cloud.colors_.push_back(obs.colors_[i]);
+  }
+
+  // Close the bottom on the base plane within the footprint hull.
+  std::vector<Eigen::Vector2d> all;
+  for (const auto& p : res.cloud.points_) all.emplace_back(p.dot(e1), p.dot(e2));
+  const auto hull = ConvexHull2(all);
+  if (hull.size() >= 3) {
+    Eigen::Vector2d lo = hull[0], hi = hull[0];
+    for (const auto& h : hull) lo = lo.cwiseMin(h), hi = hi.cwiseMax(h);
+    Eigen::Vector3d bottom_color(0.3, 0.3, 0.3);
+    if (obs.HasColors()) {  // the colour of the lowest observed points
+      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+      int n = 0;
+      for (size_t i = 0; i < obs.points_.size(); ++i)
+        if (up.dot(obs.points_[i]) + d < 0.1 * top) sum += obs.colors_[i], ++n;
+      if (n) bottom_color = sum / n;
+    }
+    auto inside = [&](const Eigen::Vector2d& q) {
+      for (size_t i = 0; i < hull.size(); ++i) {
+        const Eigen::Vector2d a = hull[i], b = hull[(i + 1) % hull.size()];
+        if ((b - a).x() * (q - a).y() - (b - a).y() * (q - a).x() < 0) return false;
+      }
+      return true;
+    };
+    for (double x = lo.x(); x <= hi.x(); x += o.bottom_spacing_m)
+      for (double y = lo.y(); y <= hi.y(); y += o.bottom_spacing_m) {
+        if (!inside({x, y})) continue;
+        res.cloud.points_.push_back(x * e1 + y * e2 - d * up);
+        res.cloud.normals_.push_back(-up);
+        if (obs.HasColors()) res.cloud.colors_.push_back(bottom_color);
+      }
+  }
+  return res;
+}
+
+}  // namespace hippo

@@ -1,0 +1,61 @@
+#pragma once
+// The weight-free shape prior (the `builtin` backend of the dreamer): it
+// completes the unseen side of an object from one RGB-D view with geometry
+// alone, standing in for Wonder3D + MASt3R (paper §III-A).
+//
+// Household objects stand on a support plane and are mostly symmetric under
+// a half turn about the vertical axis through their footprint centre (boxes,
+// cans, bottles, jars). So: find the plane (its normal is "up"), estimate the
+// footprint centre, rotate the observed points by 180° about that axis
+// (positions, normals and colours: the back gets the front's texture as a
+// plausible guess), delete rotated points that would lie in observed free
+// space (in front of the measured depth), close the bottom on the plane.
+#include <Eigen/Geometry>
+#include <optional>
+#include <string>
+
+#include "hippo/types/frame.h"
+#include "hippo/types/mesh.h"
+
+namespace hippo {
+
+enum class PriorVariant {
+  kRaw,         // the partial cloud only (baseline, not complete)
+  kMirrorRect,  // footprint centre = centre of the minimum-area rectangle
+  kMirrorAuto,  // rectangle or circle (round objects), whichever fits the sides better
+  kHull,        // symmetric silhouette hull about the mirror-auto axis (hull_prior.h)
+};
+const char* ToString(PriorVariant v);
+PriorVariant PriorVariantFromString(const std::string& s);
+
+struct ShapePriorOptions {
+  PriorVariant variant = PriorVariant::kHull;
+  int hull_resolution = 64;        // kHull: grid cells along the longest side
+  // The unseen depth of the footprint is at least this fraction of its width
+  // (a face seen head-on says nothing about the depth behind it).
+  double min_depth_ratio = 0.5;
+  double free_space_tol_m = 0.01;  // carve rotated points this far in front of the depth [m]
+  double bottom_spacing_m = 0.003; // grid spacing of the closing bottom [m]
+  int normal_neighbours = 20;
+  void Check() const;
+};
+
+struct ShapePriorResult {
+  PointCloud cloud;  // complete oriented, coloured cloud, camera frame
+  Mesh mesh;         // kHull: the closed mesh itself (camera frame), else empty
+  Eigen::Isometry3d cam_from_obj = Eigen::Isometry3d::Identity();  // z up, origin on the base
+  Eigen::Vector3d up_cam = Eigen::Vector3d::UnitZ();
+  bool used_plane = false;      // false: up = image up, base at the lowest point
+  std::string footprint;        // "rect" or "circle"
+  int carved = 0;               // rotated points removed by the free-space test
+};
+
+// `partial`: the measured object points (camera frame, SOR-filtered, with
+// colours). `silhouette`: the object mask; `depth_mask`: its cleaned part
+// (trusted depth). `plane`: n·x + d = 0 with n towards the camera, if known.
+ShapePriorResult BuildShapePrior(const PointCloud& partial, const RgbdFrame& frame,
+                                 const MaskImage& silhouette, const MaskImage& depth_mask,
+                                 const std::optional<Eigen::Vector4d>& plane,
+                                 const ShapePriorOptions& options = {});
+
+}  // namespace hippo
