@@ -24,7 +24,7 @@ struct DreamArgs {
   std::string scene, mask = "gt", prior = "builtin", prior_cmd, variant = "hull";
   std::string mesher = "sdf", out, model, prompt;
   int im_id = 0, obj_id = 1;
-  bool no_sor = false, eval = false;
+  bool no_sor = false, eval = false, sor_mean = false;
   DreamerOptions o;
 };
 
@@ -80,6 +80,8 @@ void AddDream(CLI::App& app) {
   cmd->add_option("--resolution", a->o.meshing.resolution, "sdf grid cells")->capture_default_str();
   cmd->add_flag("--no-sor", a->no_sor, "skip the SOR filter (Eq. 2)");
   cmd->add_option("--sor-k", a->o.sor.k, "SOR threshold k (Eq. 2)")->capture_default_str();
+  cmd->add_flag("--sor-robust-sigma", a->o.sor.robust_sigma, "SOR with a MAD-based sigma");
+  cmd->add_flag("--sor-mean-distance", a->sor_mean, "classic SOR (mean neighbour distance) instead of Eq. 2");
   cmd->add_flag("--eval", a->eval, "report Chamfer against the GT model (needs GT pose)");
   cmd->add_option("--model", a->model, "GT model for --eval (default: the scene's models/)");
   cmd->add_option("--out", a->out, "output folder")->required();
@@ -87,6 +89,7 @@ void AddDream(CLI::App& app) {
     DreamerOptions o = a->o;
     o.backend = a->prior;
     o.sor.enabled = !a->no_sor;
+    if (a->sor_mean) o.sor.mode = SorMode::kMeanDistance;
     o.prior.variant = PriorVariantFromString(a->variant);
     o.meshing.method = a->mesher == "poisson" ? MeshMethod::kPoisson : MeshMethod::kSdf;
     o.external.command = SplitWords(a->prior_cmd);

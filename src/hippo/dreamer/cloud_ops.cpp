@@ -50,6 +50,11 @@ std::vector<size_t> SorInliers(const PointCloud& cloud, const SorOptions& o) {
     for (size_t i = 0; i < n; ++i) keep[i] = i;
     return keep;
   }
+  if (o.mode == SorMode::kMeanDistance) {
+    // Open3D's implementation of the classic filter.
+    auto [kept, idx] = cloud.RemoveStatisticalOutliers(size_t(o.neighbours), o.k);
+    return idx;
+  }
   CloudAdaptor adaptor{cloud.points_};
   Tree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(10));
   tree.buildIndex();
@@ -65,10 +70,23 @@ std::vector<size_t> SorInliers(const PointCloud& cloud, const SorOptions& o) {
       if (idx[j] != i) mu += cloud.points_[idx[j]], ++m;
     dist[i] = m ? (cloud.points_[i] - mu / m).norm() : 0.0;
   }
-  double mean = 0, var = 0;
-  for (double d : dist) mean += d / n;
-  for (double d : dist) var += (d - mean) * (d - mean) / n;
-  const double thr = o.k * std::sqrt(var);
+  double sigma;
+  if (o.robust_sigma) {
+    // σ from the median absolute deviation, so that the outliers being
+    // removed do not inflate the threshold that removes them.
+    std::vector<double> tmp = dist;
+    std::nth_element(tmp.begin(), tmp.begin() + n / 2, tmp.end());
+    const double med = tmp[n / 2];
+    for (double& t : tmp) t = std::abs(t - med);
+    std::nth_element(tmp.begin(), tmp.begin() + n / 2, tmp.end());
+    sigma = 1.4826 * tmp[n / 2] + med;
+  } else {
+    double mean = 0, var = 0;
+    for (double d : dist) mean += d / n;
+    for (double d : dist) var += (d - mean) * (d - mean) / n;
+    sigma = std::sqrt(var);
+  }
+  const double thr = o.k * sigma;
   for (size_t i = 0; i < n; ++i)
     if (dist[i] <= thr) keep.push_back(i);
   return keep;

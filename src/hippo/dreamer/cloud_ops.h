@@ -13,18 +13,27 @@ namespace hippo {
 // Camera-frame points of the masked pixels with valid depth, with colour.
 PointCloud BackprojectMasked(const RgbdFrame& frame, const MaskImage& mask, int stride = 1);
 
+enum class SorMode {
+  kEq2,           // the paper's Eq. 2: ‖p − μ_N(p)‖ > k σ (distance to the neighbours' centroid)
+  kMeanDistance,  // classic SOR (PCL, Open3D): mean distance to the N neighbours > mean + k std
+};
+
 struct SorOptions {
   bool enabled = true;
+  SorMode mode = SorMode::kEq2;
   int neighbours = 20;  // N in Eq. 2
   // k in Eq. 2. The paper uses k = 300 with its σ; with σ the standard
   // deviation over the cloud of ‖p − μ_N(p)‖ (our reading of Eq. 2), k ≈ 3
   // removes edge and flying pixels while keeping the surface (tests measure it).
   double k = 3.0;
+  // σ as median + 1.4826 MAD of ‖p − μ‖ instead of the plain standard
+  // deviation, which the outliers themselves inflate.
+  bool robust_sigma = false;
   void Check() const;
 };
 
 // Eq. 2: drop p when ‖p − μ‖ > k σ, μ the mean of p's N nearest neighbours
-// and σ the standard deviation of those distances over the cloud.
+// and σ the (robust, see SorOptions) spread of those distances over the cloud.
 // Returns the kept indices.
 std::vector<size_t> SorInliers(const PointCloud& cloud, const SorOptions& options);
 PointCloud SorFilter(const PointCloud& cloud, const SorOptions& options);

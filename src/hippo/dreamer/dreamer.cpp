@@ -34,7 +34,8 @@ nlohmann::json DreamerOptions::ToJson() const {
   return {{"backend", backend},
           {"cleanup", {{"erode_px", cleanup.erode_px}, {"outlier_mad", cleanup.outlier_mad},
                        {"outlier_min_m", cleanup.outlier_min_m}}},
-          {"sor", {{"enabled", sor.enabled}, {"neighbours", sor.neighbours}, {"k", sor.k}}},
+          {"sor", {{"enabled", sor.enabled}, {"neighbours", sor.neighbours}, {"k", sor.k},
+                   {"robust_sigma", sor.robust_sigma}}},
           {"prior", {{"variant", ToString(prior.variant)}, {"min_depth_ratio", prior.min_depth_ratio},
                      {"free_space_tol_m", prior.free_space_tol_m},
                      {"bottom_spacing_m", prior.bottom_spacing_m}}},
@@ -110,7 +111,7 @@ DreamerResult Dream(const RgbdFrame& frame, const MaskImage& mask, const Dreamer
   } else {
     ExternalPrior ext;
     try {
-      ext = RunExternalPrior(frame, clean, o.external);
+      ext = RunExternalPrior(frame, mask, o.external);
     } catch (const InputError& e) {
       return Fail(r, DreamStatus::kPriorFailed, e.what());
     }
@@ -119,7 +120,13 @@ DreamerResult Dream(const RgbdFrame& frame, const MaskImage& mask, const Dreamer
     const PointCloud prior = SorFilter(ext.prior, o.sor);
     if (first.points_.size() < 10 || prior.points_.size() < 10)
       return Fail(r, DreamStatus::kPriorFailed, "the external prior returned too few points");
-    const ScaleResult sr = RecoverScale(first, r.partial, frame.camera, o.scale);
+    // r_max of Eq. 1 from the whole mask (no erosion, which would shrink the
+    // box by a few pixels per side); SOR removes the edge noise instead, as
+    // the paper does.
+    MaskCleanupOptions keep_edges = o.cleanup;
+    keep_edges.erode_px = 0;
+    const PointCloud measured = SorFilter(BackprojectMasked(frame, CleanMask(frame, mask, keep_edges)), o.sor);
+    const ScaleResult sr = RecoverScale(first, measured, frame.camera, o.scale);
     r.scale = sr.s;
     r.prior = ApplyScale(prior, sr);
     if (!r.prior.HasNormals()) EstimateNormals(&r.prior, r.prior.GetCenter(), /*toward=*/false);

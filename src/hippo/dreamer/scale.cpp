@@ -17,6 +17,7 @@ namespace reg = open3d::pipelines::registration;
 
 void ScaleOptions::Check() const {
   Require(icp_max_dist_m > 0 && icp_iterations >= 0, "scale", "bad ICP settings");
+  Require(trim >= 0 && trim < 0.2, "scale", "trim must be in [0, 0.2)");
 }
 
 PointCloud ApplyScale(const PointCloud& cloud, const ScaleResult& sr) {
@@ -26,6 +27,24 @@ PointCloud ApplyScale(const PointCloud& cloud, const ScaleResult& sr) {
   return out;
 }
 
+namespace {
+double TrimmedMaxSide(const std::vector<Eigen::Vector3d>& pts, const ScaleOptions& o) {
+  const Obb box = ComputeObb(pts, o.obb);
+  if (o.trim <= 0) return box.MaxSide();
+  double best = 0;
+  std::vector<double> t(pts.size());
+  for (int a = 0; a < 3; ++a) {
+    for (size_t i = 0; i < pts.size(); ++i) t[i] = box.axes.col(a).dot(pts[i]);
+    const size_t lo = size_t(o.trim * (t.size() - 1)), hi = t.size() - 1 - lo;
+    std::nth_element(t.begin(), t.begin() + lo, t.end());
+    const double tlo = t[lo];
+    std::nth_element(t.begin(), t.begin() + hi, t.end());
+    best = std::max(best, t[hi] - tlo);
+  }
+  return best;
+}
+}  // namespace
+
 ScaleResult RecoverScale(const PointCloud& first_view, const PointCloud& measured,
                          const Intrinsics& camera, const ScaleOptions& o) {
   o.Check();
@@ -33,8 +52,8 @@ ScaleResult RecoverScale(const PointCloud& first_view, const PointCloud& measure
   Require(measured.points_.size() >= 10, "scale recovery", "measured cloud has too few points");
   ScaleResult r;
   // Eq. 1: s = g_max / r_max from the OBBs of the two views of the same surface.
-  r.g_max = ComputeObb(first_view.points_, o.obb).MaxSide();
-  r.r_max = ComputeObb(measured.points_, o.obb).MaxSide();
+  r.g_max = TrimmedMaxSide(first_view.points_, o);
+  r.r_max = TrimmedMaxSide(measured.points_, o);
   Require(r.r_max > 0 && r.g_max > 0, "scale recovery", "degenerate bounding box");
   r.s = r.g_max / r.r_max;
 

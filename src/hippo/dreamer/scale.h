@@ -16,6 +16,9 @@ enum class AlignMethod {
 struct ScaleOptions {
   AlignMethod method = AlignMethod::kObbIcp;
   ObbMethod obb = ObbMethod::kMinVolume;
+  // Side lengths from the trim..1-trim quantiles along the OBB axes rather
+  // than the extreme points: Gaussian noise inflates extremes (≈3σ per side).
+  double trim = 0.01;
   double icp_max_dist_m = 0.01;  // ICP correspondence distance [m]
   int icp_iterations = 30;
   void Check() const;
