@@ -4,8 +4,11 @@
 #include <iostream>
 
 #include "commands.h"
+#include "hippo/util/error.h"
 #include "hippo/util/files.h"
 #include <nlohmann/json.hpp>
+#include "hippo/dreamer/dreamer.h"
+#include "hippo/io/bop.h"
 #include "hippo/io/mesh_io.h"
 #include "hippo/synth/procedural.h"
 #include "hippo/synth/rasterizer.h"
@@ -65,6 +68,48 @@ void AddBench(CLI::App& app) {
                         {"render_ms_median", full},
                         {"budget_ms", 50.0},
                         {"budget_over_measured", 50.0 / full}};
+    std::cout << j.dump(1) << "\n";
+  });
+
+  // Dreamer: first mesh from one frame, per step, against the same prior
+  // cloud meshed by Open3D's Poisson (the paper's mesher) in the same run.
+  struct DreamBench {
+    std::string scene;
+    int im_id = 0, obj_id = 1, repeats = 5;
+  };
+  auto db = std::make_shared<DreamBench>();
+  auto* dream = bench->add_subcommand("dream", "time of the first mesh (builtin prior) vs Open3D Poisson");
+  dream->add_option("--scene", db->scene, "BOP scene")->required();
+  dream->add_option("--im-id", db->im_id, "image id")->capture_default_str();
+  dream->add_option("--obj-id", db->obj_id, "object id (GT mask)")->capture_default_str();
+  dream->add_option("--repeats", db->repeats, "runs")->capture_default_str();
+  dream->callback([db] {
+    const BopScene scene = BopScene::Open(db->scene);
+    const RgbdFrame frame = scene.LoadFrame(db->im_id);
+    const auto k = scene.GtIndex(db->im_id, db->obj_id);
+    Require(k.has_value(), db->scene, "object not in this image");
+    const MaskImage mask = scene.LoadMask(db->im_id, *k, true);
+    DreamerOptions o;
+    std::map<std::string, std::vector<double>> steps;
+    std::vector<double> poisson_ms;
+    DreamerResult r;
+    for (int i = 0; i < db->repeats; ++i) {
+      r = Dream(frame, mask, o);
+      Require(r.ok(), db->scene, std::string("dream failed: ") + ToString(r.status));
+      for (const auto& [name, ms] : r.timings_ms) steps[name].push_back(ms);
+      MeshingOptions po;
+      po.method = MeshMethod::kPoisson;
+      po.poisson_depth = 8;
+      const auto t0 = std::chrono::steady_clock::now();
+      const Mesh pm = MeshFromPoints(r.prior, po);
+      poisson_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    }
+    nlohmann::json j = {{"image", std::to_string(frame.camera.width) + "x" + std::to_string(frame.camera.height)},
+                        {"measured_points", r.partial.points_.size()}, {"prior_points", r.prior.points_.size()}};
+    for (auto& [name, v] : steps) j["median_ms"][name] = MedianMs(v);
+    const double ours = j["median_ms"]["shape_prior"].get<double>();
+    j["baseline_open3d_poisson_depth8_ms"] = MedianMs(poisson_ms);
+    j["prior_plus_mesh_speedup_vs_poisson"] = MedianMs(poisson_ms) / ours;
     std::cout << j.dump(1) << "\n";
   });
 }

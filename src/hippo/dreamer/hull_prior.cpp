@@ -12,7 +12,8 @@ namespace hippo {
 
 void HullOptions::Check() const {
   Require(resolution >= 8 && resolution <= 512, "hull prior", "resolution must be in [8, 512]");
-  Require(silhouette_dilate_px >= 0 && depth_tol_m >= 0, "hull prior", "bad tolerances");
+  Require(silhouette_dilate_px >= 0 && depth_tol_m >= 0 && occluder_gap_m > 0, "hull prior",
+          "bad tolerances");
 }
 
 namespace {
@@ -124,6 +125,16 @@ Mesh SymmetricHullMesh(const RgbdFrame& f, const MaskImage& silhouette, const Ma
     const int u = int(std::lround(uv.x())), v = int(std::lround(uv.y()));
     if (u < 0 || v < 0 || u >= K.width || v >= K.height) return big;
     double s = (sd.at(u, v) - o.silhouette_dilate_px) * X.z() / K.fx;
+    if (o.occlusion_aware && s > 0) {
+      // Outside the silhouette, X is only known to be empty when the ray
+      // shows something at or behind it; a nearer measurement (another
+      // object in front) occludes X, which then stays possible.
+      const double z_obs = f.depth.at(u, v);
+      // Only objects occlude: the support plane itself never hides the object.
+      if (z_obs > 0 && z_obs < X.z() - o.occluder_gap_m &&
+          g.up.dot(K.Backproject(u, v, z_obs)) + g.d > o.occluder_gap_m)
+        s = -0.5 * voxel;
+    }
     const double z = front.at(u, v);
     if (z > 0) {
       s = std::max(s, z - o.depth_tol_m - X.z());

@@ -24,6 +24,12 @@ struct HullOptions {
   int resolution = 64;          // grid cells along the longest side
   int silhouette_dilate_px = 1; // tolerance of the silhouette test [px]
   double depth_tol_m = 0.004;   // the surface may lie this far in front of the depth [m]
+  // Occlusion-aware silhouette: outside the mask, a voxel hidden behind
+  // another object (a nearer measurement above the plane) is not carved.
+  // Off by default: on the real YCB-V frames it helped the occluded sugar
+  // box (CD 22 -> 10) but grew flaps on free-standing objects (can 5 -> 60).
+  bool occlusion_aware = false;
+  double occluder_gap_m = 0.02; // a measurement this much nearer than X occludes it [m]
   void Check() const;
 };
 

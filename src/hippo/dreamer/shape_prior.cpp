@@ -96,6 +96,14 @@ ShapePriorResult BuildShapePrior(const PointCloud& partial, const RgbdFrame& fra
     d = -lowest;
   }
   res.up_cam = up;
+  // An object resting on something else (another object) starts well above
+  // the plane: its base is then its lowest observed point.
+  double lowest = 1e300;
+  for (const auto& p : obs.points_) lowest = std::min(lowest, up.dot(p) + d);
+  if (plane && lowest > o.base_gap_m) {
+    d -= lowest;
+    res.raised_base = true;
+  }
   // Horizontal frame: e1 along the viewing direction projected on the plane.
   Eigen::Vector3d e1 = Eigen::Vector3d::UnitZ() - up * up.z();
   if (e1.norm() < 1e-6) e1 = Eigen::Vector3d::UnitX() - up * up.x();

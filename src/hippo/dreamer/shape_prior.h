@@ -37,6 +37,9 @@ struct ShapePriorOptions {
   double free_space_tol_m = 0.01;  // carve rotated points this far in front of the depth [m]
   double bottom_spacing_m = 0.003; // grid spacing of the closing bottom [m]
   int normal_neighbours = 20;
+  // Lowest observed point higher than this above the plane: the object does
+  // not stand on the plane, its base is taken at that point [m].
+  double base_gap_m = 0.02;
   void Check() const;
 };
 
@@ -46,6 +49,7 @@ struct ShapePriorResult {
   Eigen::Isometry3d cam_from_obj = Eigen::Isometry3d::Identity();  // z up, origin on the base
   Eigen::Vector3d up_cam = Eigen::Vector3d::UnitZ();
   bool used_plane = false;      // false: up = image up, base at the lowest point
+  bool raised_base = false;     // the object rests above the plane (see base_gap_m)
   std::string footprint;        // "rect" or "circle"
   int carved = 0;               // rotated points removed by the free-space test
 };
