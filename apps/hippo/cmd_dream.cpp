@@ -107,7 +107,7 @@ void AddDream(CLI::App& app) {
     }
     const Eigen::Vector3d ext = r.mesh.GetMaxBound() - r.mesh.GetMinBound();
     j["mesh"] = {{"vertices", r.mesh.vertices_.size()}, {"triangles", r.mesh.triangles_.size()},
-                 {"watertight", r.mesh.IsWatertight()}, {"extent_mm", {ext.x() * 1e3, ext.y() * 1e3, ext.z() * 1e3}}};
+                 {"closed_manifold", r.mesh.IsEdgeManifold(false) && r.mesh.IsVertexManifold()}, {"extent_mm", {ext.x() * 1e3, ext.y() * 1e3, ext.z() * 1e3}}};
     if (a->eval) {
       const auto k = scene.GtIndex(a->im_id, a->obj_id);
       Require(k.has_value(), a->scene, "--eval needs a GT pose of the object in this image");

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <Eigen/Eigenvalues>
 #include <nanoflann.hpp>
 
@@ -81,10 +82,20 @@ std::vector<size_t> SorInliers(const PointCloud& cloud, const SorOptions& o) {
     std::nth_element(tmp.begin(), tmp.begin() + n / 2, tmp.end());
     sigma = 1.4826 * tmp[n / 2] + med;
   } else {
-    double mean = 0, var = 0;
-    for (double d : dist) mean += d / n;
-    for (double d : dist) var += (d - mean) * (d - mean) / n;
-    sigma = std::sqrt(var);
+    // σ of Eq. 2, then once more over the points that pass, because the
+    // outliers inflate the first σ and so shield the nearer ones.
+    auto std_of = [&](double limit) {
+      double mean = 0, var = 0;
+      size_t m = 0;
+      for (double d : dist)
+        if (d <= limit) mean += d, ++m;
+      mean /= std::max<size_t>(m, 1);
+      for (double d : dist)
+        if (d <= limit) var += (d - mean) * (d - mean);
+      return std::sqrt(var / std::max<size_t>(m, 1));
+    };
+    sigma = std_of(std::numeric_limits<double>::infinity());
+    sigma = std_of(o.k * sigma);
   }
   const double thr = o.k * sigma;
   for (size_t i = 0; i < n; ++i)
@@ -179,18 +190,26 @@ Obb ComputeObb(const std::vector<Eigen::Vector3d>& pts, ObbMethod method) {
   };
   Obb best = box_in(axes);
   if (method == ObbMethod::kPca) return best;
-  for (int up = 0; up < 3; ++up) {
-    const Eigen::Vector3d n = axes.col(up);
-    const Eigen::Vector3d a = axes.col((up + 1) % 3), b = n.cross(a);
-    std::vector<Eigen::Vector2d> q(pts.size());
-    for (size_t i = 0; i < pts.size(); ++i) q[i] = Eigen::Vector2d(pts[i].dot(a), pts[i].dot(b));
-    const Rect2 r = MinAreaRect(q);
-    Eigen::Matrix3d R;
-    R.col(0) = r.dir.x() * a + r.dir.y() * b;
-    R.col(1) = n.cross(R.col(0));
-    R.col(2) = n;
-    const Obb cand = box_in(R);
-    if (cand.extent.prod() < best.extent.prod()) best = cand;
+  // Each axis of the current best box in turn as "up", with the exact
+  // minimum-area rectangle across it, until the volume stops shrinking
+  // (starting from PCA axes alone leaves a slightly tilted box tilted).
+  for (int round = 0; round < 8; ++round) {
+    const double before = best.extent.prod();
+    const Eigen::Matrix3d start = best.axes;
+    for (int up = 0; up < 3; ++up) {
+      const Eigen::Vector3d n = start.col(up);
+      const Eigen::Vector3d a = start.col((up + 1) % 3), b = n.cross(a);
+      std::vector<Eigen::Vector2d> q(pts.size());
+      for (size_t i = 0; i < pts.size(); ++i) q[i] = Eigen::Vector2d(pts[i].dot(a), pts[i].dot(b));
+      const Rect2 r = MinAreaRect(q);
+      Eigen::Matrix3d R;
+      R.col(0) = r.dir.x() * a + r.dir.y() * b;
+      R.col(1) = n.cross(R.col(0));
+      R.col(2) = n;
+      const Obb cand = box_in(R);
+      if (cand.extent.prod() < best.extent.prod()) best = cand;
+    }
+    if (best.extent.prod() > before * (1 - 1e-9)) break;
   }
   return best;
 }

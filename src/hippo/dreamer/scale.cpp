@@ -28,8 +28,7 @@ PointCloud ApplyScale(const PointCloud& cloud, const ScaleResult& sr) {
 }
 
 namespace {
-double TrimmedMaxSide(const std::vector<Eigen::Vector3d>& pts, const ScaleOptions& o) {
-  const Obb box = ComputeObb(pts, o.obb);
+double TrimmedMaxSide(const std::vector<Eigen::Vector3d>& pts, const Obb& box, const ScaleOptions& o) {
   if (o.trim <= 0) return box.MaxSide();
   double best = 0;
   std::vector<double> t(pts.size());
@@ -52,8 +51,15 @@ ScaleResult RecoverScale(const PointCloud& first_view, const PointCloud& measure
   Require(measured.points_.size() >= 10, "scale recovery", "measured cloud has too few points");
   ScaleResult r;
   // Eq. 1: s = g_max / r_max from the OBBs of the two views of the same surface.
-  r.g_max = TrimmedMaxSide(first_view.points_, o);
-  r.r_max = TrimmedMaxSide(measured.points_, o);
+  // Both side lengths along the measured cloud's OBB axes: the estimated
+  // first view is the same surface in the same camera frame, only scaled
+  // about the camera centre, so its box has the same axes, and the few
+  // outliers that survive SOR cannot tilt it.
+  const Obb box = ComputeObb(measured.points_, o.obb);
+  Obb first_box = box;
+  if (o.trim <= 0) first_box = ComputeObb(first_view.points_, o.obb);
+  r.g_max = TrimmedMaxSide(first_view.points_, first_box, o);
+  r.r_max = TrimmedMaxSide(measured.points_, box, o);
   Require(r.r_max > 0 && r.g_max > 0, "scale recovery", "degenerate bounding box");
   r.s = r.g_max / r.r_max;
 

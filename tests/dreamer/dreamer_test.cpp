@@ -1,0 +1,237 @@
+// The dreamer on rendered loop16 frames: the builtin hull prior gives a
+// closed metric mesh that beats the raw partial; bad input is a status or an
+// InputError; the `hippo dream` CLI writes its outputs or nothing.
+#include "hippo/dreamer/dreamer.h"
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <nlohmann/json.hpp>
+
+#include "../test_data.h"
+#include "dreamer_test_util.h"
+#include "hippo/eval/surface_sampling.h"
+#include "hippo/io/image_io.h"
+#include "hippo/util/error.h"
+
+namespace hippo {
+namespace {
+
+namespace fs = std::filesystem;
+using test::ChamferX1e3;
+using test::SceneFrame;
+
+bool Closed(const Mesh& m) { return !m.triangles_.empty() && m.IsEdgeManifold(false); }
+
+// CD ×10³ of the measured partial points themselves (camera frame) against the GT model.
+double PartialCloudChamfer(const PointCloud& partial, const SceneFrame& s) {
+  std::vector<Eigen::Vector3d> pred;
+  const Eigen::Isometry3d model_from_cam = s.cam_from_model.inverse();
+  for (const auto& p : partial.points_) pred.push_back(model_from_cam * p);
+  const MeshMetricsOptions mo;
+  return ComparePointSamples(pred, SampleSurfaceUniform(s.model, mo.n_samples, mo.seed), GtBoundingSphere(s.model),
+                             mo.fscore_threshold_m)
+      .chamfer_x1e3;
+}
+
+TEST(DreamerBuiltin, DemoBoxHullBeatsRaw) {
+  const SceneFrame& s = test::DemoLoop16();
+  const DreamerOptions o;
+  ASSERT_EQ(o.backend, "builtin");
+  ASSERT_EQ(o.prior.variant, PriorVariant::kHull);
+  const DreamerResult r = Dream(s.frame, s.mask, o);
+  ASSERT_EQ(r.status, DreamStatus::kOk) << r.message;
+  EXPECT_TRUE(r.warnings.empty()) << r.warnings.front();
+  ASSERT_FALSE(r.mesh.triangles_.empty());
+  EXPECT_TRUE(Closed(r.mesh)) << "hull mesh is not edge-manifold without boundary";
+  const double cd = ChamferX1e3(r.mesh, r.cam_from_obj, s);
+
+  DreamerOptions raw = o;
+  raw.prior.variant = PriorVariant::kRaw;
+  const DreamerResult rr = Dream(s.frame, s.mask, raw);
+  ASSERT_EQ(rr.status, DreamStatus::kOk) << rr.message;
+  const double cd_raw = ChamferX1e3(rr.mesh, rr.cam_from_obj, s);
+  const double cd_partial = PartialCloudChamfer(r.partial, s);
+  std::cout << "[ measured ] demo box frame 0: CD x1e3 hull " << cd << ", raw (meshed) " << cd_raw
+            << ", raw partial cloud " << cd_partial << "; " << r.partial.points_.size() << " measured points, "
+            << r.mesh.triangles_.size() << " triangles, " << r.timings_ms.at("total") << " ms\n";
+  EXPECT_LT(cd, 10.0);
+  EXPECT_LT(cd, cd_raw);
+  EXPECT_LT(cd, cd_partial);
+
+  // The object frame: z up (the table normal), origin on the base.
+  const Eigen::Vector3d up_cam = s.cam_from_model.linear() * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d z_obj = r.cam_from_obj.linear().col(2);
+  EXPECT_LT(std::acos(std::clamp(z_obj.dot(up_cam), -1.0, 1.0)) * 180 / M_PI, 3.0);
+  EXPECT_NEAR(r.mesh.GetMinBound().z(), 0.0, 0.01);
+  EXPECT_NEAR(r.mesh.GetMaxBound().z(), 0.14, 0.01);  // the demo box is 14 cm tall
+  EXPECT_GT(r.timings_ms.count("total"), 0u);
+}
+
+TEST(DreamerBuiltinYcb, SugarBoxBeatsRawAndBundleSdf) {
+  HIPPO_REQUIRE_SHARED("ycb_textured/004_sugar_box");
+  const SceneFrame& s = test::SugarLoop16();
+  const DreamerResult r = Dream(s.frame, s.mask, DreamerOptions());
+  ASSERT_EQ(r.status, DreamStatus::kOk) << r.message;
+  const double cd = ChamferX1e3(r.mesh, r.cam_from_obj, s);
+  const double cd_partial = PartialCloudChamfer(r.partial, s);
+  DreamerOptions raw;
+  raw.prior.variant = PriorVariant::kRaw;
+  const DreamerResult rr = Dream(s.frame, s.mask, raw);
+  ASSERT_EQ(rr.status, DreamStatus::kOk) << rr.message;
+  const double cd_raw = ChamferX1e3(rr.mesh, rr.cam_from_obj, s);
+  std::cout << "[ measured ] sugar box frame 0: CD x1e3 builtin hull " << cd << ", raw partial cloud "
+            << cd_partial << ", raw (meshed) " << cd_raw << " (BundleSDF single frame: 4.48)\n";
+  EXPECT_TRUE(Closed(r.mesh));
+  EXPECT_LT(cd, cd_partial);
+  EXPECT_LT(cd, cd_raw);
+  EXPECT_LT(cd, 4.48);
+}
+
+// ---- bad input ----
+
+TEST(DreamerInput, EmptyMaskIsStatus) {
+  const SceneFrame& s = test::DemoLoop16();
+  const DreamerResult r = Dream(s.frame, MaskImage(s.mask.width, s.mask.height, 1, 0), DreamerOptions());
+  EXPECT_EQ(r.status, DreamStatus::kEmptyMask);
+  EXPECT_FALSE(r.ok());
+  EXPECT_FALSE(r.message.empty());
+  EXPECT_TRUE(r.mesh.triangles_.empty());
+  EXPECT_STREQ(ToString(r.status), "empty_mask");
+}
+
+TEST(DreamerInput, MaskOfOtherSizeThrowsNamingSizes) {
+  const SceneFrame& s = test::DemoLoop16();
+  try {
+    Dream(s.frame, MaskImage(100, 80, 1, 255), DreamerOptions());
+    FAIL() << "no InputError";
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("100x80"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("512x512"), std::string::npos) << msg;
+  }
+}
+
+TEST(DreamerInput, MaskOverZeroDepthIsNoDepth) {
+  const SceneFrame& s = test::DemoLoop16();
+  RgbdFrame f = s.frame;
+  for (size_t i = 0; i < f.depth.data.size(); ++i)
+    if (s.mask.data[i]) f.depth.data[i] = 0.f;
+  DreamerResult r;
+  ASSERT_NO_THROW(r = Dream(f, s.mask, DreamerOptions()));
+  EXPECT_EQ(r.status, DreamStatus::kNoDepth) << r.message;
+  EXPECT_TRUE(r.mesh.triangles_.empty());
+}
+
+TEST(DreamerInput, MaskTouchingBorderWarnsButWorks) {
+  const SceneFrame& s = test::DemoLoop16();
+  // Crop the frame's left side through the middle of the object (a valid
+  // camera: cx shifts with the crop), so the object is cut by the border.
+  int x0 = s.mask.width, x1 = -1;
+  for (int y = 0; y < s.mask.height; ++y)
+    for (int x = 0; x < s.mask.width; ++x)
+      if (s.mask.at(x, y)) x0 = std::min(x0, x), x1 = std::max(x1, x);
+  const int cut = (x0 + x1) / 2, w = s.frame.camera.width - cut, h = s.frame.camera.height;
+  RgbdFrame f = s.frame;
+  f.camera.width = w;
+  f.camera.cx -= cut;
+  f.color = ColorImage(w, h, 3, 0);
+  f.depth = DepthImage(w, h, 1, 0.f);
+  MaskImage m(w, h, 1, 0);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      for (int c = 0; c < 3; ++c) f.color.at(x, y, c) = s.frame.color.at(x + cut, y, c);
+      f.depth.at(x, y) = s.frame.depth.at(x + cut, y);
+      m.at(x, y) = s.mask.at(x + cut, y);
+    }
+  ASSERT_TRUE(MaskTouchesBorder(m));
+  const DreamerResult r = Dream(f, m, DreamerOptions());
+  ASSERT_EQ(r.status, DreamStatus::kOk) << r.message;
+  bool warned = false;
+  for (const auto& wmsg : r.warnings) warned |= wmsg.find("border") != std::string::npos;
+  EXPECT_TRUE(warned);
+  EXPECT_FALSE(r.mesh.triangles_.empty());
+}
+
+TEST(DreamerInput, BadIntrinsicsThrow) {
+  const SceneFrame& s = test::DemoLoop16();
+  for (double fx : {0.0, std::numeric_limits<double>::quiet_NaN()}) {
+    RgbdFrame f = s.frame;
+    f.camera.fx = fx;
+    EXPECT_THROW(Dream(f, s.mask, DreamerOptions()), InputError) << "fx = " << fx;
+  }
+}
+
+TEST(DreamerInput, BadOptionsThrow) {
+  const SceneFrame& s = test::DemoLoop16();
+  DreamerOptions o;
+  o.backend = "wonder3d";
+  EXPECT_THROW(Dream(s.frame, s.mask, o), InputError);
+  o = DreamerOptions();
+  o.backend = "external";  // no command
+  EXPECT_THROW(Dream(s.frame, s.mask, o), InputError);
+}
+
+// ---- CLI ----
+
+struct CliRun {
+  int code = -1;
+  std::string out;  // stdout only
+};
+
+CliRun Hippo(const std::string& args) {
+  const std::string cmd = std::string(HIPPO_CLI_PATH) + " " + args + " 2>/dev/null";
+  CliRun r;
+  FILE* p = popen(cmd.c_str(), "r");
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+nlohmann::json ParseJson(const std::string& out) {
+  const size_t a = out.find('{'), b = out.rfind('}');
+  if (a == std::string::npos || b == std::string::npos) return {};
+  return nlohmann::json::parse(out.substr(a, b - a + 1), nullptr, false);
+}
+
+TEST(DreamerCli, EmptyMaskExits3WithStatusAndNoOutput) {
+  const SceneFrame& s = test::DemoLoop16();
+  const fs::path dir = test::TempDir("dreamer_cli_empty");
+  WritePng(dir / "empty.png", MaskImage(s.mask.width, s.mask.height, 1, 0));
+  const CliRun r = Hippo("dream --scene " + s.dir.string() + " --im-id 0 --mask " + (dir / "empty.png").string() +
+                         " --out " + (dir / "out").string());
+  EXPECT_EQ(r.code, 3) << r.out;
+  const auto j = ParseJson(r.out);
+  ASSERT_TRUE(j.is_object()) << r.out;
+  EXPECT_EQ(j.value("status", ""), "empty_mask") << r.out;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+TEST(DreamerCli, DreamWithEvalWritesOutputs) {
+  const SceneFrame& s = test::DemoLoop16();
+  const fs::path out = test::TempDir("dreamer_cli_ok") / "out";
+  const CliRun r = Hippo("dream --scene " + s.dir.string() + " --im-id 0 --obj-id 1 --out " + out.string() + " --eval");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = ParseJson(r.out);
+  ASSERT_TRUE(j.is_object()) << r.out;
+  EXPECT_EQ(j.value("status", ""), "ok");
+  ASSERT_TRUE(j.contains("eval")) << r.out;
+  const double cd = j["eval"]["chamfer_x1e3"].get<double>();
+  std::cout << "[ measured ] CLI dream --eval: CD x1e3 " << cd << "\n";
+  EXPECT_LT(cd, 10.0);
+  for (const char* f : {"mesh.ply", "pose.csv", "options.json", "timings.json", "result.json"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  const Mesh m = ReadMesh(out / "mesh.ply");
+  EXPECT_GT(m.triangles_.size(), 100u);
+  // mesh.ply is in mm on disk, metres after reading: the demo box is 14 cm tall.
+  EXPECT_NEAR(m.GetMaxBound().z() - m.GetMinBound().z(), 0.14, 0.015);
+}
+
+}  // namespace
+}  // namespace hippo

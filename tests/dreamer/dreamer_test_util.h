@@ -1,0 +1,76 @@
+#pragma once
+// Scenes shared by the dreamer tests (header only, so the tests/**/*.cpp glob
+// does not compile it on its own). Each scene is rendered at most once per
+// test process, on first use, into a TempDir.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "../test_data.h"
+#include "hippo/eval/mesh_metrics.h"
+#include "hippo/io/bop.h"
+#include "hippo/io/mesh_io.h"
+#include "hippo/synth/procedural.h"
+#include "hippo/synth/synth.h"
+#include "hippo/types/frame.h"
+
+namespace hippo::test {
+
+// One frame of a rendered scene with its GT.
+struct SceneFrame {
+  std::filesystem::path dir;
+  RgbdFrame frame;
+  MaskImage mask;                  // mask_visib of GT instance 0
+  Eigen::Isometry3d cam_from_model = Eigen::Isometry3d::Identity();
+  Mesh model;                      // the GT model, metres (the mesh rendered)
+};
+
+inline SceneFrame LoadSceneFrame(const std::filesystem::path& dir, const Mesh& model, int im_id = 0) {
+  SceneFrame s;
+  s.dir = dir;
+  const BopScene scene = BopScene::Open(dir);
+  s.frame = scene.LoadFrame(im_id);
+  s.mask = scene.LoadMask(im_id, 0, true);
+  s.cam_from_model = scene.gt().at(im_id)[0].cam_from_model;
+  s.model = model;
+  return s;
+}
+
+// loop16 (512×512, 16 views) of the procedural demo box, no noise.
+inline const SceneFrame& DemoLoop16() {
+  static const SceneFrame s = [] {
+    const auto dir = TempDir("dreamer_demo_loop16") / "scene";
+    SynthOptions o;
+    o.trajectory.kind = "loop16";
+    const Mesh model = MakeDemoObject();
+    SynthesizeScene(model, o, dir);
+    return LoadSceneFrame(dir, model);
+  }();
+  return s;
+}
+
+inline std::filesystem::path SugarBoxObj() {
+  return SharedData() / "ycb_textured" / "004_sugar_box" / "004_sugar_box_textured.obj";
+}
+
+// loop16 of the YCB sugar box (needs the shared data; call after HIPPO_REQUIRE_SHARED).
+inline const SceneFrame& SugarLoop16() {
+  static const SceneFrame s = [] {
+    const auto dir = TempDir("dreamer_sugar_loop16") / "scene";
+    SynthOptions o;
+    o.trajectory.kind = "loop16";
+    const Mesh model = ReadMesh(SugarBoxObj());
+    SynthesizeScene(model, o, dir);
+    return LoadSceneFrame(dir, model);
+  }();
+  return s;
+}
+
+// Chamfer ×10³ of a dreamer mesh (object frame given by pred_cam_from_obj) against the GT model.
+inline double ChamferX1e3(const Mesh& mesh, const Eigen::Isometry3d& pred_cam_from_obj, const SceneFrame& s) {
+  return CompareMeshes(TransformedCopy(mesh, GtFromPred(s.cam_from_model, pred_cam_from_obj)), s.model)
+      .chamfer_x1e3;
+}
+
+}  // namespace hippo::test

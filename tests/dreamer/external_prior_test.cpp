@@ -1,0 +1,123 @@
+// External prior protocol failures: each is DreamStatus::kPriorFailed with a
+// message naming the problem, never a crash or an exception.
+#include "hippo/dreamer/external_prior.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <fstream>
+
+#include "../test_data.h"
+#include "hippo/dreamer/dreamer.h"
+#include "hippo/io/bop.h"
+#include "hippo/io/image_io.h"
+#include "hippo/synth/procedural.h"
+#include "hippo/synth/synth.h"
+#include "hippo/util/error.h"
+
+namespace hippo {
+namespace {
+
+namespace fs = std::filesystem;
+
+class ExternalPriorTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    const fs::path dir = test::TempDir("external_prior_scene") / "scene";
+    SynthOptions o;
+    o.trajectory.num_frames = 1;
+    o.width = 320, o.height = 240;
+    SynthesizeScene(MakeDemoObject(), o, dir);
+    const BopScene scene = BopScene::Open(dir);
+    frame_ = new RgbdFrame(scene.LoadFrame(0));
+    mask_ = new MaskImage(scene.LoadMask(0, 0, true));
+  }
+  static void TearDownTestSuite() {
+    delete frame_;
+    delete mask_;
+  }
+
+  static DreamerResult Run(const std::vector<std::string>& cmd, double timeout_s = 20) {
+    DreamerOptions o;
+    o.backend = "external";
+    o.external.command = cmd;
+    o.external.timeout_s = timeout_s;
+    DreamerResult r;
+    EXPECT_NO_THROW(r = Dream(*frame_, *mask_, o)) << cmd[0];
+    EXPECT_EQ(r.status, DreamStatus::kPriorFailed) << cmd[0] << ": " << r.message;
+    EXPECT_TRUE(r.mesh.triangles_.empty());
+    std::cout << "[ message ] " << r.message << "\n";
+    return r;
+  }
+
+  static RgbdFrame* frame_;
+  static MaskImage* mask_;
+};
+RgbdFrame* ExternalPriorTest::frame_ = nullptr;
+MaskImage* ExternalPriorTest::mask_ = nullptr;
+
+bool Has(const std::string& s, const std::string& what) { return s.find(what) != std::string::npos; }
+
+TEST_F(ExternalPriorTest, ExitCodeOne) {
+  const DreamerResult r = Run({"false"});
+  EXPECT_TRUE(Has(r.message, "exited with code 1")) << r.message;
+  EXPECT_TRUE(Has(r.message, "false")) << "names the command: " << r.message;
+}
+
+TEST_F(ExternalPriorTest, NonexistentProgram) {
+  const DreamerResult r = Run({"/nonexistent/hippo-prior-xyz"});
+  EXPECT_TRUE(Has(r.message, "could not be started")) << r.message;
+  EXPECT_TRUE(Has(r.message, "/nonexistent/hippo-prior-xyz")) << r.message;
+}
+
+TEST_F(ExternalPriorTest, TimeOut) {
+  // Not {"sleep", "5"}: the job folder is appended to argv, and GNU sleep
+  // rejects "sleep 5 <folder>" at once (exit 1). sh -c receives the folder as $0.
+  const auto t0 = std::chrono::steady_clock::now();
+  const DreamerResult r = Run({"/bin/sh", "-c", "sleep 5"}, 0.5);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_TRUE(Has(r.message, "timed out")) << r.message;
+  EXPECT_LT(s, 3.0) << "the command was not killed at the time-out";
+}
+
+TEST_F(ExternalPriorTest, MalformedOutput) {
+  const DreamerResult r =
+      Run({"/bin/sh", "-c",
+           "mkdir -p \"$0/output\" && echo garbage > \"$0/output/prior.ply\" && echo garbage > "
+           "\"$0/output/first_view.ply\""});
+  EXPECT_TRUE(Has(r.message, "prior.ply") || Has(r.message, "first_view.ply")) << r.message;
+}
+
+TEST_F(ExternalPriorTest, NoOutput) {
+  const DreamerResult r = Run({"true"});
+  EXPECT_TRUE(Has(r.message, "prior.ply")) << r.message;
+  EXPECT_TRUE(Has(r.message, "wrote no")) << r.message;
+}
+
+TEST_F(ExternalPriorTest, EmptyCommandIsInputError) {
+  DreamerOptions o;
+  o.backend = "external";
+  EXPECT_THROW(Dream(*frame_, *mask_, o), InputError);
+  o.external.command = {"true"};
+  o.external.timeout_s = 0;
+  EXPECT_THROW(Dream(*frame_, *mask_, o), InputError);
+}
+
+TEST_F(ExternalPriorTest, JobInputIsWrittenAndKept) {
+  const fs::path job = test::TempDir("external_prior_job") / "job";
+  ExternalPriorOptions o;
+  o.command = {"true"};
+  o.job_dir = job.string();
+  EXPECT_THROW(RunExternalPrior(*frame_, *mask_, o), InputError);
+  for (const char* f : {"rgb.png", "mask.png", "depth.png", "camera.json"})
+    EXPECT_TRUE(fs::exists(job / "input" / f)) << f;
+  const MaskImage m = ReadMaskImage(job / "input" / "mask.png");
+  ASSERT_TRUE(m.SameSize(mask_->width, mask_->height));
+  for (size_t i = 0; i < m.data.size(); ++i) ASSERT_EQ(m.data[i] != 0, mask_->data[i] != 0);
+  const auto depth = ReadPng16(job / "input" / "depth.png");
+  for (size_t i = 0; i < depth.data.size(); i += 97)
+    ASSERT_NEAR(depth.data[i] * 1e-3, frame_->depth.data[i], 0.0006);
+}
+
+}  // namespace
+}  // namespace hippo

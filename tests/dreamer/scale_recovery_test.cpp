@@ -1,0 +1,63 @@
+// Scale recovery (Eq. 1) through the external-prior protocol with the
+// stand-in prior (`hippo standin-prior`), which scales the true surface by an
+// unknown factor and adds noise and outliers.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "dreamer_test_util.h"
+#include "hippo/dreamer/dreamer.h"
+
+namespace hippo {
+namespace {
+
+using test::SceneFrame;
+
+DreamerOptions StandinOptions(const SceneFrame& s, double scale, int seed) {
+  DreamerOptions o;
+  o.backend = "external";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", scale);
+  o.external.command = {HIPPO_CLI_PATH, "standin-prior", "--scene", s.dir.string(), "--im-id", "0",
+                        "--obj-id", "1", "--scale", buf, "--seed", std::to_string(seed)};
+  o.external.timeout_s = 60;
+  return o;
+}
+
+std::vector<double> Scales() {
+  std::mt19937 rng(2024);
+  std::uniform_real_distribution<double> u(std::log(0.1), std::log(10.0));
+  std::vector<double> s = {0.1, 10.0};
+  for (int i = 0; i < 3; ++i) s.push_back(std::exp(u(rng)));
+  return s;
+}
+
+TEST(ScaleRecovery, SugarBoxStandinScalesWithinTwoPercent) {
+  HIPPO_REQUIRE_SHARED("ycb_textured/004_sugar_box");
+  const SceneFrame& s = test::SugarLoop16();
+  const double gt_side = ComputeObb(s.model.vertices_).MaxSide();
+  int k = 0;
+  for (const double scale : Scales()) {
+    ++k;
+    const DreamerResult r = Dream(s.frame, s.mask, StandinOptions(s, scale, k));
+    ASSERT_EQ(r.status, DreamStatus::kOk) << r.message;
+    const double err = r.scale / scale - 1;
+    const double side = ComputeObb(r.mesh.vertices_).MaxSide();
+    const double side_err = side / gt_side - 1;
+    const double cd = test::ChamferX1e3(r.mesh, r.cam_from_obj, s);
+
+    DreamerOptions ablation = StandinOptions(s, scale, k);
+    ablation.sor.enabled = false;
+    const DreamerResult ra = Dream(s.frame, s.mask, ablation);
+    const double err_nosor = ra.ok() ? ra.scale / scale - 1 : std::nan("");
+    std::printf("[ measured ] scale %.4f seed %d: s %.5f, error %+.2f %% (no SOR: %+.2f %%), mesh max OBB side "
+                "%.1f mm vs GT %.1f mm (%+.2f %%), CD x1e3 %.3f\n",
+                scale, k, r.scale, 100 * err, 100 * err_nosor, 1e3 * side, 1e3 * gt_side, 100 * side_err, cd);
+    EXPECT_LT(std::abs(err), 0.02) << "scale " << scale;
+    EXPECT_LT(std::abs(side_err), 0.02) << "scale " << scale;
+  }
+}
+
+}  // namespace
+}  // namespace hippo
