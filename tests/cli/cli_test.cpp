@@ -7,6 +7,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "../cli_runner.h"
 #include "../test_data.h"
 #include "hippo/io/bop.h"
 #include "hippo/io/results_csv.h"
@@ -16,22 +17,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int code = -1;
-  std::string out;  // stdout and stderr together
-};
-
-CliRun Hippo(const std::string& args) {
-  const std::string cmd = std::string(HIPPO_CLI_PATH) + " " + args + " 2>&1";
-  CliRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using test::CliRun;
+using test::Hippo;
 
 // A small synthetic scene shared by the tests (rendered once).
 const fs::path& SmallScene() {

@@ -11,6 +11,7 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 
+#include "../cli_runner.h"
 #include "../test_data.h"
 #include "dreamer_test_util.h"
 #include "hippo/eval/surface_sampling.h"
@@ -177,22 +178,9 @@ TEST(DreamerInput, BadOptionsThrow) {
 
 // ---- CLI ----
 
-struct CliRun {
-  int code = -1;
-  std::string out;  // stdout only
-};
-
-CliRun Hippo(const std::string& args) {
-  const std::string cmd = std::string(HIPPO_CLI_PATH) + " " + args + " 2>/dev/null";
-  CliRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using test::CliRun;
+// JSON results: stdout only.
+CliRun Hippo(const std::string& args) { return test::Hippo(args, /*with_stderr=*/false); }
 
 nlohmann::json ParseJson(const std::string& out) {
   const size_t a = out.find('{'), b = out.rfind('}');

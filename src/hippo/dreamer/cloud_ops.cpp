@@ -4,9 +4,9 @@
 #include <cmath>
 #include <limits>
 #include <Eigen/Eigenvalues>
-#include <nanoflann.hpp>
 
 #include "hippo/util/error.h"
+#include "hippo/util/kdtree.h"
 
 namespace hippo {
 
@@ -30,17 +30,6 @@ PointCloud BackprojectMasked(const RgbdFrame& f, const MaskImage& mask, int stri
   return c;
 }
 
-namespace {
-struct CloudAdaptor {
-  const std::vector<Eigen::Vector3d>& pts;
-  size_t kdtree_get_point_count() const { return pts.size(); }
-  double kdtree_get_pt(size_t i, size_t d) const { return pts[i][d]; }
-  template <class B>
-  bool kdtree_get_bbox(B&) const { return false; }
-};
-using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, CloudAdaptor>,
-                                                 CloudAdaptor, 3, size_t>;
-}  // namespace
 
 std::vector<size_t> SorInliers(const PointCloud& cloud, const SorOptions& o) {
   o.Check();
@@ -56,8 +45,8 @@ std::vector<size_t> SorInliers(const PointCloud& cloud, const SorOptions& o) {
     auto [kept, idx] = cloud.RemoveStatisticalOutliers(size_t(o.neighbours), o.k);
     return idx;
   }
-  CloudAdaptor adaptor{cloud.points_};
-  Tree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+  PointsAdaptor adaptor{&cloud.points_};
+  KdTree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(10));
   tree.buildIndex();
   const size_t kq = size_t(o.neighbours) + 1;  // the point itself comes first
   std::vector<size_t> idx(kq);

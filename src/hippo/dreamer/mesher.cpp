@@ -5,9 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <nanoflann.hpp>
 
 #include "hippo/util/error.h"
+#include "hippo/util/kdtree.h"
 
 namespace hippo {
 
@@ -28,15 +28,6 @@ void EstimateNormals(PointCloud* cloud, const Eigen::Vector3d& viewpoint, bool t
 
 namespace {
 
-struct Adaptor {
-  const std::vector<Eigen::Vector3d>& p;
-  size_t kdtree_get_point_count() const { return p.size(); }
-  double kdtree_get_pt(size_t i, size_t d) const { return p[i][d]; }
-  template <class B>
-  bool kdtree_get_bbox(B&) const { return false; }
-};
-using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Adaptor>,
-                                                 Adaptor, 3, size_t>;
 
 Mesh SdfMesh(const PointCloud& cloud, const MeshingOptions& o) {
   const Eigen::Vector3d lo = cloud.GetMinBound(), hi = cloud.GetMaxBound();
@@ -48,8 +39,8 @@ Mesh SdfMesh(const PointCloud& cloud, const MeshingOptions& o) {
   const double trunc = 3 * voxel;
   open3d::pipelines::integration::UniformTSDFVolume vol(
       res * voxel, res, trunc, open3d::pipelines::integration::TSDFVolumeColorType::RGB8, origin);
-  Adaptor adaptor{cloud.points_};
-  Tree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+  PointsAdaptor adaptor{&cloud.points_};
+  KdTree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(10));
   tree.buildIndex();
   const size_t k = std::min<size_t>(o.sdf_neighbours, cloud.points_.size());
   const bool colors = cloud.HasColors();

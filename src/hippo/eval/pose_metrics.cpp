@@ -10,24 +10,11 @@
 
 #include "hippo/eval/surface_sampling.h"
 #include "hippo/util/error.h"
+#include "hippo/util/kdtree.h"
 
 namespace hippo {
 namespace {
 
-// nanoflann dataset adaptor over a vector of points (kept out of the header, DESIGN.md §4).
-struct PointsAdaptor {
-  const std::vector<Eigen::Vector3d>* pts;
-  size_t kdtree_get_point_count() const { return pts->size(); }
-  double kdtree_get_pt(size_t i, size_t dim) const { return (*pts)[i][dim]; }
-  template <class BBox>
-  bool kdtree_get_bbox(BBox&) const {
-    return false;
-  }
-};
-
-using KdTree =
-    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PointsAdaptor>,
-                                        PointsAdaptor, 3, size_t>;
 
 }  // namespace
 
