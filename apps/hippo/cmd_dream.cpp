@@ -22,7 +22,7 @@ namespace {
 
 struct DreamArgs {
   std::string scene, mask = "gt", prior = "builtin", prior_cmd, variant = "hull";
-  std::string mesher = "sdf", out, model, prompt;
+  std::string mesher = "sdf", out, model, prompt, axis = "best";
   int im_id = 0, obj_id = 1;
   bool no_sor = false, eval = false, sor_mean = false;
   DreamerOptions o;
@@ -78,6 +78,7 @@ void AddDream(CLI::App& app) {
   cmd->add_option("--variant", a->variant, "builtin prior: hull | mirror-auto | mirror-rect | raw")->capture_default_str();
   cmd->add_option("--mesher", a->mesher, "sdf | poisson")->check(CLI::IsMember({"sdf", "poisson"}));
   cmd->add_option("--resolution", a->o.meshing.resolution, "sdf grid cells")->capture_default_str();
+  cmd->add_option("--axis", a->axis, "symmetry axis: best | contour | fit")->check(CLI::IsMember({"best", "contour", "fit"}));
   cmd->add_flag("--no-sor", a->no_sor, "skip the SOR filter (Eq. 2)");
   cmd->add_option("--sor-k", a->o.sor.k, "SOR threshold k (Eq. 2)")->capture_default_str();
   cmd->add_flag("--sor-robust-sigma", a->o.sor.robust_sigma, "SOR with a MAD-based sigma");
@@ -91,6 +92,7 @@ void AddDream(CLI::App& app) {
     o.sor.enabled = !a->no_sor;
     if (a->sor_mean) o.sor.mode = SorMode::kMeanDistance;
     o.prior.variant = PriorVariantFromString(a->variant);
+    o.prior.axis = a->axis == "fit" ? AxisMethod::kFit : a->axis == "contour" ? AxisMethod::kContour : AxisMethod::kBest;
     o.meshing.method = a->mesher == "poisson" ? MeshMethod::kPoisson : MeshMethod::kSdf;
     o.external.command = SplitWords(a->prior_cmd);
     o.Check();
@@ -106,7 +108,9 @@ void AddDream(CLI::App& app) {
       throw ExitCode{3};
     }
     const Eigen::Vector3d ext = r.mesh.GetMaxBound() - r.mesh.GetMinBound();
-    j["mesh"] = {{"vertices", r.mesh.vertices_.size()}, {"triangles", r.mesh.triangles_.size()},
+    Eigen::Vector3d obb = ComputeObb(r.mesh.vertices_).extent * 1e3;
+    std::sort(obb.data(), obb.data() + 3);
+    j["mesh"] = {{"obb_extent_mm_sorted", {obb[0], obb[1], obb[2]}}, {"vertices", r.mesh.vertices_.size()}, {"triangles", r.mesh.triangles_.size()},
                  {"closed_manifold", r.mesh.IsEdgeManifold(false) && r.mesh.IsVertexManifold()}, {"extent_mm", {ext.x() * 1e3, ext.y() * 1e3, ext.z() * 1e3}}};
     if (a->eval) {
       const auto k = scene.GtIndex(a->im_id, a->obj_id);

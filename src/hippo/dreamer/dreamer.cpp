@@ -36,7 +36,7 @@ nlohmann::json DreamerOptions::ToJson() const {
                        {"outlier_min_m", cleanup.outlier_min_m}}},
           {"sor", {{"enabled", sor.enabled}, {"neighbours", sor.neighbours}, {"k", sor.k},
                    {"robust_sigma", sor.robust_sigma}}},
-          {"prior", {{"variant", ToString(prior.variant)}, {"min_depth_ratio", prior.min_depth_ratio},
+          {"prior", {{"variant", ToString(prior.variant)}, {"axis", prior.axis == AxisMethod::kContour ? "contour" : prior.axis == AxisMethod::kFit ? "fit" : "best"}, {"min_depth_ratio", prior.min_depth_ratio},
                      {"free_space_tol_m", prior.free_space_tol_m},
                      {"bottom_spacing_m", prior.bottom_spacing_m}}},
           {"external", {{"command", external.command}, {"timeout_s", external.timeout_s}}},

@@ -82,7 +82,7 @@ Image<float> SignedDistancePx(const MaskImage& mask) {
 }
 
 Mesh SymmetricHullMesh(const RgbdFrame& f, const MaskImage& silhouette, const MaskImage& depth_mask,
-                       const HullGeometry& g, const HullOptions& o) {
+                       const HullGeometry& g, const HullOptions& o, double* volume_m3) {
   o.Check();
   const Intrinsics& K = f.camera;
   const Image<float> sd = SignedDistancePx(silhouette);
@@ -166,6 +166,7 @@ Mesh SymmetricHullMesh(const RgbdFrame& f, const MaskImage& silhouette, const Ma
         vx.color_ = gap1 <= gap2 ? c1 : c2;
         inside += s < 0;
       }
+  if (volume_m3) *volume_m3 = inside * voxel * voxel * voxel;
   if (inside == 0) return Mesh();
   return *vol.ExtractTriangleMesh();
 }

@@ -72,11 +72,11 @@ double RectResidual(const std::vector<Eigen::Vector2d>& q, const Rect2& rect) {
 
 }  // namespace
 
-ShapePriorResult BuildShapePrior(const PointCloud& partial, const RgbdFrame& frame,
-                                 const MaskImage& silhouette, const MaskImage& depth_mask,
-                                 const std::optional<Eigen::Vector4d>& plane,
-                                 const ShapePriorOptions& o) {
-  o.Check();
+namespace {
+ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
+                          const MaskImage& silhouette, const MaskImage& depth_mask,
+                          const std::optional<Eigen::Vector4d>& plane, const ShapePriorOptions& o,
+                          double* hull_volume) {
   Require(partial.points_.size() >= 20, "shape prior", "needs at least 20 points");
   ShapePriorResult res;
   PointCloud obs = partial;
@@ -122,7 +122,26 @@ ShapePriorResult BuildShapePrior(const PointCloud& partial, const RgbdFrame& fra
   Rect2 rect = MinAreaRect(foot);
   Eigen::Vector2d centre = rect.center;
   res.footprint = "rect";
-  if (o.variant == PriorVariant::kMirrorAuto || o.variant == PriorVariant::kHull) {
+  double front = 1e300, e2_lo = 1e300, e2_hi = -1e300;
+  for (const auto& q : foot) front = std::min(front, q.x()), e2_lo = std::min(e2_lo, q.y()), e2_hi = std::max(e2_hi, q.y());
+  if (o.axis == AxisMethod::kContour && o.variant != PriorVariant::kMirrorRect) {
+    // The silhouette's left and right rims graze a convex object where it is
+    // widest: for a solid of revolution on its axis plane, for a box at two
+    // diagonally opposite vertical edges. The midpoint of the rim points is
+    // therefore the footprint centre, for both shapes, with no shape fit.
+    const double band = std::max(0.003, 0.05 * (e2_hi - e2_lo));
+    std::vector<double> left, right;
+    for (const auto& q : foot) {
+      if (q.y() < e2_lo + band) left.push_back(q.x());
+      if (q.y() > e2_hi - band) right.push_back(q.x());
+    }
+    auto median = [](std::vector<double> v) {
+      std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+      return v[v.size() / 2];
+    };
+    centre = Eigen::Vector2d(0.5 * (median(left) + median(right)), 0.5 * (e2_lo + e2_hi));
+    res.footprint = "contour";
+  } else if (o.variant == PriorVariant::kMirrorAuto || o.variant == PriorVariant::kHull) {
     Eigen::Vector2d cc;
     double r, circ_res;
     const double rect_res = RectResidual(sides, rect);
@@ -132,15 +151,12 @@ ShapePriorResult BuildShapePrior(const PointCloud& partial, const RgbdFrame& fra
       res.footprint = "circle";
     }
   }
-  if (res.footprint == "rect" && o.variant != PriorVariant::kRaw) {
+  if (res.footprint != "circle" && o.variant != PriorVariant::kRaw) {
     // Depth behind a face seen head-on is unobserved: assume at least
     // min_depth_ratio × width, pushing the centre away from the camera.
-    const double width = std::max(rect.size.x(), rect.size.y());
-    double front = 1e300, back = -1e300;
-    for (const auto& q : foot) front = std::min(front, q.x()), back = std::max(back, q.x());
-    const double depth = back - front;
+    const double width = res.footprint == "rect" ? std::max(rect.size.x(), rect.size.y()) : e2_hi - e2_lo;
     const double want = o.min_depth_ratio * width;
-    if (depth < want) centre.x() = std::max(centre.x(), front + 0.5 * want);
+    centre.x() = std::max(centre.x(), front + 0.5 * want);
   }
   const Eigen::Vector3d base_centre = centre.x() * e1 + centre.y() * e2 - d * up;
 
@@ -167,7 +183,7 @@ ShapePriorResult BuildShapePrior(const PointCloud& partial, const RgbdFrame& fra
     }
     HullOptions ho;
     ho.resolution = o.hull_resolution;
-    res.mesh = SymmetricHullMesh(frame, silhouette, depth_mask, g, ho);
+    res.mesh = SymmetricHullMesh(frame, silhouette, depth_mask, g, ho, hull_volume);
     res.cloud.points_ = res.mesh.vertices_;
     res.cloud.colors_ = res.mesh.vertex_colors_;
     if (!res.mesh.vertices_.empty()) {
@@ -227,6 +243,23 @@ ShapePriorResult BuildShapePrior(const PointCloud& partial, const RgbdFrame& fra
       }
   }
   return res;
+}
+
+}  // namespace
+
+ShapePriorResult BuildShapePrior(const PointCloud& partial, const RgbdFrame& frame,
+                                 const MaskImage& silhouette, const MaskImage& depth_mask,
+                                 const std::optional<Eigen::Vector4d>& plane,
+                                 const ShapePriorOptions& o) {
+  o.Check();
+  if (o.axis != AxisMethod::kBest) return BuildOne(partial, frame, silhouette, depth_mask, plane, o, nullptr);
+  ShapePriorOptions a = o, b = o;
+  a.axis = AxisMethod::kFit;
+  b.axis = AxisMethod::kContour;
+  if (o.variant != PriorVariant::kHull) return BuildOne(partial, frame, silhouette, depth_mask, plane, a, nullptr);
+  ShapePriorResult ra = BuildOne(partial, frame, silhouette, depth_mask, plane, a, nullptr);
+  if (!ra.mesh.triangles_.empty()) return ra;
+  return BuildOne(partial, frame, silhouette, depth_mask, plane, b, nullptr);
 }
 
 }  // namespace hippo

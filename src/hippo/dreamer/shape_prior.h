@@ -28,7 +28,18 @@ enum class PriorVariant {
 const char* ToString(PriorVariant v);
 PriorVariant PriorVariantFromString(const std::string& s);
 
+// How the symmetry axis is placed (mirror-auto and hull; mirror-rect always
+// uses the rectangle).
+enum class AxisMethod {
+  kContour,  // midpoint of the silhouette-rim points (any convex shape)
+  kFit,      // minimum-area rectangle or circle fit, whichever fits the sides better
+  kBest,     // hull: kFit, and kContour where the kFit hull comes out empty.
+             // Measured (CD x1e3, 7 real YCB-V objects): kFit median 10.9,
+             // kContour 25.6, but kFit alone leaves a lying drill with no hull.
+};
+
 struct ShapePriorOptions {
+  AxisMethod axis = AxisMethod::kBest;
   PriorVariant variant = PriorVariant::kHull;
   int hull_resolution = 64;        // kHull: grid cells along the longest side
   // The unseen depth of the footprint is at least this fraction of its width
@@ -50,7 +61,7 @@ struct ShapePriorResult {
   Eigen::Vector3d up_cam = Eigen::Vector3d::UnitZ();
   bool used_plane = false;      // false: up = image up, base at the lowest point
   bool raised_base = false;     // the object rests above the plane (see base_gap_m)
-  std::string footprint;        // "rect" or "circle"
+  std::string footprint;        // how the axis was placed: "contour", "rect" or "circle"
   int carved = 0;               // rotated points removed by the free-space test
 };
 
