@@ -130,6 +130,7 @@ RenderResult Rasterizer::Resolve(const ShadeOptions& o) const {
   r.depth = depth_;
   r.object_index = object_;
   r.color = ColorImage(w, h, 3);
+  if (o.normals) r.normal = Image<float>(w, h, 3, 0.f);
   const Eigen::Vector3d light = o.light_dir_cam.normalized();
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
@@ -153,7 +154,7 @@ RenderResult Rasterizer::Resolve(const ShadeOptions& o) const {
         } else {
           rgb = Eigen::Vector3d::Constant(0.7);
         }
-        if (o.shading) {
+        if (o.shading || o.normals) {
           Eigen::Vector3d n;
           if (m.HasVertexNormals()) {
             n = b0 * m.vertex_normals_[tri[0]] + b1 * m.vertex_normals_[tri[1]] +
@@ -166,8 +167,12 @@ RenderResult Rasterizer::Resolve(const ShadeOptions& o) const {
           const Eigen::Vector3d ray = camera_.Backproject(x, y, 1.0);
           if (n.dot(ray) > 0) n = -n;  // two-sided: face the camera
           const double len = n.norm();
-          const double lambert = len > 0 ? std::max(0.0, n.dot(light) / len) : 1.0;
-          rgb *= o.ambient + o.diffuse * lambert;
+          if (o.normals && len > 0)
+            for (int c = 0; c < 3; ++c) r.normal.at(x, y, c) = float(n[c] / len);
+          if (o.shading) {
+            const double lambert = len > 0 ? std::max(0.0, n.dot(light) / len) : 1.0;
+            rgb *= o.ambient + o.diffuse * lambert;
+          }
         }
       }
       for (int c = 0; c < 3; ++c)

@@ -21,6 +21,7 @@ struct ShadeOptions {
   // Direction towards the light in the camera frame (up-left of the camera).
   Eigen::Vector3d light_dir_cam{-0.3, -0.6, -1.0};
   Eigen::Vector3d background{0.25, 0.27, 0.3};  // RGB in [0, 1]
+  bool normals = false;        // also output camera-frame unit normals
   void Check() const;
 };
 
@@ -28,6 +29,7 @@ struct RenderResult {
   ColorImage color;             // RGB
   DepthImage depth;             // camera-frame z [m], 0 = nothing
   Image<int32_t> object_index;  // index of the Add() call, -1 = background
+  Image<float> normal;          // ShadeOptions::normals: 3 channels, camera frame, facing the camera
 };
 
 class Rasterizer {

@@ -1,0 +1,69 @@
+#include "hippo/track/crop.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "hippo/util/error.h"
+
+namespace hippo {
+
+void CropOptions::Check() const {
+  Require(size >= 16 && size <= 1024, "crop", "size must be in [16, 1024]");
+  Require(pad >= 1.0 && pad <= 4.0, "crop", "pad must be in [1, 4]");
+}
+
+Crop MakeCrop(const Intrinsics& K, const Eigen::Isometry3d& cam_from_obj, const Eigen::Vector3d& center_obj,
+              double radius, const CropOptions& o) {
+  o.Check();
+  Crop c;
+  const Eigen::Vector3d p = cam_from_obj * center_obj;
+  if (!(p.z() > 1e-3) || !p.allFinite() || !(radius > 0)) return c;
+  const Eigen::Vector2d uv = K.Project(p);
+  const double half = o.pad * radius * std::max(K.fx, K.fy) / p.z();
+  if (!(half > 1) || uv.x() + half < 0 || uv.y() + half < 0 || uv.x() - half > K.width - 1 ||
+      uv.y() - half > K.height - 1)
+    return c;
+  c.u0 = uv.x() - half;
+  c.v0 = uv.y() - half;
+  c.scale = o.size / (2 * half);
+  // Crop pixel i has its centre at image coordinate u0 + (i + 0.5) / scale - 0.5.
+  c.camera.fx = K.fx * c.scale;
+  c.camera.fy = K.fy * c.scale;
+  c.camera.cx = c.scale * (K.cx - c.u0 + 0.5) - 0.5;
+  c.camera.cy = c.scale * (K.cy - c.v0 + 0.5) - 0.5;
+  c.camera.width = c.camera.height = o.size;
+  c.valid = true;
+  return c;
+}
+
+CropObservation WarpToCrop(const RgbdFrame& f, const Crop& c, const MaskImage* mask) {
+  const int n = c.camera.width;
+  CropObservation out;
+  out.depth = DepthImage(n, n, 1, 0.f);
+  out.gray = Image<float>(n, n, 1, 0.f);
+  if (mask && !mask->empty()) out.mask = MaskImage(n, n, 1, 0);
+  const int W = f.depth.width, H = f.depth.height;
+  const bool color = !f.color.empty();
+  for (int j = 0; j < n; ++j) {
+    const double v = c.v0 + (j + 0.5) / c.scale - 0.5;
+    for (int i = 0; i < n; ++i) {
+      const double u = c.u0 + (i + 0.5) / c.scale - 0.5;
+      const int ui = int(std::lround(u)), vi = int(std::lround(v));
+      if (ui < 0 || vi < 0 || ui >= W || vi >= H) continue;
+      out.depth.at(i, j) = f.depth.at(ui, vi);
+      if (!out.mask.empty()) out.mask.at(i, j) = mask->at(ui, vi);
+      if (color) {
+        const int x0 = std::clamp(int(std::floor(u)), 0, W - 2), y0 = std::clamp(int(std::floor(v)), 0, H - 2);
+        const double fx = std::clamp(u - x0, 0.0, 1.0), fy = std::clamp(v - y0, 0.0, 1.0);
+        auto g = [&](int x, int y) {
+          return (0.299 * f.color.at(x, y, 0) + 0.587 * f.color.at(x, y, 1) + 0.114 * f.color.at(x, y, 2)) / 255.0;
+        };
+        out.gray.at(i, j) = float((1 - fx) * (1 - fy) * g(x0, y0) + fx * (1 - fy) * g(x0 + 1, y0) +
+                                  (1 - fx) * fy * g(x0, y0 + 1) + fx * fy * g(x0 + 1, y0 + 1));
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace hippo

@@ -1,0 +1,217 @@
+#include "hippo/track/refiner.h"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+
+#include "hippo/synth/rasterizer.h"
+#include "hippo/util/error.h"
+
+namespace hippo {
+
+void RefineOptions::Check() const {
+  crop.Check();
+  Require(iterations >= 0 && iterations <= 100, "refine", "iterations must be in [0, 100]");
+  Require(max_rotation_step_deg > 0 && max_rotation_step_deg <= 180, "refine", "bad rotation clamp");
+  Require(gate_m > 0 && huber_m > 0 && inlier_m > 0 && color_weight >= 0, "refine", "bad thresholds");
+}
+
+Refiner::Refiner(const Mesh& mesh, const RefineOptions& options) : mesh_(mesh), options_(options) {
+  options_.Check();
+  Require(!mesh_.vertices_.empty() && !mesh_.triangles_.empty(), "refiner",
+          "the mesh has no vertices or no faces");
+  for (const auto& v : mesh_.vertices_) Require(v.allFinite(), "refiner", "mesh vertex is not finite");
+  if (!mesh_.HasVertexNormals()) mesh_.ComputeVertexNormals();
+  center_ = 0.5 * (mesh_.GetMinBound() + mesh_.GetMaxBound());
+  for (const auto& v : mesh_.vertices_) radius_ = std::max(radius_, (v - center_).norm());
+}
+
+RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& init,
+                             const MaskImage* mask) const {
+  return Refine(frame, init, mask, options_);
+}
+
+namespace {
+
+// Intensity in [0, 1] of a rendered colour pixel.
+float Gray(const ColorImage& c, int x, int y) {
+  return float((0.299 * c.at(x, y, 0) + 0.587 * c.at(x, y, 1) + 0.114 * c.at(x, y, 2)) / 255.0);
+}
+
+struct Stats {
+  double mean = 0, std = 1;
+};
+
+}  // namespace
+
+RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& init, const MaskImage* mask,
+                             const RefineOptions& o) const {
+  o.Check();
+  RefineResult res;
+  res.cam_from_obj = init;
+  if (!init.matrix().allFinite()) {
+    res.status = "pose_not_finite";
+    return res;
+  }
+  ShadeOptions shade;
+  shade.shading = false;  // albedo: compared after normalisation, lighting aside
+  shade.normals = true;
+  Eigen::Isometry3d T = init;
+  const double max_rot = o.max_rotation_step_deg * M_PI / 180.0;
+  int last_size = -1;
+  Crop crop;
+  CropObservation obs;
+  const int n_iter = std::max(o.iterations, 1);  // 0 iterations: score only
+  for (int it = 0; it < n_iter; ++it) {
+    const bool coarse = o.coarse_to_fine && o.iterations > 1 && it < o.iterations / 2;
+    CropOptions co = o.crop;
+    if (coarse) co.size = std::max(16, co.size / 2);
+    if (co.size != last_size) {
+      // The window is fixed by the input pose; only its sampling changes.
+      crop = MakeCrop(frame.camera, init, center_, radius_, co);
+      if (!crop.valid) {
+        res.status = "crop_outside_image";
+        return res;
+      }
+      obs = WarpToCrop(frame, crop, mask);
+      last_size = co.size;
+    }
+    const Intrinsics& K = crop.camera;
+    const int S = K.width;
+    Rasterizer raster(K);
+    raster.Add(mesh_, T);
+    const RenderResult r = raster.Resolve(shade);
+
+    // Association and photometric normalisation over the overlap.
+    FitScore fit;
+    double sr = 0, sr2 = 0, so = 0, so2 = 0, sro = 0;
+    int n_pair = 0, n_in = 0, inter = 0, uni = 0;
+    for (int y = 0; y < S; ++y)
+      for (int x = 0; x < S; ++x) {
+        const float zr = r.depth.at(x, y), zo = obs.depth.at(x, y);
+        if (!obs.mask.empty()) {
+          const bool a = zr > 0, b = obs.mask.at(x, y) != 0;
+          inter += a && b, uni += a || b;
+        }
+        if (zr <= 0) continue;
+        ++fit.rendered_px;
+        if (zo <= 0 || std::abs(zr - zo) > o.inlier_m) continue;
+        ++n_in;
+        const double gr = Gray(r.color, x, y), go = obs.gray.at(x, y);
+        sr += gr, sr2 += gr * gr, so += go, so2 += go * go, sro += gr * go, ++n_pair;
+      }
+    if (fit.rendered_px < 30) {
+      res.status = "object_not_visible";
+      res.fit = fit;
+      return res;
+    }
+    fit.depth_inlier = double(n_in) / fit.rendered_px;
+    Stats rs, os;
+    if (n_pair > 10) {
+      rs.mean = sr / n_pair, os.mean = so / n_pair;
+      rs.std = std::sqrt(std::max(1e-8, sr2 / n_pair - rs.mean * rs.mean));
+      os.std = std::sqrt(std::max(1e-8, so2 / n_pair - os.mean * os.mean));
+      fit.color_ncc = (sro / n_pair - rs.mean * os.mean) / (rs.std * os.std);
+    }
+    if (uni > 0) fit.mask_iou = double(inter) / uni;
+    fit.score = fit.depth_inlier * (0.5 + 0.5 * std::max(0.0, fit.color_ncc)) *
+                (fit.mask_iou >= 0 ? fit.mask_iou : 1.0);
+    res.fit = fit;
+    res.cam_from_obj = T;
+    res.iterations = it;
+    if (o.iterations == 0) break;
+
+    // Gauss–Newton normal equations in δ = (ω, v), rotating about the object
+    // centre c (camera frame) so that rotation and translation decouple:
+    // p' = c + R(ω)(p − c) + v ≈ p + ω × (p − c) + v.
+    const Eigen::Vector3d c = T * center_;
+    Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
+    Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
+    int used = 0;
+    const bool color = o.use_color && n_pair > 50 && !frame.color.empty();
+    // Photometric residuals on locally zero-mean intensities: subtracting a
+    // 7×7 mean removes the per-face shading that an albedo render lacks.
+    Image<float> lo, lr;
+    if (color) {
+      Image<float> rg(S, S, 1, 0.f);
+      for (int y = 0; y < S; ++y)
+        for (int x = 0; x < S; ++x) rg.at(x, y) = Gray(r.color, x, y);
+      auto local = [&](const Image<float>& im) {
+        Image<float> out(S, S, 1, 0.f);
+        const int h = 3;
+        for (int y = 0; y < S; ++y)
+          for (int x = 0; x < S; ++x) {
+            double sum = 0;
+            int cnt = 0;
+            for (int dy = -h; dy <= h; ++dy)
+              for (int dx = -h; dx <= h; ++dx) {
+                const int xx = x + dx, yy = y + dy;
+                if (xx < 0 || yy < 0 || xx >= S || yy >= S || r.depth.at(xx, yy) <= 0) continue;
+                sum += im.at(xx, yy), ++cnt;
+              }
+            out.at(x, y) = cnt ? float((im.at(x, y) - sum / cnt) / os.std) : 0.f;
+          }
+        return out;
+      };
+      lo = local(obs.gray);
+      lr = local(rg);
+    }
+    for (int y = 1; y < S - 1; ++y)
+      for (int x = 1; x < S - 1; ++x) {
+        const float zr = r.depth.at(x, y), zo = obs.depth.at(x, y);
+        if (zr <= 0 || zo <= 0 || std::abs(zr - zo) > o.gate_m) continue;
+        const Eigen::Vector3d p = K.Backproject(x, y, zr), q = K.Backproject(x, y, zo);
+        const Eigen::Vector3d n(r.normal.at(x, y, 0), r.normal.at(x, y, 1), r.normal.at(x, y, 2));
+        if (n.squaredNorm() < 0.5) continue;
+        // Point-to-plane depth term.
+        const double e = n.dot(p - q);
+        const double w = std::abs(e) <= o.huber_m ? 1.0 : o.huber_m / std::abs(e);
+        Eigen::Matrix<double, 6, 1> J;
+        J << (p - c).cross(n), n;
+        H += w * J * J.transpose();
+        g += w * J * e;
+        ++used;
+        if (!color) continue;
+        // Photometric term: normalised observed intensity at the moved
+        // point's projection against the normalised rendered intensity.
+        auto io = [&](int xx, int yy) { return double(lo.at(xx, yy)); };
+        const double ec = io(x, y) - lr.at(x, y) * os.std / rs.std;
+        const Eigen::Vector2d grad(0.5 * (io(x + 1, y) - io(x - 1, y)), 0.5 * (io(x, y + 1) - io(x, y - 1)));
+        Eigen::Matrix<double, 2, 3> Jpi;
+        Jpi << K.fx / p.z(), 0, -K.fx * p.x() / (p.z() * p.z()), 0, K.fy / p.z(), -K.fy * p.y() / (p.z() * p.z());
+        const Eigen::Vector3d gp = Jpi.transpose() * grad;
+        const double s = o.color_weight;
+        Eigen::Matrix<double, 6, 1> Jc;
+        Jc << s * (p - c).cross(gp), s * gp;
+        const double wc = std::abs(s * ec) <= o.huber_m ? 1.0 : o.huber_m / std::abs(s * ec);
+        H += wc * Jc * Jc.transpose();
+        g += wc * Jc * (s * ec);
+      }
+    if (used < 20) {
+      res.status = "too_few_correspondences";
+      break;
+    }
+    // Levenberg–Marquardt style damping keeps weakly constrained directions still.
+    H.diagonal() += 1e-4 * H.diagonal() + Eigen::Matrix<double, 6, 1>::Constant(1e-12);
+    const Eigen::Matrix<double, 6, 1> delta = -H.ldlt().solve(g);
+    if (!delta.allFinite()) {
+      res.status = "degenerate_system";
+      break;
+    }
+    Eigen::Vector3d omega = delta.head<3>();
+    const double angle = omega.norm();
+    if (angle > max_rot) omega *= max_rot / angle;  // clamp each step's rotation
+    Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+    if (omega.norm() > 0) R = Eigen::AngleAxisd(omega.norm(), omega.normalized()).toRotationMatrix();
+    Eigen::Isometry3d step = Eigen::Isometry3d::Identity();
+    step.linear() = R;
+    step.translation() = c + delta.tail<3>() - R * c;
+    T = step * T;
+    res.cam_from_obj = T;
+    res.iterations = it + 1;
+  }
+  res.valid = true;
+  return res;
+}
+
+}  // namespace hippo

@@ -1,0 +1,69 @@
+#pragma once
+// The classical render-and-compare refiner standing in for FoundationPose's
+// refiner network (paper §III-B): render the mesh at the current pose into
+// the object crop, associate rendered and observed pixels projectively, and
+// take Gauss–Newton steps on point-to-plane depth residuals plus a
+// photometric term, with the rotation of each step clamped. Updates are
+// applied in the camera frame: cam_from_obj ← exp(δ) · cam_from_obj.
+#include <Eigen/Geometry>
+#include <string>
+
+#include "hippo/track/crop.h"
+#include "hippo/types/frame.h"
+#include "hippo/types/mesh.h"
+
+namespace hippo {
+
+struct RefineOptions {
+  int iterations = 2;              // 2 when tracking, 5 when registering
+  CropOptions crop;
+  bool coarse_to_fine = true;      // the first half of the iterations at half the crop size
+  double max_rotation_step_deg = 20;
+  double gate_m = 0.03;            // pixels whose depths differ more are not associated [m]
+  double huber_m = 0.005;          // Huber threshold of the depth residual [m]
+  bool use_color = false;          // photometric term (not yet effective: see notes)
+  double color_weight = 0.0005;      // metres of depth residual per unit of normalised intensity
+  double inlier_m = 0.01;          // score: a pixel within this depth difference is an inlier [m]
+  void Check() const;
+};
+
+struct FitScore {
+  int rendered_px = 0;        // crop pixels covered by the render
+  double depth_inlier = 0;    // fraction of rendered pixels with observed depth within inlier_m
+  double color_ncc = 0;       // normalised cross-correlation of intensities on the inliers
+  double mask_iou = -1;       // rendered silhouette vs the given mask (-1: no mask)
+  double score = 0;           // depth_inlier · (0.5 + 0.5 ncc⁺) · (iou if a mask is given)
+};
+
+struct RefineResult {
+  bool valid = false;         // false: the object is not in view (status says why)
+  std::string status = "ok";
+  Eigen::Isometry3d cam_from_obj = Eigen::Isometry3d::Identity();
+  FitScore fit;               // at the pose of the last render
+  int iterations = 0;
+};
+
+class Refiner {
+ public:
+  // Copies the mesh (normals computed if missing). Throws InputError for a
+  // mesh without vertices or faces.
+  Refiner(const Mesh& mesh, const RefineOptions& options);
+
+  RefineResult Refine(const RgbdFrame& frame, const Eigen::Isometry3d& cam_from_obj,
+                      const MaskImage* mask = nullptr) const;
+  RefineResult Refine(const RgbdFrame& frame, const Eigen::Isometry3d& cam_from_obj,
+                      const MaskImage* mask, const RefineOptions& options) const;
+
+  const RefineOptions& options() const { return options_; }
+  const Mesh& mesh() const { return mesh_; }
+  const Eigen::Vector3d& center() const { return center_; }  // object frame
+  double radius() const { return radius_; }
+
+ private:
+  Mesh mesh_;
+  RefineOptions options_;
+  Eigen::Vector3d center_ = Eigen::Vector3d::Zero();
+  double radius_ = 0;
+};
+
+}  // namespace hippo
