@@ -8,6 +8,8 @@
 #include "hippo/util/files.h"
 #include <nlohmann/json.hpp>
 #include "hippo/dreamer/dreamer.h"
+#include "hippo/eval/sequence_eval.h"
+#include "hippo/track/sequence.h"
 #include "hippo/io/bop.h"
 #include "hippo/io/mesh_io.h"
 #include "hippo/synth/procedural.h"
@@ -110,6 +112,40 @@ void AddBench(CLI::App& app) {
     const double ours = j["median_ms"]["shape_prior"].get<double>();
     j["baseline_open3d_poisson_depth8_ms"] = MedianMs(poisson_ms);
     j["prior_plus_mesh_speedup_vs_poisson"] = MedianMs(poisson_ms) / ours;
+    std::cout << j.dump(1) << "\n";
+  });
+
+  // Tracking: hippo's render-and-compare tracker against Open3D 0.16's
+  // point-to-plane ICP (masked depth, 3 mm voxels, from the previous pose),
+  // same frames, same start, same run.
+  struct TrackBench {
+    std::string scene, model;
+    int obj_id = 1;
+  };
+  auto tb = std::make_shared<TrackBench>();
+  auto* track = bench->add_subcommand("track", "tracking accuracy and speed vs Open3D ICP");
+  track->add_option("--scene", tb->scene, "BOP scene")->required();
+  track->add_option("--obj-id", tb->obj_id, "object id")->capture_default_str();
+  track->add_option("--model", tb->model, "mesh; default: the scene's models/");
+  track->callback([tb] {
+    const BopScene scene = BopScene::Open(tb->scene);
+    const auto path = tb->model.empty() ? scene.FindModel(tb->obj_id) : std::optional<fs::path>(tb->model);
+    Require(path.has_value(), tb->scene, "no model; pass --model");
+    const Mesh mesh = ReadMesh(*path);
+    SequenceOptions so;
+    so.obj_id = tb->obj_id;
+    const SequenceResult ours = TrackSceneFromGt(scene, mesh, so);
+    const SequenceResult icp = TrackSceneIcpBaseline(scene, mesh, tb->obj_id);
+    PoseEvalOptions po;
+    po.obj_id = tb->obj_id;
+    const PoseEvalResult eo = EvaluatePoses(scene.gt(), ours.poses, mesh, po);
+    const PoseEvalResult ei = EvaluatePoses(scene.gt(), icp.poses, mesh, po);
+    const double mo = MedianMs(ours.ms), mi = MedianMs(icp.ms);
+    nlohmann::json j = {
+        {"frames", ours.poses.size()},
+        {"hippo", {{"add_auc", eo.add_auc}, {"adds_auc", eo.adds_auc}, {"median_ms", mo}, {"fps", 1000 / mo}}},
+        {"open3d_icp", {{"add_auc", ei.add_auc}, {"adds_auc", ei.adds_auc}, {"median_ms", mi}, {"fps", 1000 / mi}}},
+        {"speedup", mi / mo}};
     std::cout << j.dump(1) << "\n";
   });
 }

@@ -11,6 +11,7 @@ void AddEval(CLI::App& app);
 void AddBench(CLI::App& app);
 void AddDream(CLI::App& app);
 void AddStandinPrior(CLI::App& app);
+void AddTrackOnly(CLI::App& app);
 
 // Thrown by a subcommand to end with a given exit code after printing its
 // own result (e.g. 3: ran, but produced no result; the status says why).

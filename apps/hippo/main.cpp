@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   hippo::cli::AddBench(app);
   hippo::cli::AddDream(app);
   hippo::cli::AddStandinPrior(app);
+  hippo::cli::AddTrackOnly(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

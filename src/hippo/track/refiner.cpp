@@ -14,6 +14,8 @@ void RefineOptions::Check() const {
   Require(iterations >= 0 && iterations <= 100, "refine", "iterations must be in [0, 100]");
   Require(max_rotation_step_deg > 0 && max_rotation_step_deg <= 180, "refine", "bad rotation clamp");
   Require(gate_m > 0 && huber_m > 0 && inlier_m > 0 && color_weight >= 0, "refine", "bad thresholds");
+  Require(search_px >= 0 && search_px <= 8, "refine", "search_px must be in [0, 8]");
+  Require(normal_cos >= -1 && normal_cos <= 1, "refine", "normal_cos must be in [-1, 1]");
 }
 
 Refiner::Refiner(const Mesh& mesh, const RefineOptions& options) : mesh_(mesh), options_(options) {
@@ -158,9 +160,46 @@ RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& in
     }
     for (int y = 1; y < S - 1; ++y)
       for (int x = 1; x < S - 1; ++x) {
-        const float zr = r.depth.at(x, y), zo = obs.depth.at(x, y);
-        if (zr <= 0 || zo <= 0 || std::abs(zr - zo) > o.gate_m) continue;
-        const Eigen::Vector3d p = K.Backproject(x, y, zr), q = K.Backproject(x, y, zo);
+        const float zr = r.depth.at(x, y);
+        if (zr <= 0) continue;
+        const Eigen::Vector3d p = K.Backproject(x, y, zr);
+        // Association: the nearest observed point among the pixels within
+        // search_px of the projection (projective association widened a
+        // little, so that points at edges pull the object sideways too).
+        Eigen::Vector3d q;
+        double best = o.gate_m * o.gate_m;
+        bool found = false;
+        for (int dy = -o.search_px; dy <= o.search_px; ++dy)
+          for (int dx = -o.search_px; dx <= o.search_px; ++dx) {
+            const int xx = x + dx, yy = y + dy;
+            if (xx < 0 || yy < 0 || xx >= S || yy >= S) continue;
+            const float zo = obs.depth.at(xx, yy);
+            if (zo <= 0) continue;
+            const Eigen::Vector3d cand = K.Backproject(xx, yy, zo);
+            const double d2 = (cand - p).squaredNorm();
+            if (d2 < best) best = d2, q = cand, found = true;
+          }
+        if (!found) continue;
+        {
+          // Normal compatibility: a side of the object must not latch onto
+          // the table it stands on. Observed normal from the crop's depth.
+          const Eigen::Vector2d qq = K.Project(q);
+          const int qx = std::clamp(int(std::lround(qq.x())), 1, S - 2), qy = std::clamp(int(std::lround(qq.y())), 1, S - 2);
+          const float zl = obs.depth.at(qx - 1, qy), zr2 = obs.depth.at(qx + 1, qy), zu = obs.depth.at(qx, qy - 1),
+                      zd = obs.depth.at(qx, qy + 1);
+          if (zl > 0 && zr2 > 0 && zu > 0 && zd > 0) {
+            const Eigen::Vector3d dx3 = K.Backproject(qx + 1, qy, zr2) - K.Backproject(qx - 1, qy, zl);
+            const Eigen::Vector3d dy3 = K.Backproject(qx, qy + 1, zd) - K.Backproject(qx, qy - 1, zu);
+            Eigen::Vector3d no = dy3.cross(dx3);
+            const Eigen::Vector3d nr(r.normal.at(x, y, 0), r.normal.at(x, y, 1), r.normal.at(x, y, 2));
+            if (no.norm() > 0) {
+              no.normalize();
+              if (no.dot(q) > 0) no = -no;  // face the camera, like the rendered normals
+              if (no.dot(nr) < o.normal_cos) continue;
+            }
+          }
+          if (!obs.mask.empty() && !obs.mask.at(qx, qy)) continue;  // only the object's pixels
+        }
         const Eigen::Vector3d n(r.normal.at(x, y, 0), r.normal.at(x, y, 1), r.normal.at(x, y, 2));
         if (n.squaredNorm() < 0.5) continue;
         // Point-to-plane depth term.
@@ -192,7 +231,7 @@ RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& in
       break;
     }
     // Levenberg–Marquardt style damping keeps weakly constrained directions still.
-    H.diagonal() += 1e-4 * H.diagonal() + Eigen::Matrix<double, 6, 1>::Constant(1e-12);
+    H.diagonal() += 1e-3 * H.diagonal() + Eigen::Matrix<double, 6, 1>::Constant(1e-12);
     const Eigen::Matrix<double, 6, 1> delta = -H.ldlt().solve(g);
     if (!delta.allFinite()) {
       res.status = "degenerate_system";
@@ -205,7 +244,11 @@ RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& in
     if (omega.norm() > 0) R = Eigen::AngleAxisd(omega.norm(), omega.normalized()).toRotationMatrix();
     Eigen::Isometry3d step = Eigen::Isometry3d::Identity();
     step.linear() = R;
-    step.translation() = c + delta.tail<3>() - R * c;
+    // Clamp the translation too: a step longer than half the object is a
+    // sign of a weakly constrained system, not of a real motion.
+    Eigen::Vector3d v = delta.tail<3>();
+    if (v.norm() > 0.5 * radius_) v *= 0.5 * radius_ / v.norm();
+    step.translation() = c + v - R * c;
     T = step * T;
     res.cam_from_obj = T;
     res.iterations = it + 1;

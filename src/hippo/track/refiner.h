@@ -19,7 +19,9 @@ struct RefineOptions {
   CropOptions crop;
   bool coarse_to_fine = true;      // the first half of the iterations at half the crop size
   double max_rotation_step_deg = 20;
-  double gate_m = 0.03;            // pixels whose depths differ more are not associated [m]
+  double gate_m = 0.03;            // points further apart are not associated [m]
+  int search_px = 2;               // association window half size [crop px]
+  double normal_cos = 0.7;         // rendered and observed normals must agree (cos ≥ this)
   double huber_m = 0.005;          // Huber threshold of the depth residual [m]
   bool use_color = false;          // photometric term (not yet effective: see notes)
   double color_weight = 0.0005;      // metres of depth residual per unit of normalised intensity

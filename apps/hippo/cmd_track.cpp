@@ -1,0 +1,63 @@
+// `hippo track-only`: model-based tracking of one object through a BOP scene
+// from its first GT pose (the registration start comes with a later issue).
+#include <algorithm>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "hippo/eval/sequence_eval.h"
+#include "hippo/io/mesh_io.h"
+#include "hippo/track/sequence.h"
+#include "hippo/util/error.h"
+#include "hippo/util/files.h"
+#include "hippo/util/json_file.h"
+
+namespace hippo::cli {
+
+namespace {
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : v[v.size() / 2];
+}
+}  // namespace
+
+void AddTrackOnly(CLI::App& app) {
+  auto* cmd = app.add_subcommand("track-only", "track a known mesh through a BOP scene from the first GT pose");
+  struct Args {
+    std::string scene, model, out, init = "gt";
+    SequenceOptions o;
+  };
+  auto a = std::make_shared<Args>();
+  cmd->add_option("--scene", a->scene, "BOP scene folder")->required();
+  cmd->add_option("--obj-id", a->o.obj_id, "object id")->capture_default_str();
+  cmd->add_option("--model", a->model, "mesh (PLY mm / OBJ m); default: the scene's models/");
+  cmd->add_option("--init", a->init, "gt (register: not built yet)")->check(CLI::IsMember({"gt"}));
+  cmd->add_option("--iterations", a->o.tracker.refine.iterations, "refiner iterations per frame")->capture_default_str();
+  cmd->add_flag("--gt-mask", a->o.use_gt_mask, "give the dataset mask to the score");
+  cmd->add_option("--out", a->out, "output folder")->required();
+  cmd->callback([a] {
+    const BopScene scene = BopScene::Open(a->scene);
+    std::optional<fs::path> model = a->model.empty() ? scene.FindModel(a->o.obj_id) : std::optional<fs::path>(a->model);
+    Require(model.has_value(), a->scene, "no model found; pass --model");
+    const Mesh mesh = ReadMesh(*model);
+    const SequenceResult r = TrackSceneFromGt(scene, mesh, a->o);
+    PoseEvalOptions po;
+    po.obj_id = a->o.obj_id;
+    const PoseEvalResult e = EvaluatePoses(scene.gt(), r.poses, mesh, po);
+    nlohmann::json j = {{"frames", r.poses.size()}, {"median_ms", Median(r.ms)},
+                        {"fps", 1000.0 / std::max(1e-9, Median(r.ms))}, {"eval", e.ToJson()},
+                        {"lost_frames", std::count(r.status.begin(), r.status.end(), "lost")}};
+    StagedDir out(a->out);
+    WriteResultsCsv(out.path() / "poses.csv", r.poses);
+    WriteJsonFile(out.path() / "timings.json", {{"per_frame_ms", r.ms}, {"status", r.status}});
+    WriteJsonFile(out.path() / "options.json",
+                  {{"obj_id", a->o.obj_id}, {"iterations", a->o.tracker.refine.iterations},
+                   {"crop", a->o.tracker.refine.crop.size}, {"use_color", a->o.tracker.refine.use_color},
+                   {"gt_mask", a->o.use_gt_mask}, {"model", model->string()}});
+    out.Commit();
+    std::cout << j.dump(1) << "\n";
+  });
+}
+
+}  // namespace hippo::cli

@@ -1,0 +1,34 @@
+#pragma once
+// Model-based tracking over a BOP scene (`hippo track-only`), and the
+// Open3D 0.16 point-to-plane ICP tracker used as the baseline in benchmarks.
+#include <string>
+#include <vector>
+
+#include "hippo/io/bop.h"
+#include "hippo/io/results_csv.h"
+#include "hippo/track/tracker.h"
+
+namespace hippo {
+
+struct SequenceOptions {
+  int obj_id = 1;
+  bool use_gt_mask = false;   // pass the dataset mask to the tracker's score
+  TrackerOptions tracker;
+  void Check() const;
+};
+
+struct SequenceResult {
+  std::vector<PoseResult> poses;     // one per frame showing the object
+  std::vector<std::string> status;   // tracker status per frame
+  std::vector<double> ms;            // tracking time per frame (no I/O) [ms]
+};
+
+// Starts from the GT pose of the first frame that shows the object.
+SequenceResult TrackSceneFromGt(const BopScene& scene, const Mesh& mesh, const SequenceOptions& options);
+
+// Baseline: Open3D RegistrationICP (point-to-plane) of the masked depth
+// (GT mask, `voxel_m` voxels) to the model's points, from the previous pose.
+SequenceResult TrackSceneIcpBaseline(const BopScene& scene, const Mesh& mesh, int obj_id,
+                                     double voxel_m = 0.003, double max_dist_m = 0.02);
+
+}  // namespace hippo

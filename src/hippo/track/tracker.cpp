@@ -1,0 +1,66 @@
+#include "hippo/track/tracker.h"
+
+#include "hippo/util/error.h"
+
+namespace hippo {
+
+const char* ToString(TrackStatus s) {
+  switch (s) {
+    case TrackStatus::kTracking: return "tracking";
+    case TrackStatus::kUncertain: return "uncertain";
+    case TrackStatus::kLost: return "lost";
+  }
+  return "?";
+}
+
+void TrackerOptions::Check() const {
+  refine.Check();
+  Require(lost_score >= 0 && recover_score >= lost_score && recover_score <= 1, "tracker",
+          "need 0 <= lost_score <= recover_score <= 1");
+  Require(bad_frames_to_lose >= 1, "tracker", "bad_frames_to_lose must be >= 1");
+}
+
+Tracker::Tracker(const Mesh& mesh, const TrackerOptions& options)
+    : options_(options), refiner_(std::make_shared<Refiner>(mesh, options.refine)) {
+  options_.Check();
+}
+
+void Tracker::Reset(const Eigen::Isometry3d& cam_from_obj) {
+  Require(cam_from_obj.matrix().allFinite(), "tracker", "initial pose is not finite");
+  pose_ = cam_from_obj;
+  status_ = TrackStatus::kTracking;
+  bad_ = 0;
+}
+
+void Tracker::SwapMesh(const Mesh& mesh) {
+  auto next = std::make_shared<Refiner>(mesh, options_.refine);
+  std::lock_guard<std::mutex> lock(swap_mutex_);
+  pending_ = std::move(next);
+}
+
+TrackResult Tracker::Track(const RgbdFrame& frame, const MaskImage* mask) {
+  {
+    std::lock_guard<std::mutex> lock(swap_mutex_);
+    if (pending_) refiner_ = std::move(pending_);
+  }
+  TrackResult out;
+  const RefineResult r = refiner_->Refine(frame, pose_, mask);
+  out.fit = r.fit;
+  out.score = r.valid ? r.fit.score : 0.0;
+  // Keep the old pose when the refinement had nothing to work with.
+  if (r.valid && r.cam_from_obj.matrix().allFinite()) pose_ = r.cam_from_obj;
+  out.cam_from_obj = pose_;
+  if (out.score >= options_.recover_score) {
+    bad_ = 0;
+    status_ = TrackStatus::kTracking;
+  } else if (out.score < options_.lost_score) {
+    if (++bad_ >= options_.bad_frames_to_lose) status_ = TrackStatus::kLost;
+    else if (status_ == TrackStatus::kTracking) status_ = TrackStatus::kUncertain;
+  } else if (status_ == TrackStatus::kTracking) {
+    status_ = TrackStatus::kUncertain;  // between the thresholds: hold, flag
+  }
+  out.status = status_;
+  return out;
+}
+
+}  // namespace hippo

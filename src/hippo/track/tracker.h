@@ -1,0 +1,51 @@
+#pragma once
+// The stateful tracker (paper §III-B): refine from the previous pose every
+// frame, declare the track lost by the fit score with hysteresis (one bad
+// frame does not flip the state), and take a new mesh between frames.
+#include <Eigen/Geometry>
+#include <memory>
+#include <mutex>
+
+#include "hippo/track/refiner.h"
+
+namespace hippo {
+
+enum class TrackStatus { kTracking, kUncertain, kLost };
+const char* ToString(TrackStatus s);
+
+struct TrackerOptions {
+  RefineOptions refine;           // iterations = 2 when tracking
+  double lost_score = 0.25;       // below: a bad frame
+  double recover_score = 0.45;    // at or above: tracking again
+  int bad_frames_to_lose = 3;     // consecutive bad frames before kLost
+  void Check() const;
+};
+
+struct TrackResult {
+  Eigen::Isometry3d cam_from_obj = Eigen::Isometry3d::Identity();
+  double score = 0;
+  TrackStatus status = TrackStatus::kLost;
+  FitScore fit;
+};
+
+class Tracker {
+ public:
+  Tracker(const Mesh& mesh, const TrackerOptions& options);
+  // Starts (or restarts) the track at a known pose.
+  void Reset(const Eigen::Isometry3d& cam_from_obj);
+  TrackResult Track(const RgbdFrame& frame, const MaskImage* mask = nullptr);
+  // Thread-safe: the next Track() call uses the new mesh (the update stage).
+  void SwapMesh(const Mesh& mesh);
+  TrackStatus status() const { return status_; }
+
+ private:
+  TrackerOptions options_;
+  std::shared_ptr<const Refiner> refiner_;
+  std::shared_ptr<const Refiner> pending_;
+  std::mutex swap_mutex_;
+  Eigen::Isometry3d pose_ = Eigen::Isometry3d::Identity();
+  TrackStatus status_ = TrackStatus::kLost;
+  int bad_ = 0;
+};
+
+}  // namespace hippo
