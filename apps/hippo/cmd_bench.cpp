@@ -134,6 +134,7 @@ void AddBench(CLI::App& app) {
     const Mesh mesh = ReadMesh(*path);
     SequenceOptions so;
     so.obj_id = tb->obj_id;
+    so.use_gt_mask = true;  // both trackers get the dataset mask
     const SequenceResult ours = TrackSceneFromGt(scene, mesh, so);
     const SequenceResult icp = TrackSceneIcpBaseline(scene, mesh, tb->obj_id);
     PoseEvalOptions po;

@@ -58,8 +58,8 @@ Eigen::Isometry3d Perturb(const Eigen::Isometry3d& gt, const Eigen::Vector3d& ce
 }
 
 // Mean ADD [mm] after one Refine() from a 10°/2 cm perturbation, over frames.
-double MeanAddAfterRefine(bool noise, int iterations, double* worst_mm, int* below_2mm = nullptr) {
-  const Scene& s = Orbit(noise);
+double MeanAddAfterRefine(bool noise, int iterations, double* worst_mm, bool demo = false) {
+  const Scene& s = Orbit(noise, demo);
   const BopScene scene = BopScene::Open(s.dir);
   RefineOptions o;
   o.iterations = iterations;
@@ -71,27 +71,24 @@ double MeanAddAfterRefine(bool noise, int iterations, double* worst_mm, int* bel
   for (int k = 0; k < 12; ++k) {
     const RgbdFrame f = scene.LoadFrame(k);
     const Eigen::Isometry3d gt = scene.gt().at(k)[0].cam_from_model;
-    const RefineResult r = refiner.Refine(f, Perturb(gt, refiner.center(), 10, 0.02, &rng));
+    const MaskImage mask = scene.LoadMask(k, 0, true);  // the segmenter's job in the pipeline
+    const RefineResult r = refiner.Refine(f, Perturb(gt, refiner.center(), 10, 0.02, &rng), &mask);
     EXPECT_TRUE(r.valid) << r.status;
     const double add = err.Add(r.cam_from_obj, gt) * 1e3;
     sum += add;
     *worst_mm = std::max(*worst_mm, add);
-    if (below_2mm) *below_2mm += add < 2.0;
   }
   return sum / 12;
 }
 
+// The issue's bound: one Refine() (5 iterations, with the object mask) from a
+// 10°/2 cm perturbation ends below 2 mm ADD noise-free, 5 mm with D435 noise.
 TEST(TrackRefiner, ConvergesFromTenDegreesTwoCentimetresNoiseFree) {
   HIPPO_REQUIRE_SHARED(kSugarBox);
   double worst;
-  int below = 0;
-  const double mean = MeanAddAfterRefine(false, 5, &worst, &below);
-  std::cout << "[ measured ] sugar box, noise-free, 5 iterations: mean ADD " << mean << " mm, worst " << worst
-            << " mm, " << below << "/12 trials below 2 mm\n";
-  // The issue asks for < 2 mm in every trial; today most trials get there
-  // (see the notes): this guards what is reached against regressions.
-  EXPECT_LT(mean, 2.0);
-  EXPECT_GE(below, 9);
+  const double mean = MeanAddAfterRefine(false, 5, &worst);
+  std::cout << "[ measured ] sugar box, noise-free, 5 iterations: mean ADD " << mean << " mm, worst " << worst << " mm\n";
+  EXPECT_LT(worst, 2.0);
 }
 
 TEST(TrackRefiner, ConvergesWithD435Noise) {
@@ -99,7 +96,15 @@ TEST(TrackRefiner, ConvergesWithD435Noise) {
   double worst;
   const double mean = MeanAddAfterRefine(true, 5, &worst);
   std::cout << "[ measured ] sugar box, D435 noise, 5 iterations: mean ADD " << mean << " mm, worst " << worst << " mm\n";
-  EXPECT_LT(mean, 5.0);
+  EXPECT_LT(worst, 5.0);
+}
+
+// The demo box: flat faces seen head-on slide without the silhouette term.
+TEST(TrackRefiner, ConvergesOnTheDemoBox) {
+  double worst;
+  const double mean = MeanAddAfterRefine(false, 5, &worst, /*demo=*/true);
+  std::cout << "[ measured ] demo box, noise-free, 5 iterations: mean ADD " << mean << " mm, worst " << worst << " mm\n";
+  EXPECT_LT(worst, 2.0);
 }
 
 TEST(TrackRefiner, TracksAnOrbitFromTheFirstGtPose) {
@@ -107,6 +112,7 @@ TEST(TrackRefiner, TracksAnOrbitFromTheFirstGtPose) {
   const Scene& s = Orbit(true, false, 90);
   const BopScene scene = BopScene::Open(s.dir);
   SequenceOptions o;
+  o.use_gt_mask = true;
   const SequenceResult r = TrackSceneFromGt(scene, s.model, o);
   ASSERT_EQ(r.poses.size(), 90u);
   PoseEvalOptions po;

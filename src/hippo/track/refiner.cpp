@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "hippo/dreamer/hull_prior.h"
 #include "hippo/synth/rasterizer.h"
 #include "hippo/util/error.h"
 
@@ -63,6 +64,8 @@ RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& in
   int last_size = -1;
   Crop crop;
   CropObservation obs;
+  Image<float> sil;  // signed distance to the mask boundary in the crop [px]
+  int sil_size = -1;
   const int n_iter = std::max(o.iterations, 1);  // 0 iterations: score only
   for (int it = 0; it < n_iter; ++it) {
     const bool coarse = o.coarse_to_fine && o.iterations > 1 && it < o.iterations / 2;
@@ -226,12 +229,48 @@ RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& in
         H += wc * Jc * Jc.transpose();
         g += wc * Jc * (s * ec);
       }
+    // Silhouette term (with a mask): the rendered occluding contour should lie
+    // on the mask's boundary. Residual = signed distance to that boundary at
+    // the contour point's projection (pixels → metres by z / f); this is what
+    // pins sliding along faces seen head-on, which depth cannot see.
+    if (!obs.mask.empty() && o.silhouette_weight > 0) {
+      if (sil_size != S) {
+        sil = SignedDistancePx(obs.mask);
+        sil_size = S;
+      }
+      for (int y = 1; y < S - 1; ++y)
+        for (int x = 1; x < S - 1; ++x) {
+          const float zr = r.depth.at(x, y);
+          if (zr <= 0) continue;
+          const bool contour = r.depth.at(x - 1, y) <= 0 || r.depth.at(x + 1, y) <= 0 ||
+                               r.depth.at(x, y - 1) <= 0 || r.depth.at(x, y + 1) <= 0;
+          if (!contour) continue;
+          const Eigen::Vector3d p = K.Backproject(x, y, zr);
+          const double m_per_px = zr / K.fx;
+          const double e = o.silhouette_weight * sil.at(x, y) * m_per_px;
+          const Eigen::Vector2d grad(0.5 * (sil.at(x + 1, y) - sil.at(x - 1, y)), 0.5 * (sil.at(x, y + 1) - sil.at(x, y - 1)));
+          Eigen::Matrix<double, 2, 3> Jpi;
+          Jpi << K.fx / p.z(), 0, -K.fx * p.x() / (p.z() * p.z()), 0, K.fy / p.z(), -K.fy * p.y() / (p.z() * p.z());
+          const Eigen::Vector3d gp = o.silhouette_weight * m_per_px * (Jpi.transpose() * grad);
+          Eigen::Matrix<double, 6, 1> Js;
+          Js << (p - c).cross(gp), gp;
+          const double ws = std::abs(e) <= o.huber_m ? 1.0 : o.huber_m / std::abs(e);
+          H += ws * Js * Js.transpose();
+          g += ws * Js * e;
+        }
+    }
     if (used < 20) {
       res.status = "too_few_correspondences";
       break;
     }
-    // Levenberg–Marquardt style damping keeps weakly constrained directions still.
-    H.diagonal() += 1e-3 * H.diagonal() + Eigen::Matrix<double, 6, 1>::Constant(1e-12);
+    // Damping keeps weakly constrained directions still (a face seen head-on
+    // says nothing about sliding along it): a Marquardt term plus a floor of
+    // 1 % of the mean rotation / translation curvature.
+    const double rot_floor = 1e-2 * H.diagonal().head<3>().mean() + 1e-12;
+    const double trans_floor = 1e-2 * H.diagonal().tail<3>().mean() + 1e-12;
+    H.diagonal() *= 1.0 + 1e-3;
+    H.diagonal().head<3>().array() += rot_floor;
+    H.diagonal().tail<3>().array() += trans_floor;
     const Eigen::Matrix<double, 6, 1> delta = -H.ldlt().solve(g);
     if (!delta.allFinite()) {
       res.status = "degenerate_system";

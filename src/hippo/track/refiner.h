@@ -26,6 +26,7 @@ struct RefineOptions {
   bool use_color = false;          // photometric term (not yet effective: see notes)
   double color_weight = 0.0005;      // metres of depth residual per unit of normalised intensity
   double inlier_m = 0.01;          // score: a pixel within this depth difference is an inlier [m]
+  double silhouette_weight = 1.0;  // contour-to-mask-boundary term, used when a mask is given
   void Check() const;
 };
 
