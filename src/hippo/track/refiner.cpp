@@ -3,8 +3,10 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "hippo/dreamer/hull_prior.h"
+#include "hippo/io/mesh_io.h"
 #include "hippo/synth/rasterizer.h"
 #include "hippo/util/error.h"
 
@@ -26,6 +28,18 @@ Refiner::Refiner(const Mesh& mesh, const RefineOptions& options) : mesh_(mesh), 
   for (const auto& v : mesh_.vertices_) Require(v.allFinite(), "refiner", "mesh vertex is not finite");
   if (!mesh_.HasVertexNormals()) mesh_.ComputeVertexNormals();
   center_ = 0.5 * (mesh_.GetMinBound() + mesh_.GetMaxBound());
+  if (int(mesh_.triangles_.size()) > options_.coarse_triangles) {
+    // Quadric decimation keeps the shape; colours come along per vertex.
+    Mesh colored = mesh_;
+    if (!colored.HasVertexColors() && HasTexture(colored)) colored.vertex_colors_ = BakeVertexColors(colored);
+    colored.textures_.clear();
+    colored.triangle_uvs_.clear();
+    colored.triangle_material_ids_.clear();
+    coarse_mesh_ = *colored.SimplifyQuadricDecimation(options_.coarse_triangles, std::numeric_limits<double>::infinity(), 1.0);
+    coarse_mesh_.ComputeVertexNormals();
+  } else {
+    coarse_mesh_ = mesh_;
+  }
   for (const auto& v : mesh_.vertices_) radius_ = std::max(radius_, (v - center_).norm());
 }
 
@@ -84,7 +98,7 @@ RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& in
     const Intrinsics& K = crop.camera;
     const int S = K.width;
     Rasterizer raster(K);
-    raster.Add(mesh_, T);
+    raster.Add(S <= o.coarse_crop_max ? coarse_mesh_ : mesh_, T);
     const RenderResult r = raster.Resolve(shade);
 
     // Association and photometric normalisation over the overlap.

@@ -1,0 +1,110 @@
+#include "hippo/track/register.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "hippo/util/error.h"
+
+namespace hippo {
+
+void RegisterOptions::Check() const {
+  Require(icosphere_subdivisions >= 0 && icosphere_subdivisions <= 3, "register",
+          "icosphere_subdivisions must be in [0, 3]");
+  Require(inplane >= 1 && inplane <= 72 && keep >= 1, "register", "bad hypothesis counts");
+  Require(coarse_crop >= 16 && coarse_iterations >= 0 && fine_iterations >= 0, "register", "bad refinement settings");
+}
+
+std::vector<Eigen::Matrix3d> RotationHypotheses(const RegisterOptions& o) {
+  o.Check();
+  // Icosphere viewpoints: the icosahedron, subdivided (Open3D's own builder).
+  auto ico = Mesh::CreateIcosahedron(1.0);
+  if (o.icosphere_subdivisions > 0) ico = ico->SubdivideMidpoint(o.icosphere_subdivisions);
+  ico->RemoveDuplicatedVertices();
+  std::vector<Eigen::Matrix3d> out;
+  for (const auto& v : ico->vertices_) {
+    // The camera looks at the object along -view: the object's direction
+    // towards the camera is `view` (object frame).
+    const Eigen::Vector3d view = v.normalized();
+    const Eigen::Vector3d z = -view;  // camera z axis in the object frame
+    Eigen::Vector3d helper = std::abs(z.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
+    const Eigen::Vector3d x = helper.cross(z).normalized(), y = z.cross(x);
+    Eigen::Matrix3d obj_from_cam;
+    obj_from_cam << x, y, z;
+    for (int k = 0; k < o.inplane; ++k) {
+      const Eigen::Matrix3d roll = Eigen::AngleAxisd(2 * M_PI * k / o.inplane, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      out.push_back(roll * obj_from_cam.transpose());  // cam_from_obj
+    }
+  }
+  return out;
+}
+
+RegisterResult Register(const Refiner& refiner, const RgbdFrame& frame, const MaskImage& mask,
+                        const RegisterOptions& o) {
+  o.Check();
+  frame.Check();
+  Require(mask.SameSize(frame.camera.width, frame.camera.height), "register", "mask and frame sizes differ");
+  RegisterResult res;
+  // Translation: the mask's box centre at the median masked depth, pushed
+  // back by half the radius (the visible surface is in front of the centre).
+  int x0 = mask.width, y0 = mask.height, x1 = -1, y1 = -1;
+  std::vector<float> z;
+  for (int y = 0; y < mask.height; ++y)
+    for (int x = 0; x < mask.width; ++x) {
+      if (!mask.at(x, y)) continue;
+      x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+      if (frame.depth.at(x, y) > 0) z.push_back(frame.depth.at(x, y));
+    }
+  if (z.size() < 30) {
+    res.status = z.empty() && x1 < 0 ? "empty_mask" : "too_little_depth_in_mask";
+    return res;
+  }
+  std::nth_element(z.begin(), z.begin() + z.size() / 2, z.end());
+  const double depth = z[z.size() / 2] + 0.5 * refiner.radius();
+  const Eigen::Vector3d center_cam = frame.camera.Backproject(0.5 * (x0 + x1), 0.5 * (y0 + y1), depth);
+
+  const auto rotations = RotationHypotheses(o);
+  res.hypotheses = int(rotations.size());
+  RefineOptions coarse = refiner.options();
+  coarse.crop.size = o.coarse_crop;
+  coarse.iterations = o.coarse_iterations;
+  coarse.coarse_to_fine = false;
+  struct Candidate {
+    Eigen::Isometry3d pose;
+    double score;
+  };
+  std::vector<Candidate> cands;
+  for (const auto& R : rotations) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = R;
+    T.translation() = center_cam - R * refiner.center();
+    const RefineResult r = refiner.Refine(frame, T, &mask, coarse);
+    if (r.valid) cands.push_back({r.cam_from_obj, r.fit.score});
+  }
+  if (cands.empty()) {
+    res.status = "no_hypothesis_in_view";
+    return res;
+  }
+  std::sort(cands.begin(), cands.end(), [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
+  cands.resize(std::min<size_t>(cands.size(), size_t(o.keep)));
+  RefineOptions fine = refiner.options();
+  fine.iterations = o.fine_iterations;
+  double best = -1;
+  for (const Candidate& c : cands) {
+    const RefineResult r = refiner.Refine(frame, c.pose, &mask, fine);
+    if (!r.valid) continue;
+    // Score the refined pose itself (a 0-iteration pass renders it once).
+    RefineOptions score_only = fine;
+    score_only.iterations = 0;
+    const RefineResult s = refiner.Refine(frame, r.cam_from_obj, &mask, score_only);
+    if (s.valid && s.fit.score > best) {
+      best = s.fit.score;
+      res.cam_from_obj = r.cam_from_obj;
+      res.fit = s.fit;
+      res.valid = true;
+    }
+  }
+  if (!res.valid) res.status = "refinement_failed";
+  return res;
+}
+
+}  // namespace hippo

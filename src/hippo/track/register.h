@@ -1,0 +1,39 @@
+#pragma once
+// Global registration (paper §III-B uses FoundationPose's hypotheses +
+// refiner + scorer): rotation hypotheses from an icosphere of viewpoints
+// times in-plane rotations, translation from the mask's box centre at the
+// median masked depth, a cheap coarse pass that scores every hypothesis
+// after one small refinement, then full refinement of the best few.
+#include <Eigen/Geometry>
+#include <vector>
+
+#include "hippo/track/refiner.h"
+
+namespace hippo {
+
+struct RegisterOptions {
+  int icosphere_subdivisions = 1;  // 0: 12 viewpoints, 1: 42, 2: 162
+  int inplane = 6;                 // in-plane rotations per viewpoint
+  int coarse_crop = 48;            // crop side of the coarse pass [px]
+  int coarse_iterations = 2;
+  int keep = 12;                   // hypotheses refined at full resolution
+  int fine_iterations = 5;
+  void Check() const;
+};
+
+struct RegisterResult {
+  bool valid = false;
+  std::string status = "ok";
+  Eigen::Isometry3d cam_from_obj = Eigen::Isometry3d::Identity();
+  FitScore fit;
+  int hypotheses = 0;
+};
+
+// `mask` is required (it gives the translation and the silhouette term).
+RegisterResult Register(const Refiner& refiner, const RgbdFrame& frame, const MaskImage& mask,
+                        const RegisterOptions& options = {});
+
+// The hypothesis rotations (cam_from_obj linear parts) for a viewing ray.
+std::vector<Eigen::Matrix3d> RotationHypotheses(const RegisterOptions& options);
+
+}  // namespace hippo

@@ -1,0 +1,94 @@
+// Global registration on renders at random rotations and on the real frames.
+#include "hippo/track/register.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "../test_data.h"
+#include "hippo/eval/pose_metrics.h"
+#include "hippo/io/bop.h"
+#include "hippo/io/mesh_io.h"
+#include "hippo/synth/procedural.h"
+#include "hippo/synth/rasterizer.h"
+
+namespace hippo {
+namespace {
+
+// Registers `trials` renders of `model` at random rotations 0.6 m away;
+// returns how many end with ADD-S < 1 cm.
+int RegisterRandomRotations(const Mesh& model, int trials, unsigned seed) {
+  Intrinsics K;
+  K.width = 640, K.height = 480, K.fx = K.fy = 615, K.cx = 319.5, K.cy = 239.5;
+  const Refiner refiner(model, RefineOptions{});
+  const PoseErrorModel err(ModelPointsForMetrics(model));
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g(0, 1);
+  int ok = 0;
+  for (int t = 0; t < trials; ++t) {
+    Eigen::Isometry3d gt = Eigen::Isometry3d::Identity();
+    gt.linear() = Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized().toRotationMatrix();
+    gt.translation() = Eigen::Vector3d(0.05 * g(rng), 0.05 * g(rng), 0.6) - gt.linear() * refiner.center();
+    Rasterizer raster(K);
+    raster.Add(model, gt);
+    const RenderResult rr = raster.Resolve();
+    RgbdFrame f;
+    f.camera = K, f.color = rr.color, f.depth = rr.depth;
+    const RegisterResult r = Register(refiner, f, raster.Coverage(0));
+    EXPECT_TRUE(r.valid) << r.status;
+    const double adds = err.Adds(r.cam_from_obj, gt);
+    ok += adds < 0.01;
+    std::cout << "[ measured ] trial " << t << ": ADD-S " << adds * 1e3 << " mm, score " << r.fit.score << "\n";
+  }
+  return ok;
+}
+
+TEST(TrackRegister, DemoObjectAtRandomRotations) {
+  EXPECT_GE(RegisterRandomRotations(MakeDemoObject(), 10, 11), 9);
+}
+
+TEST(TrackRegister, YcbObjectsAtRandomRotations) {
+  HIPPO_REQUIRE_SHARED("ycb_textured");
+  for (const char* m : {"ycb_textured/004_sugar_box/004_sugar_box_textured.obj",
+                        "ycb_textured/006_mustard_bottle/006_mustard_bottle_textured.obj",
+                        "ycbv_models/obj_000015.ply"}) {
+    const int ok = RegisterRandomRotations(ReadMesh(test::SharedData() / m), 10, 7);
+    std::cout << "[ measured ] " << m << ": " << ok << "/10 within ADD-S 1 cm\n";
+    EXPECT_GE(ok, 9) << m;
+  }
+}
+
+TEST(TrackRegister, RealYcbvFramesWithGtMasks) {
+  HIPPO_REQUIRE_SHARED("ycbv_real");
+  const BopScene scene = BopScene::Open(test::SharedData() / "ycbv_real");
+  int ok = 0, n = 0;
+  for (int im : scene.ImageIds()) {
+    const RgbdFrame f = scene.LoadFrame(im);
+    for (size_t k = 0; k < scene.gt().at(im).size(); ++k) {
+      const BopGt& g = scene.gt().at(im)[k];
+      const Mesh model = ReadMesh(test::SharedData() / "ycbv_models" / BopModelName(g.obj_id));
+      const Refiner refiner(model, RefineOptions{});
+      const PoseErrorModel err(ModelPointsForMetrics(model));
+      const RegisterResult r = Register(refiner, f, scene.LoadMask(im, int(k), true));
+      const double adds = err.Adds(r.cam_from_obj, g.cam_from_model);
+      std::cout << "[ measured ] image " << im << " object " << g.obj_id << ": ADD-S " << adds * 1e3 << " mm\n";
+      ok += adds < 0.01, ++n;
+    }
+  }
+  EXPECT_EQ(n, 7);
+  EXPECT_GE(ok, 5);
+}
+
+TEST(TrackRegister, EmptyMaskIsAStatus) {
+  const Mesh model = MakeDemoObject();
+  const Refiner refiner(model, RefineOptions{});
+  RgbdFrame f;
+  f.camera.width = 64, f.camera.height = 48, f.camera.fx = f.camera.fy = 60, f.camera.cx = 32, f.camera.cy = 24;
+  f.depth = DepthImage(64, 48, 1, 0.5f);
+  const RegisterResult r = Register(refiner, f, MaskImage(64, 48, 1, 0));
+  EXPECT_FALSE(r.valid);
+  EXPECT_EQ(r.status, "empty_mask");
+}
+
+}  // namespace
+}  // namespace hippo
