@@ -1,5 +1,5 @@
 // `hippo track-only`: model-based tracking of one object through a BOP scene
-// from its first GT pose (the registration start comes with a later issue).
+// from its first GT pose or by registration on the first frame.
 #include <algorithm>
 #include <iostream>
 
@@ -32,7 +32,8 @@ void AddTrackOnly(CLI::App& app) {
   cmd->add_option("--scene", a->scene, "BOP scene folder")->required();
   cmd->add_option("--obj-id", a->o.obj_id, "object id")->capture_default_str();
   cmd->add_option("--model", a->model, "mesh (PLY mm / OBJ m); default: the scene's models/");
-  cmd->add_option("--init", a->init, "gt (register: not built yet)")->check(CLI::IsMember({"gt"}));
+  cmd->add_option("--init", a->init, "gt | register (on the first frame's GT mask)")
+      ->check(CLI::IsMember({"gt", "register"}));
   cmd->add_option("--iterations", a->o.tracker.refine.iterations, "refiner iterations per frame")->capture_default_str();
   cmd->add_flag("--gt-mask", a->o.use_gt_mask, "give the dataset mask to the score");
   cmd->add_option("--out", a->out, "output folder")->required();
@@ -41,6 +42,8 @@ void AddTrackOnly(CLI::App& app) {
     std::optional<fs::path> model = a->model.empty() ? scene.FindModel(a->o.obj_id) : std::optional<fs::path>(a->model);
     Require(model.has_value(), a->scene, "no model found; pass --model");
     const Mesh mesh = ReadMesh(*model);
+    a->o.init_register = a->init == "register";
+    if (a->o.init_register) a->o.use_gt_mask = true;
     const SequenceResult r = TrackSceneFromGt(scene, mesh, a->o);
     PoseEvalOptions po;
     po.obj_id = a->o.obj_id;

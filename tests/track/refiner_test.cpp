@@ -15,6 +15,7 @@
 #include "hippo/synth/procedural.h"
 #include "hippo/synth/synth.h"
 #include "hippo/track/sequence.h"
+#include "hippo/track/tracker.h"
 #include "hippo/util/error.h"
 
 namespace hippo {
@@ -150,6 +151,46 @@ TEST(TrackRefiner, BadInputIsAStatusOrAnError) {
   Mesh no_faces = s.model;
   no_faces.triangles_.clear();
   EXPECT_THROW(Refiner(no_faces, RefineOptions{}), InputError);
+}
+
+}  // namespace
+}  // namespace hippo
+
+namespace hippo {
+namespace {
+
+// Occluded for 10 frames (a board in front of the object, no mask), then
+// visible again: the tracker declares the track lost and re-registers from
+// the mask within 3 frames.
+TEST(TrackTracker, RecoversAfterTenOccludedFrames) {
+  HIPPO_REQUIRE_SHARED(kSugarBox);
+  const Scene& s = Orbit(true, false, 90);
+  const BopScene scene = BopScene::Open(s.dir);
+  TrackerOptions o;
+  Tracker tracker(s.model, o);
+  tracker.Reset(scene.gt().at(0)[0].cam_from_model);
+  const PoseErrorModel err(ModelPointsForMetrics(s.model));
+  bool lost_seen = false;
+  int recovered_at = -1;
+  for (int k = 0; k < 60; ++k) {
+    RgbdFrame f = scene.LoadFrame(k);
+    MaskImage mask = scene.LoadMask(k, 0, true);
+    const bool occluded = k >= 30 && k < 40;
+    if (occluded) {
+      for (size_t i = 0; i < mask.data.size(); ++i)
+        if (mask.data[i]) f.depth.data[i] *= 0.7f;  // the board, nearer than the object
+      std::fill(mask.data.begin(), mask.data.end(), 0);
+    }
+    const TrackResult t = tracker.Track(f, &mask);
+    if (occluded && t.status == TrackStatus::kLost) lost_seen = true;
+    const double adds = err.Adds(t.cam_from_obj, scene.gt().at(k)[0].cam_from_model);
+    if (k >= 40 && recovered_at < 0 && adds < 0.01 && t.status == TrackStatus::kTracking) recovered_at = k;
+    if (k < 30) EXPECT_LT(adds, 0.01) << "frame " << k;
+  }
+  std::cout << "[ measured ] lost during the occlusion: " << lost_seen << ", recovered at frame " << recovered_at << "\n";
+  EXPECT_TRUE(lost_seen);
+  EXPECT_GE(recovered_at, 40);
+  EXPECT_LE(recovered_at, 42);
 }
 
 }  // namespace

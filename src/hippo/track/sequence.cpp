@@ -37,7 +37,13 @@ SequenceResult TrackSceneFromGt(const BopScene& scene, const Mesh& mesh, const S
   o.Check();
   const auto frames = FramesWithObject(scene, o.obj_id);
   Tracker tracker(mesh, o.tracker);
-  tracker.Reset(scene.gt().at(frames[0].first)[frames[0].second].cam_from_model);
+  if (o.init_register) {
+    const RgbdFrame f0 = scene.LoadFrame(frames[0].first);
+    const RegisterResult r = tracker.Start(f0, scene.LoadMask(frames[0].first, frames[0].second, true));
+    Require(r.valid, scene.dir().string(), "registration on the first frame failed: " + r.status);
+  } else {
+    tracker.Reset(scene.gt().at(frames[0].first)[frames[0].second].cam_from_model);
+  }
   SequenceResult res;
   for (const auto& [im, k] : frames) {
     const RgbdFrame f = scene.LoadFrame(im);

@@ -12,7 +12,8 @@ namespace hippo {
 
 struct SequenceOptions {
   int obj_id = 1;
-  bool use_gt_mask = false;   // pass the dataset mask to the tracker's score
+  bool use_gt_mask = false;   // pass the dataset mask to the tracker (score, silhouette, re-registration)
+  bool init_register = false; // start by global registration (with the GT mask) instead of the GT pose
   TrackerOptions tracker;
   void Check() const;
 };
@@ -23,7 +24,8 @@ struct SequenceResult {
   std::vector<double> ms;            // tracking time per frame (no I/O) [ms]
 };
 
-// Starts from the GT pose of the first frame that shows the object.
+// Starts from the GT pose of the first frame that shows the object, or by
+// registration on it (init_register).
 SequenceResult TrackSceneFromGt(const BopScene& scene, const Mesh& mesh, const SequenceOptions& options);
 
 // Baseline: Open3D RegistrationICP (point-to-plane) of the masked depth

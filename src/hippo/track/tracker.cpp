@@ -4,6 +4,14 @@
 
 namespace hippo {
 
+namespace {
+int CountNonZero(const MaskImage& m) {
+  int n = 0;
+  for (uint8_t v : m.data) n += v != 0;
+  return n;
+}
+}  // namespace
+
 const char* ToString(TrackStatus s) {
   switch (s) {
     case TrackStatus::kTracking: return "tracking";
@@ -15,6 +23,7 @@ const char* ToString(TrackStatus s) {
 
 void TrackerOptions::Check() const {
   refine.Check();
+  reg.Check();
   Require(lost_score >= 0 && recover_score >= lost_score && recover_score <= 1, "tracker",
           "need 0 <= lost_score <= recover_score <= 1");
   Require(bad_frames_to_lose >= 1, "tracker", "bad_frames_to_lose must be >= 1");
@@ -32,6 +41,16 @@ void Tracker::Reset(const Eigen::Isometry3d& cam_from_obj) {
   bad_ = 0;
 }
 
+RegisterResult Tracker::Start(const RgbdFrame& frame, const MaskImage& mask) {
+  const RegisterResult r = Register(*refiner_, frame, mask, options_.reg);
+  if (r.valid) {
+    pose_ = r.cam_from_obj;
+    status_ = r.fit.score >= options_.recover_score ? TrackStatus::kTracking : TrackStatus::kUncertain;
+    bad_ = 0;
+  }
+  return r;
+}
+
 void Tracker::SwapMesh(const Mesh& mesh) {
   auto next = std::make_shared<Refiner>(mesh, options_.refine);
   std::lock_guard<std::mutex> lock(swap_mutex_);
@@ -44,6 +63,20 @@ TrackResult Tracker::Track(const RgbdFrame& frame, const MaskImage* mask) {
     if (pending_) refiner_ = std::move(pending_);
   }
   TrackResult out;
+  if (status_ == TrackStatus::kLost && options_.reregister_when_lost && mask && CountNonZero(*mask) > 30) {
+    // Lost: start again from the segmenter's mask.
+    const RegisterResult g = Register(*refiner_, frame, *mask, options_.reg);
+    if (g.valid && g.fit.score >= options_.recover_score) {
+      pose_ = g.cam_from_obj;
+      status_ = TrackStatus::kTracking;
+      bad_ = 0;
+      out.cam_from_obj = pose_;
+      out.fit = g.fit;
+      out.score = g.fit.score;
+      out.status = status_;
+      return out;
+    }
+  }
   const RefineResult r = refiner_->Refine(frame, pose_, mask);
   out.fit = r.fit;
   out.score = r.valid ? r.fit.score : 0.0;

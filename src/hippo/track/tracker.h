@@ -7,6 +7,7 @@
 #include <mutex>
 
 #include "hippo/track/refiner.h"
+#include "hippo/track/register.h"
 
 namespace hippo {
 
@@ -18,6 +19,8 @@ struct TrackerOptions {
   double lost_score = 0.25;       // below: a bad frame
   double recover_score = 0.45;    // at or above: tracking again
   int bad_frames_to_lose = 3;     // consecutive bad frames before kLost
+  bool reregister_when_lost = true;  // lost + a mask given: global registration
+  RegisterOptions reg;
   void Check() const;
 };
 
@@ -33,6 +36,10 @@ class Tracker {
   Tracker(const Mesh& mesh, const TrackerOptions& options);
   // Starts (or restarts) the track at a known pose.
   void Reset(const Eigen::Isometry3d& cam_from_obj);
+  // Starts the track by global registration (needs the object's mask).
+  RegisterResult Start(const RgbdFrame& frame, const MaskImage& mask);
+  // Refines from the previous pose. When the track is lost and `mask` is
+  // given (the segmenter's), it re-registers instead.
   TrackResult Track(const RgbdFrame& frame, const MaskImage* mask = nullptr);
   // Thread-safe: the next Track() call uses the new mesh (the update stage).
   void SwapMesh(const Mesh& mesh);
