@@ -35,6 +35,9 @@ void AddTrackOnly(CLI::App& app) {
   cmd->add_option("--init", a->init, "gt | register (on the first frame's GT mask)")
       ->check(CLI::IsMember({"gt", "register"}));
   cmd->add_option("--iterations", a->o.tracker.refine.iterations, "refiner iterations per frame")->capture_default_str();
+  cmd->add_flag("!--no-coarse", a->o.tracker.refine.coarse_to_fine, "all iterations at the full crop size");
+  cmd->add_option("--crop", a->o.tracker.refine.crop.size, "crop side [px]")->capture_default_str();
+  cmd->add_flag("--color", a->o.tracker.refine.use_color, "photometric term");
   cmd->add_flag("--gt-mask", a->o.use_gt_mask, "give the dataset mask to the score");
   cmd->add_option("--out", a->out, "output folder")->required();
   cmd->callback([a] {

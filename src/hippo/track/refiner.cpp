@@ -148,6 +148,9 @@ RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& in
     Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
     int used = 0;
     const bool color = o.use_color && n_pair > 50 && !frame.color.empty();
+    // The window pulls from afar but prefers the nearest of several noisy
+    // depths (a bias): the last iteration associates pixel to pixel.
+    const int search = it + 1 == o.iterations && o.iterations > 1 ? 0 : o.search_px;
     // Photometric residuals on locally zero-mean intensities: subtracting a
     // 7×7 mean removes the per-face shading that an albedo render lacks.
     Image<float> lo, lr;
@@ -186,8 +189,8 @@ RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& in
         Eigen::Vector3d q;
         double best = o.gate_m * o.gate_m;
         bool found = false;
-        for (int dy = -o.search_px; dy <= o.search_px; ++dy)
-          for (int dx = -o.search_px; dx <= o.search_px; ++dx) {
+        for (int dy = -search; dy <= search; ++dy)
+          for (int dx = -search; dx <= search; ++dx) {
             const int xx = x + dx, yy = y + dy;
             if (xx < 0 || yy < 0 || xx >= S || yy >= S) continue;
             const float zo = obs.depth.at(xx, yy);
@@ -261,7 +264,9 @@ RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& in
           if (!contour) continue;
           const Eigen::Vector3d p = K.Backproject(x, y, zr);
           const double m_per_px = zr / K.fx;
-          const double e = o.silhouette_weight * sil.at(x, y) * m_per_px;
+          // A contour pixel of a perfect render is itself a boundary pixel of
+          // the mask, whose signed distance is -0.5 px: that is the target.
+          const double e = o.silhouette_weight * (sil.at(x, y) + 0.5) * m_per_px;
           const Eigen::Vector2d grad(0.5 * (sil.at(x + 1, y) - sil.at(x - 1, y)), 0.5 * (sil.at(x, y + 1) - sil.at(x, y - 1)));
           Eigen::Matrix<double, 2, 3> Jpi;
           Jpi << K.fx / p.z(), 0, -K.fx * p.x() / (p.z() * p.z()), 0, K.fy / p.z(), -K.fy * p.y() / (p.z() * p.z());

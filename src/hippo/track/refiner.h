@@ -27,7 +27,7 @@ struct RefineOptions {
   double color_weight = 0.0005;      // metres of depth residual per unit of normalised intensity
   double inlier_m = 0.01;          // score: a pixel within this depth difference is an inlier [m]
   double silhouette_weight = 1.0;  // contour-to-mask-boundary term, used when a mask is given
-  int coarse_crop_max = 64;        // crops up to this size render a decimated mesh [px]
+  int coarse_crop_max = 96;        // crops up to this size render a decimated mesh [px]
   int coarse_triangles = 2000;     // triangle budget of that mesh
   void Check() const;
 };
