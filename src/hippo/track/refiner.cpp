@@ -147,7 +147,10 @@ RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& in
     Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
     Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
     int used = 0;
-    const bool color = o.use_color && n_pair > 50 && !frame.color.empty();
+    // Photometric term only once the geometry is close (the last iteration):
+    // its basin is a few pixels wide, and far from it texture misleads.
+    const bool last = it + 1 == o.iterations;
+    const bool color = o.use_color && last && n_pair > 50 && !frame.color.empty();
     // The window pulls from afar but prefers the nearest of several noisy
     // depths (a bias): the last iteration associates pixel to pixel.
     const int search = it + 1 == o.iterations && o.iterations > 1 ? 0 : o.search_px;
@@ -158,25 +161,31 @@ RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& in
       Image<float> rg(S, S, 1, 0.f);
       for (int y = 0; y < S; ++y)
         for (int x = 0; x < S; ++x) rg.at(x, y) = Gray(r.color, x, y);
-      auto local = [&](const Image<float>& im) {
+      // Box means over the rendered pixels by summed-area tables: O(pixels).
+      std::vector<double> sum_o((S + 1) * (S + 1), 0.0), sum_r(sum_o), cnt(sum_o);
+      auto at = [S](std::vector<double>& v, int x, int y) -> double& { return v[size_t(y) * (S + 1) + x]; };
+      for (int y = 0; y < S; ++y)
+        for (int x = 0; x < S; ++x) {
+          const bool in = r.depth.at(x, y) > 0;
+          at(sum_o, x + 1, y + 1) = (in ? obs.gray.at(x, y) : 0.0) + at(sum_o, x, y + 1) + at(sum_o, x + 1, y) - at(sum_o, x, y);
+          at(sum_r, x + 1, y + 1) = (in ? rg.at(x, y) : 0.0) + at(sum_r, x, y + 1) + at(sum_r, x + 1, y) - at(sum_r, x, y);
+          at(cnt, x + 1, y + 1) = (in ? 1.0 : 0.0) + at(cnt, x, y + 1) + at(cnt, x + 1, y) - at(cnt, x, y);
+        }
+      auto local = [&](const Image<float>& im, std::vector<double>& sums) {
         Image<float> out(S, S, 1, 0.f);
         const int h = 3;
         for (int y = 0; y < S; ++y)
           for (int x = 0; x < S; ++x) {
-            double sum = 0;
-            int cnt = 0;
-            for (int dy = -h; dy <= h; ++dy)
-              for (int dx = -h; dx <= h; ++dx) {
-                const int xx = x + dx, yy = y + dy;
-                if (xx < 0 || yy < 0 || xx >= S || yy >= S || r.depth.at(xx, yy) <= 0) continue;
-                sum += im.at(xx, yy), ++cnt;
-              }
-            out.at(x, y) = cnt ? float((im.at(x, y) - sum / cnt) / os.std) : 0.f;
+            const int x0 = std::max(0, x - h), y0 = std::max(0, y - h), x1 = std::min(S, x + h + 1), y1 = std::min(S, y + h + 1);
+            const double n = at(cnt, x1, y1) - at(cnt, x0, y1) - at(cnt, x1, y0) + at(cnt, x0, y0);
+            if (n <= 0) continue;
+            const double sum = at(sums, x1, y1) - at(sums, x0, y1) - at(sums, x1, y0) + at(sums, x0, y0);
+            out.at(x, y) = float((im.at(x, y) - sum / n) / os.std);
           }
         return out;
       };
-      lo = local(obs.gray);
-      lr = local(rg);
+      lo = local(obs.gray, sum_o);
+      lr = local(rg, sum_r);
     }
     for (int y = 1; y < S - 1; ++y)
       for (int x = 1; x < S - 1; ++x) {

@@ -23,7 +23,7 @@ struct RefineOptions {
   int search_px = 2;               // association window half size [crop px]
   double normal_cos = 0.7;         // rendered and observed normals must agree (cos ≥ this)
   double huber_m = 0.005;          // Huber threshold of the depth residual [m]
-  bool use_color = false;          // photometric term (not yet effective: see notes)
+  bool use_color = true;           // photometric term in the last iteration (holds a can's spin)
   double color_weight = 0.0005;      // metres of depth residual per unit of normalised intensity
   double inlier_m = 0.01;          // score: a pixel within this depth difference is an inlier [m]
   double silhouette_weight = 1.0;  // contour-to-mask-boundary term, used when a mask is given
