@@ -195,3 +195,41 @@ TEST(TrackTracker, RecoversAfterTenOccludedFrames) {
 
 }  // namespace
 }  // namespace hippo
+
+namespace hippo {
+namespace {
+
+// Max rotation error [deg] over a noisy orbit of the tomato soup can.
+double MaxRotationErrorOnCan(bool color, const std::filesystem::path& dir) {
+  const BopScene scene = BopScene::Open(dir);
+  SequenceOptions o;
+  o.use_gt_mask = true;
+  o.tracker.refine.use_color = color;
+  const Mesh model = ReadMesh(*scene.FindModel(1));
+  const SequenceResult r = TrackSceneFromGt(scene, model, o);
+  double worst = 0;
+  for (const PoseResult& p : r.poses) {
+    const Eigen::Matrix3d d = p.cam_from_model.linear() * scene.gt().at(p.im_id)[0].cam_from_model.linear().transpose();
+    worst = std::max(worst, Eigen::AngleAxisd(d).angle() * 180 / M_PI);
+  }
+  return worst;
+}
+
+// Depth alone cannot see a can spin about its axis; the colour term must
+// hold the rotation error below 5° in every frame.
+TEST(TrackTracker, ColourHoldsTheSpinOfACan) {
+  const std::filesystem::path mesh = "ycb_textured/005_tomato_soup_can/005_tomato_soup_can_textured.obj";
+  HIPPO_REQUIRE_SHARED(mesh);
+  const auto dir = test::TempDir("track_can") / "scene";
+  SynthOptions so;
+  so.trajectory.num_frames = 300;  // the protocol
+  so.depth_noise.enabled = so.color_noise.enabled = true;
+  SynthesizeScene(ReadMesh(test::SharedData() / mesh), so, dir);
+  const double with = MaxRotationErrorOnCan(true, dir), without = MaxRotationErrorOnCan(false, dir);
+  std::cout << "[ measured ] tomato soup can, 300 noisy frames: max rotation error " << with
+            << " deg with colour, " << without << " deg depth only\n";
+  EXPECT_LT(with, 5.0);
+}
+
+}  // namespace
+}  // namespace hippo
