@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "hippo/util/error.h"
+
 namespace hippo::test {
 
 inline std::filesystem::path SharedData() {
@@ -34,6 +36,21 @@ inline std::filesystem::path TempDir(const std::string& name) {
   }
   made.push_back(dir);
   return dir;
+}
+
+// Runs `f` and expects a hippo::InputError whose message holds every needle.
+template <typename F>
+void ExpectInputErrorContaining(F&& f, const std::vector<std::string>& needles) {
+  try {
+    f();
+    ADD_FAILURE() << "expected an InputError";
+  } catch (const InputError& e) {
+    for (const auto& n : needles)
+      EXPECT_NE(std::string(e.what()).find(n), std::string::npos)
+          << "message '" << e.what() << "' lacks '" << n << "'";
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "expected InputError, got another exception: " << e.what();
+  }
 }
 
 }  // namespace hippo::test

@@ -18,19 +18,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-template <typename F>
-void ExpectInputErrorContaining(F&& f, const std::vector<std::string>& needles) {
-  try {
-    f();
-    ADD_FAILURE() << "expected an InputError";
-  } catch (const InputError& e) {
-    for (const auto& n : needles)
-      EXPECT_NE(std::string(e.what()).find(n), std::string::npos)
-          << "message '" << e.what() << "' lacks '" << n << "'";
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "expected InputError, got another exception: " << e.what();
-  }
-}
+using test::ExpectInputErrorContaining;
 
 void WriteText(const fs::path& p, const std::string& s) {
   std::ofstream out(p, std::ios::binary);

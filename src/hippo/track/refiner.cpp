@@ -55,6 +55,13 @@ float Gray(const ColorImage& c, int x, int y) {
   return float((0.299 * c.at(x, y, 0) + 0.587 * c.at(x, y, 1) + 0.114 * c.at(x, y, 2)) / 255.0);
 }
 
+// d(pixel)/d(point) of the pinhole projection at camera-frame point p.
+Eigen::Matrix<double, 2, 3> ProjectionJacobian(const Intrinsics& K, const Eigen::Vector3d& p) {
+  Eigen::Matrix<double, 2, 3> J;
+  J << K.fx / p.z(), 0, -K.fx * p.x() / (p.z() * p.z()), 0, K.fy / p.z(), -K.fy * p.y() / (p.z() * p.z());
+  return J;
+}
+
 struct Stats {
   double mean = 0, std = 1;
 };
@@ -245,9 +252,7 @@ RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& in
         auto io = [&](int xx, int yy) { return double(lo.at(xx, yy)); };
         const double ec = io(x, y) - lr.at(x, y) * os.std / rs.std;
         const Eigen::Vector2d grad(0.5 * (io(x + 1, y) - io(x - 1, y)), 0.5 * (io(x, y + 1) - io(x, y - 1)));
-        Eigen::Matrix<double, 2, 3> Jpi;
-        Jpi << K.fx / p.z(), 0, -K.fx * p.x() / (p.z() * p.z()), 0, K.fy / p.z(), -K.fy * p.y() / (p.z() * p.z());
-        const Eigen::Vector3d gp = Jpi.transpose() * grad;
+        const Eigen::Vector3d gp = ProjectionJacobian(K, p).transpose() * grad;
         const double s = o.color_weight;
         Eigen::Matrix<double, 6, 1> Jc;
         Jc << s * (p - c).cross(gp), s * gp;
@@ -277,9 +282,7 @@ RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& in
           // the mask, whose signed distance is -0.5 px: that is the target.
           const double e = o.silhouette_weight * (sil.at(x, y) + 0.5) * m_per_px;
           const Eigen::Vector2d grad(0.5 * (sil.at(x + 1, y) - sil.at(x - 1, y)), 0.5 * (sil.at(x, y + 1) - sil.at(x, y - 1)));
-          Eigen::Matrix<double, 2, 3> Jpi;
-          Jpi << K.fx / p.z(), 0, -K.fx * p.x() / (p.z() * p.z()), 0, K.fy / p.z(), -K.fy * p.y() / (p.z() * p.z());
-          const Eigen::Vector3d gp = o.silhouette_weight * m_per_px * (Jpi.transpose() * grad);
+          const Eigen::Vector3d gp = o.silhouette_weight * m_per_px * (ProjectionJacobian(K, p).transpose() * grad);
           Eigen::Matrix<double, 6, 1> Js;
           Js << (p - c).cross(gp), gp;
           const double ws = std::abs(e) <= o.huber_m ? 1.0 : o.huber_m / std::abs(e);

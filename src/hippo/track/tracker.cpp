@@ -1,16 +1,10 @@
 #include "hippo/track/tracker.h"
 
+#include "hippo/segment/segment.h"
 #include "hippo/util/error.h"
 
 namespace hippo {
 
-namespace {
-int CountNonZero(const MaskImage& m) {
-  int n = 0;
-  for (uint8_t v : m.data) n += v != 0;
-  return n;
-}
-}  // namespace
 
 const char* ToString(TrackStatus s) {
   switch (s) {
@@ -63,7 +57,7 @@ TrackResult Tracker::Track(const RgbdFrame& frame, const MaskImage* mask) {
     if (pending_) refiner_ = std::move(pending_);
   }
   TrackResult out;
-  if (status_ == TrackStatus::kLost && options_.reregister_when_lost && mask && CountNonZero(*mask) > 30) {
+  if (status_ == TrackStatus::kLost && options_.reregister_when_lost && mask && CountMask(*mask) > 30) {
     // Lost: start again from the segmenter's mask.
     const RegisterResult g = Register(*refiner_, frame, *mask, options_.reg);
     if (g.valid && g.fit.score >= options_.recover_score) {
