@@ -176,7 +176,7 @@ RenderResult Rasterizer::Resolve(const ShadeOptions& o) const {
         }
       }
       for (int c = 0; c < 3; ++c)
-        r.color.at(x, y, c) = uint8_t(std::lround(std::clamp(rgb[c], 0.0, 1.0) * 255.0));
+        r.color.at(x, y, c) = uint8_t(std::clamp(rgb[c], 0.0, 1.0) * 255.0 + 0.5);  // round, non-negative
     }
   }
   return r;

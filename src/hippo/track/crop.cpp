@@ -48,7 +48,7 @@ CropObservation WarpToCrop(const RgbdFrame& f, const Crop& c, const MaskImage* m
     const double v = c.v0 + (j + 0.5) / c.scale - 0.5;
     for (int i = 0; i < n; ++i) {
       const double u = c.u0 + (i + 0.5) / c.scale - 0.5;
-      const int ui = int(std::lround(u)), vi = int(std::lround(v));
+      const int ui = int(std::floor(u + 0.5)), vi = int(std::floor(v + 0.5));
       if (ui < 0 || vi < 0 || ui >= W || vi >= H) continue;
       out.depth.at(i, j) = f.depth.at(ui, vi);
       if (!out.mask.empty()) out.mask.at(i, j) = mask->at(ui, vi);
