@@ -1,8 +1,11 @@
 // `hippo demo`: the main job on data the project generates itself. For now:
-// synthesise a noisy orbit of the procedural demo object, then run the
-// ground-truth poses (and a perturbed copy, to show the metrics respond)
-// and the written model through the evaluation.
+// synthesise a noisy orbit of the procedural demo object, track it with the
+// known model from the first GT pose (dreamer and mesh update join with the
+// pipeline issue), and run the tracked poses, the ground-truth poses (and a
+// perturbed copy, to show the metrics respond) and the written model
+// through the evaluation.
 #include <iostream>
+#include <algorithm>
 #include <random>
 
 #include "commands.h"
@@ -13,6 +16,7 @@
 #include "hippo/io/mesh_io.h"
 #include "hippo/synth/procedural.h"
 #include "hippo/synth/synth.h"
+#include "hippo/track/sequence.h"
 #include "hippo/util/json_file.h"
 
 namespace hippo::cli {
@@ -74,16 +78,27 @@ void AddDemo(CLI::App& app) {
     const PoseEvalResult e_noisy =
         EvaluatePoses(scene.gt(), ReadResultsCsv(dir / "poses_perturbed.csv"), model, po);
     const MeshMetrics mm = CompareMeshes(model, object);
+    std::cerr << "demo: tracking the object with its model...\n";
+    SequenceOptions track;
+    track.obj_id = so.obj_id;
+    track.use_gt_mask = true;
+    const SequenceResult tracked = TrackSceneFromGt(scene, model, track);
+    WriteResultsCsv(dir / "poses_tracked.csv", tracked.poses);
+    const PoseEvalResult e_tracked = EvaluatePoses(scene.gt(), tracked.poses, model, po);
+    std::vector<double> ms = tracked.ms;
+    std::sort(ms.begin(), ms.end());
 
     nlohmann::json j = {
         {"scene", (dir / "scene").string()},
         {"frames", sr.num_frames},
         {"render_ms_per_frame", sr.render_ms_mean},
         {"synth_total_s", sr.total_s},
+        {"tracked_poses", e_tracked.ToJson()},
+        {"tracking_ms_median", ms[ms.size() / 2]},
         {"gt_poses", e_gt.ToJson()},
         {"perturbed_poses_1cm_2deg", e_noisy.ToJson()},
         {"written_model_vs_generated", {{"chamfer_x1e3", mm.chamfer_x1e3}, {"fscore_5mm", mm.fscore}}},
-        {"note", "pose tracking is not built yet: these are ground-truth poses through the metrics"}};
+        {"note", "model-based tracking from the first GT pose; the dreamer-built model and mesh updates come with the pipeline issue"}};
     WriteJsonFile(dir / "summary.json", j);
     std::cout << j.dump(1) << "\n";
     std::cerr << "demo: outputs in " << dir.string() << "/ (summary.json, scene/, poses_*.csv)\n";

@@ -113,3 +113,22 @@ TEST(Cli, MissingMeshFileNamesIt) {
 
 }  // namespace
 }  // namespace hippo
+
+namespace hippo {
+namespace {
+
+// The README's main job: renders, tracks and evaluates its own sequence.
+TEST(Cli, DemoTracksItsOwnSequence) {
+  const fs::path dir = test::TempDir("cli_demo") / "demo";
+  const CliRun r = test::Hippo("demo --frames 40 --out " + dir.string(), /*with_stderr=*/false);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_GT(j["tracked_poses"]["add_auc"].get<double>(), 90.0);
+  EXPECT_DOUBLE_EQ(j["gt_poses"]["add_auc"].get<double>(), 100.0);
+  EXPECT_LT(j["perturbed_poses_1cm_2deg"]["add_auc"].get<double>(), 100.0);
+  EXPECT_TRUE(fs::exists(dir / "summary.json"));
+  EXPECT_TRUE(fs::exists(dir / "scene" / "scene_gt.json"));
+}
+
+}  // namespace
+}  // namespace hippo
