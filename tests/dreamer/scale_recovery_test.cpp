@@ -61,3 +61,27 @@ TEST(ScaleRecovery, SugarBoxStandinScalesWithinTwoPercent) {
 
 }  // namespace
 }  // namespace hippo
+
+namespace hippo {
+namespace {
+
+// The similarity-fit alternative (Umeyama on pixel pairs, then
+// point-to-plane ICP) recovers the scale as well.
+TEST(ScaleRecovery, SimilarityFitWithinTwoPercent) {
+  HIPPO_REQUIRE_SHARED("ycb_textured/004_sugar_box");
+  const test::SceneFrame& s = test::SugarLoop16();
+  for (const double scale : {0.3, 4.2}) {
+    DreamerOptions o = StandinOptions(s, scale, 3);
+    o.scale.method = AlignMethod::kSimilarity;
+    const DreamerResult r = Dream(s.frame, s.mask, o);
+    ASSERT_EQ(r.status, DreamStatus::kOk) << r.message;
+    const double cd = test::ChamferX1e3(r.mesh, r.cam_from_obj, s);
+    std::printf("[ measured ] similarity fit, scale %.2f: s %.5f (%+.2f %%), CD x1e3 %.3f\n", scale, r.scale,
+                100 * (r.scale / scale - 1), cd);
+    EXPECT_LT(std::abs(r.scale / scale - 1), 0.02);
+    EXPECT_LT(cd, 2.0);
+  }
+}
+
+}  // namespace
+}  // namespace hippo
