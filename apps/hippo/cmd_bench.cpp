@@ -5,6 +5,7 @@
 
 #include "commands.h"
 #include "hippo/util/error.h"
+#include "hippo/util/stats.h"
 #include "hippo/util/files.h"
 #include <nlohmann/json.hpp>
 #include "hippo/dreamer/dreamer.h"
@@ -18,15 +19,6 @@
 #include "hippo/synth/trajectory.h"
 
 namespace hippo::cli {
-
-namespace {
-
-double MedianMs(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-
-}  // namespace
 
 void AddBench(CLI::App& app) {
   auto* bench = app.add_subcommand("bench", "benchmarks");
@@ -60,13 +52,13 @@ void AddBench(CLI::App& app) {
       raster_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
       full_ms.push_back(std::chrono::duration<double, std::milli>(t2 - t0).count());
     }
-    const double full = MedianMs(full_ms);
+    const double full = Median(full_ms);
     nlohmann::json j = {{"mesh", mesh_path->empty() ? "demo object (subdiv 52)" : *mesh_path},
                         {"vertices", mesh.vertices_.size()},
                         {"triangles", mesh.triangles_.size()},
                         {"textured", HasTexture(mesh)},
                         {"image", "640x480"},
-                        {"rasterise_ms_median", MedianMs(raster_ms)},
+                        {"rasterise_ms_median", Median(raster_ms)},
                         {"render_ms_median", full},
                         {"budget_ms", 50.0},
                         {"budget_over_measured", 50.0 / full}};
@@ -108,10 +100,10 @@ void AddBench(CLI::App& app) {
     }
     nlohmann::json j = {{"image", std::to_string(frame.camera.width) + "x" + std::to_string(frame.camera.height)},
                         {"measured_points", r.partial.points_.size()}, {"prior_points", r.prior.points_.size()}};
-    for (auto& [name, v] : steps) j["median_ms"][name] = MedianMs(v);
+    for (auto& [name, v] : steps) j["median_ms"][name] = Median(v);
     const double ours = j["median_ms"]["shape_prior"].get<double>();
-    j["baseline_open3d_poisson_depth8_ms"] = MedianMs(poisson_ms);
-    j["prior_plus_mesh_speedup_vs_poisson"] = MedianMs(poisson_ms) / ours;
+    j["baseline_open3d_poisson_depth8_ms"] = Median(poisson_ms);
+    j["prior_plus_mesh_speedup_vs_poisson"] = Median(poisson_ms) / ours;
     std::cout << j.dump(1) << "\n";
   });
 
@@ -141,7 +133,7 @@ void AddBench(CLI::App& app) {
     po.obj_id = tb->obj_id;
     const PoseEvalResult eo = EvaluatePoses(scene.gt(), ours.poses, mesh, po);
     const PoseEvalResult ei = EvaluatePoses(scene.gt(), icp.poses, mesh, po);
-    const double mo = MedianMs(ours.ms), mi = MedianMs(icp.ms);
+    const double mo = Median(ours.ms), mi = Median(icp.ms);
     nlohmann::json j = {
         {"frames", ours.poses.size()},
         {"hippo", {{"add_auc", eo.add_auc}, {"adds_auc", eo.adds_auc}, {"median_ms", mo}, {"fps", 1000 / mo}}},

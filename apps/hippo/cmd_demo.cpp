@@ -18,6 +18,7 @@
 #include "hippo/synth/synth.h"
 #include "hippo/track/sequence.h"
 #include "hippo/util/json_file.h"
+#include "hippo/util/stats.h"
 
 namespace hippo::cli {
 
@@ -85,8 +86,6 @@ void AddDemo(CLI::App& app) {
     const SequenceResult tracked = TrackSceneFromGt(scene, model, track);
     WriteResultsCsv(dir / "poses_tracked.csv", tracked.poses);
     const PoseEvalResult e_tracked = EvaluatePoses(scene.gt(), tracked.poses, model, po);
-    std::vector<double> ms = tracked.ms;
-    std::sort(ms.begin(), ms.end());
 
     nlohmann::json j = {
         {"scene", (dir / "scene").string()},
@@ -94,7 +93,7 @@ void AddDemo(CLI::App& app) {
         {"render_ms_per_frame", sr.render_ms_mean},
         {"synth_total_s", sr.total_s},
         {"tracked_poses", e_tracked.ToJson()},
-        {"tracking_ms_median", ms[ms.size() / 2]},
+        {"tracking_ms_median", Median(tracked.ms)},
         {"gt_poses", e_gt.ToJson()},
         {"perturbed_poses_1cm_2deg", e_noisy.ToJson()},
         {"written_model_vs_generated", {{"chamfer_x1e3", mm.chamfer_x1e3}, {"fscore_5mm", mm.fscore}}},

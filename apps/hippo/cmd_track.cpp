@@ -12,15 +12,9 @@
 #include "hippo/util/error.h"
 #include "hippo/util/files.h"
 #include "hippo/util/json_file.h"
+#include "hippo/util/stats.h"
 
 namespace hippo::cli {
-
-namespace {
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0 : v[v.size() / 2];
-}
-}  // namespace
 
 void AddTrackOnly(CLI::App& app) {
   auto* cmd = app.add_subcommand("track-only", "track a known mesh through a BOP scene from the first GT pose");

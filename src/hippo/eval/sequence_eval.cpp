@@ -7,6 +7,7 @@
 
 #include "hippo/eval/pose_metrics.h"
 #include "hippo/util/error.h"
+#include "hippo/util/stats.h"
 
 namespace hippo {
 
@@ -16,11 +17,6 @@ void PoseEvalOptions::Check() const {
 }
 
 namespace {
-double Median(std::vector<double> v) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
 double Mean(const std::vector<double>& v) {
   if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
   double s = 0;

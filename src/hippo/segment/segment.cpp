@@ -61,29 +61,24 @@ std::optional<Eigen::Vector4d> FitPlane(const std::vector<Eigen::Vector3d>& pts,
   return plane;
 }
 
-MaskImage Erode(const MaskImage& m, int r) {
-  if (r <= 0) return m;
-  // Separable square erosion: rows then columns.
-  MaskImage tmp = m, out = m;
+// One pass of a separable square erosion, along x or along y.
+MaskImage ErodeAlong(const MaskImage& m, int r, bool along_x) {
+  MaskImage out = m;
   for (int y = 0; y < m.height; ++y)
     for (int x = 0; x < m.width; ++x) {
       bool all = true;
       for (int k = -r; k <= r && all; ++k) {
-        const int xx = x + k;
-        all = xx >= 0 && xx < m.width && m.at(xx, y);
-      }
-      tmp.at(x, y) = all ? 255 : 0;
-    }
-  for (int y = 0; y < m.height; ++y)
-    for (int x = 0; x < m.width; ++x) {
-      bool all = true;
-      for (int k = -r; k <= r && all; ++k) {
-        const int yy = y + k;
-        all = yy >= 0 && yy < m.height && tmp.at(x, yy);
+        const int xx = along_x ? x + k : x, yy = along_x ? y : y + k;
+        all = xx >= 0 && yy >= 0 && xx < m.width && yy < m.height && m.at(xx, yy);
       }
       out.at(x, y) = all ? 255 : 0;
     }
   return out;
+}
+
+MaskImage Erode(const MaskImage& m, int r) {
+  if (r <= 0) return m;
+  return ErodeAlong(ErodeAlong(m, r, true), r, false);  // rows, then columns
 }
 
 }  // namespace

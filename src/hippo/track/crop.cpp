@@ -55,9 +55,7 @@ CropObservation WarpToCrop(const RgbdFrame& f, const Crop& c, const MaskImage* m
       if (color) {
         const int x0 = std::clamp(int(std::floor(u)), 0, W - 2), y0 = std::clamp(int(std::floor(v)), 0, H - 2);
         const double fx = std::clamp(u - x0, 0.0, 1.0), fy = std::clamp(v - y0, 0.0, 1.0);
-        auto g = [&](int x, int y) {
-          return (0.299 * f.color.at(x, y, 0) + 0.587 * f.color.at(x, y, 1) + 0.114 * f.color.at(x, y, 2)) / 255.0;
-        };
+        auto g = [&](int x, int y) { return Luma(f.color, x, y); };
         out.gray.at(i, j) = float((1 - fx) * (1 - fy) * g(x0, y0) + fx * (1 - fy) * g(x0 + 1, y0) +
                                   (1 - fx) * fy * g(x0, y0 + 1) + fx * fy * g(x0 + 1, y0 + 1));
       }

@@ -28,4 +28,9 @@ using ColorImage = Image<uint8_t>;  // RGB, 3 channels
 using DepthImage = Image<float>;    // metres, 0 = no measurement
 using MaskImage = Image<uint8_t>;   // 1 channel, non-zero = object
 
+// Luma (ITU-R BT.601 weights) of an RGB pixel, in [0, 1].
+inline double Luma(const ColorImage& c, int x, int y) {
+  return (0.299 * c.at(x, y, 0) + 0.587 * c.at(x, y, 1) + 0.114 * c.at(x, y, 2)) / 255.0;
+}
+
 }  // namespace hippo
