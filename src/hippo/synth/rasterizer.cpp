@@ -89,12 +89,9 @@ void Rasterizer::DrawTriangle(const Eigen::Vector3d* p, int object, int tri) {
       const int a = (i + 1) % 3, b = (i + 2) % 3;
       return ((sx[b] - sx[a]) * (y - sy[a]) - (sy[b] - sy[a]) * (x - sx[a])) * inv_area;
     };
-    double dx[3], dy[3];
-    for (int i = 0; i < 3; ++i) {
-      const int a = (i + 1) % 3, b = (i + 2) % 3;
-      dx[i] = -(sy[b] - sy[a]) * inv_area;
-      dy[i] = (sx[b] - sx[a]) * inv_area;
-    }
+    // Step of each edge function per pixel along x (rows restart from edge()).
+    double dx[3];
+    for (int i = 0; i < 3; ++i) dx[i] = -(sy[(i + 2) % 3] - sy[(i + 1) % 3]) * inv_area;
     for (int y = y0; y <= y1; ++y) {
       double l[3];
       for (int i = 0; i < 3; ++i) l[i] = edge(i, x0, y);

@@ -51,9 +51,7 @@ RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& in
 namespace {
 
 // Intensity in [0, 1] of a rendered colour pixel.
-float Gray(const ColorImage& c, int x, int y) {
-  return float((0.299 * c.at(x, y, 0) + 0.587 * c.at(x, y, 1) + 0.114 * c.at(x, y, 2)) / 255.0);
-}
+float Gray(const ColorImage& c, int x, int y) { return float(Luma(c, x, y)); }
 
 // d(pixel)/d(point) of the pinhole projection at camera-frame point p.
 Eigen::Matrix<double, 2, 3> ProjectionJacobian(const Intrinsics& K, const Eigen::Vector3d& p) {
@@ -202,7 +200,7 @@ RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& in
         // Association: the nearest observed point among the pixels within
         // search_px of the projection (projective association widened a
         // little, so that points at edges pull the object sideways too).
-        Eigen::Vector3d q;
+        Eigen::Vector3d q = Eigen::Vector3d::Zero();
         double best = o.gate_m * o.gate_m;
         bool found = false;
         for (int dy = -search; dy <= search; ++dy)
