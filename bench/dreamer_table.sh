@@ -101,7 +101,7 @@ def cd(n):
     if d is None or d.get("status") != "ok": return f"fail({d and d.get('status')})"
     return f"{d['eval']['chamfer_x1e3']:.2f}"
 def ext(n):
-    d = J(n); return "" if not d or "mesh" not in d else "×".join(f"{e:.0f}" for e in d["mesh"]["extent_mm"])
+    d = J(n); return "" if not d or "mesh" not in d else "×".join(f"{e:.0f}" for e in d["mesh"]["obb_extent_mm_sorted"])
 L = []
 objs = ["sugar", "mustard", "drill"]
 names = {"sugar": "sugar box", "mustard": "mustard", "drill": "power drill"}
@@ -116,7 +116,7 @@ for label, key in rows:
     L.append(f"| {label} | " + " | ".join(cd(f"t1_{o}_{key}") for o in objs) + " |")
 L.append("| paper HIPPo single-frame | 3.10 | 3.12 | 3.53 |")
 L.append("| paper BundleSDF | 4.48 | 5.62 | 6.19 |")
-L.append("\nMesh extent_mm (object frame of the run):\n")
+L.append("\nMesh size: sorted sides of its minimum-volume OBB [mm]:\n")
 L.append("| variant | " + " | ".join(names[o] for o in objs) + " |")
 L.append("|---|" + "---|" * len(objs))
 for label, key in rows:
@@ -139,7 +139,7 @@ def ply_vertices(p):
 info = json.load(open(f"{models}/models_info.json"))
 gt = json.load(open(f"{real}/scene_gt.json"))
 L.append("\n## 2. Real YCB-V frames (gt masks), CD×10³ and recovered size\n")
-L.append("extent ratio = sorted mesh extent_mm / sorted models_info size; 'GT-frame' = mesh AABB after mapping it "
+L.append("extent ratio = sorted mesh OBB sides / sorted models_info size; 'GT-frame' = mesh AABB after mapping it "
          "into the BOP model frame with the estimated and GT poses (same axes as models_info).\n")
 L.append("| im | obj | CD hull | CD raw | size (mm, sorted) | hull extent (sorted) | ratios | max dev | ≤10% | GT-frame ratios (x,y,z) | raw max dev |")
 L.append("|---|---|---:|---:|---|---|---|---:|---|---|---:|")
@@ -148,8 +148,8 @@ for im in ["1", "2"]:
         i = g["obj_id"]; nh, nr = f"t2_{im}_{i}_hull", f"t2_{im}_{i}_raw"
         size = np.array([info[str(i)][k] for k in ("size_x", "size_y", "size_z")])
         d = J(nh); dr = J(nr)
-        e = np.sort(np.array(d["mesh"]["extent_mm"])); r = e / np.sort(size); dev = np.abs(r - 1).max() * 100
-        er = np.sort(np.array(dr["mesh"]["extent_mm"])) / np.sort(size); devr = np.abs(er - 1).max() * 100
+        e = np.sort(np.array(d["mesh"]["obb_extent_mm_sorted"])); r = e / np.sort(size); dev = np.abs(r - 1).max() * 100
+        er = np.sort(np.array(dr["mesh"]["obb_extent_mm_sorted"])) / np.sort(size); devr = np.abs(er - 1).max() * 100
         # GT-frame AABB
         row = open(f"{out}/runs/{nh}/pose.csv").read().splitlines()[1].split(",")
         R = np.array(row[4].split(), float).reshape(3, 3); t = np.array(row[5].split(), float)
