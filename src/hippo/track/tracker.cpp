@@ -45,10 +45,11 @@ RegisterResult Tracker::Start(const RgbdFrame& frame, const MaskImage& mask) {
   return r;
 }
 
-void Tracker::SwapMesh(const Mesh& mesh) {
-  auto next = std::make_shared<Refiner>(mesh, options_.refine);
+void Tracker::SwapMesh(const Mesh& mesh) { SwapRefiner(std::make_shared<Refiner>(mesh, options_.refine)); }
+
+void Tracker::SwapRefiner(std::shared_ptr<const Refiner> refiner) {
   std::lock_guard<std::mutex> lock(swap_mutex_);
-  pending_ = std::move(next);
+  pending_ = std::move(refiner);
 }
 
 TrackResult Tracker::Track(const RgbdFrame& frame, const MaskImage* mask) {

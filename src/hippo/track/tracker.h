@@ -43,6 +43,11 @@ class Tracker {
   TrackResult Track(const RgbdFrame& frame, const MaskImage* mask = nullptr);
   // Thread-safe: the next Track() call uses the new mesh (the update stage).
   void SwapMesh(const Mesh& mesh);
+  // The same with a refiner built elsewhere (e.g. on the update thread,
+  // which then also pays for the refiner's mesh preparation).
+  void SwapRefiner(std::shared_ptr<const Refiner> refiner);
+  const TrackerOptions& options() const { return options_; }
+  const Eigen::Isometry3d& pose() const { return pose_; }
   TrackStatus status() const { return status_; }
 
  private:

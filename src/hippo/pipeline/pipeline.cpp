@@ -1,0 +1,160 @@
+#include "hippo/pipeline/pipeline.h"
+
+#include <chrono>
+
+#include "hippo/util/error.h"
+
+namespace hippo {
+
+namespace {
+double MsSince(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+}
+}  // namespace
+
+void PipelineOptions::Check() const {
+  dreamer.Check();
+  tracker.Check();
+  viewpoints.Check();
+  update.Check();
+  Require(swap_after_frames >= -1, "pipeline", "swap_after_frames must be >= -1");
+}
+
+nlohmann::json PipelineOptions::ToJson() const {
+  const RefineOptions& r = tracker.refine;
+  return {{"dreamer", dreamer.ToJson()},
+          {"tracker", {{"iterations", r.iterations}, {"crop", r.crop.size}, {"coarse_to_fine", r.coarse_to_fine},
+                       {"use_color", r.use_color}, {"silhouette_weight", r.silhouette_weight},
+                       {"lost_score", tracker.lost_score}, {"recover_score", tracker.recover_score},
+                       {"bad_frames_to_lose", tracker.bad_frames_to_lose},
+                       {"reregister_when_lost", tracker.reregister_when_lost}}},
+          {"viewpoints", {{"count", viewpoints.count}, {"tolerance_deg", viewpoints.tolerance_deg}}},
+          {"update", {{"enabled", updates}, {"mode", ToString(update.mode)}, {"max_points", update.max_points},
+                      {"stride", update.stride}, {"replace_radius_m", update.replace_radius_m},
+                      {"free_space_tol_m", update.free_space_tol_m},
+                      {"mesh_resolution", update.meshing.resolution},
+                      {"swap_after_frames", swap_after_frames}}}};
+}
+
+Pipeline::Pipeline(const PipelineOptions& options) : options_(options), sphere_(options.viewpoints) {
+  options_.Check();
+}
+
+Pipeline::~Pipeline() {
+  if (job_ && job_->done.valid()) job_->done.wait();
+}
+
+DreamerResult Pipeline::Start(const RgbdFrame& frame, const MaskImage& mask) {
+  Finish();
+  DreamerResult d = Dream(frame, mask, options_.dreamer);
+  if (!d.ok()) return d;
+  tracker_ = std::make_unique<Tracker>(d.mesh, options_.tracker);
+  tracker_->Reset(d.cam_from_obj);
+  sphere_.Start(d.cam_from_obj);
+  prior_obj_ = d.prior;
+  prior_obj_.Transform(d.cam_from_obj.inverse().matrix());
+  keyframes_.clear();
+  pending_.clear();
+  versions_.clear();
+  MeshVersion v0;
+  v0.mesh = std::make_shared<const Mesh>(d.mesh);
+  versions_.push_back(std::move(v0));
+  // The first frame's points are in the prior already; they join every
+  // update as the first keyframe (paper: all measured points).
+  pending_.push_back({frame, mask, d.cam_from_obj, 0});
+  next_frame_ = 1;
+  return d;
+}
+
+void Pipeline::StartJob() {
+  job_ = std::make_unique<Job>();
+  job_->started_frame = next_frame_;
+  // The worker owns copies of everything it reads: the tracker keeps going.
+  auto raw = std::make_shared<std::vector<RawKeyframe>>(std::move(pending_));
+  pending_.clear();
+  auto done = std::make_shared<std::vector<std::shared_ptr<const Keyframe>>>(keyframes_);
+  auto mesh = versions_.back().mesh;
+  Job* job = job_.get();
+  const PointCloud* prior = &prior_obj_;  // not changed while a job runs (Start() waits)
+  const UpdateOptions uo = options_.update;
+  const RefineOptions ro = options_.tracker.refine;
+  job_->done = std::async(std::launch::async, [job, raw, done, mesh, prior, uo, ro] {
+    for (const RawKeyframe& k : *raw) {
+      const MaskImage mask = k.mask.empty() ? MaskFromRender(k.frame, *mesh, k.cam_from_obj) : k.mask;
+      done->push_back(std::make_shared<const Keyframe>(MakeKeyframe(k.frame, mask, k.cam_from_obj, k.frame_index, uo)));
+    }
+    job->keyframes = *done;
+    job->result = UpdateMesh(*prior, job->keyframes, uo);
+    if (job->result.ok) job->refiner = std::make_shared<const Refiner>(job->result.mesh, ro);
+  });
+}
+
+void Pipeline::SwapIn(double* wait_ms) {
+  const auto t = std::chrono::steady_clock::now();
+  job_->done.get();
+  if (wait_ms) *wait_ms += MsSince(t);
+  keyframes_ = std::move(job_->keyframes);
+  if (job_->result.ok) {
+    tracker_->SwapRefiner(job_->refiner);
+    MeshVersion v;
+    v.version = int(versions_.size());
+    v.mesh = std::make_shared<const Mesh>(std::move(job_->result.mesh));
+    job_->result.mesh = Mesh();
+    v.newest_keyframe = keyframes_.empty() ? 0 : keyframes_.back()->frame_index;
+    v.keyframes = int(keyframes_.size());
+    v.started_frame = job_->started_frame;
+    v.swapped_frame = next_frame_;
+    v.stats = std::move(job_->result);
+    versions_.push_back(std::move(v));
+  }
+  job_.reset();
+}
+
+FrameResult Pipeline::Track(const RgbdFrame& frame, const MaskImage* mask) {
+  Require(started(), "pipeline", "Track() called before a successful Start()");
+  FrameResult out;
+  out.frame_index = next_frame_;
+  // A finished update goes in before this frame is tracked.
+  if (job_) {
+    const bool due = options_.swap_after_frames >= 0
+                         ? next_frame_ >= job_->started_frame + options_.swap_after_frames
+                         : job_->done.wait_for(std::chrono::seconds(0)) == std::future_status::ready;
+    if (due) SwapIn(&out.wait_ms);
+  }
+  if (!job_ && !pending_.empty() && pending_.size() + keyframes_.size() > 1) StartJob();
+
+  const auto t = std::chrono::steady_clock::now();
+  const TrackResult tr = tracker_->Track(frame, mask);
+  out.track_ms = MsSince(t);
+  out.cam_from_obj = tr.cam_from_obj;
+  out.score = tr.score;
+  out.status = tr.status;
+  out.fit = tr.fit;
+  out.mesh_version = versions_.back().version;
+
+  // Viewpoint sphere (§III-C): only a confident track adds measurements.
+  if (options_.updates && tr.status == TrackStatus::kTracking) {
+    const int v = sphere_.Keyframe(tr.cam_from_obj);
+    if (v >= 0) {
+      sphere_.Occupy(v);
+      out.keyframe = true;
+      out.viewpoint = v;
+      pending_.push_back({frame, mask ? *mask : MaskImage(), tr.cam_from_obj, next_frame_});
+      if (!job_) StartJob();
+    }
+  }
+  ++next_frame_;
+  return out;
+}
+
+void Pipeline::Finish() {
+  if (!job_) return;
+  SwapIn(nullptr);
+  // Keyframes that arrived while that update ran get their own update.
+  if (!pending_.empty() && pending_.size() + keyframes_.size() > 1 && options_.updates) {
+    StartJob();
+    SwapIn(nullptr);
+  }
+}
+
+}  // namespace hippo

@@ -1,0 +1,113 @@
+#pragma once
+// The whole system of paper Fig. 2 as one stateful object: the dreamer on
+// the first frame, the tracker on every frame, the viewpoint sphere picking
+// keyframes, and mesh updates on a background thread whose result is swapped
+// into the tracker (DESIGN.md §1). The CLI (`hippo track`, `hippo demo`) and
+// the Python module drive this same class.
+#include <Eigen/Geometry>
+#include <future>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "hippo/dreamer/dreamer.h"
+#include "hippo/track/tracker.h"
+#include "hippo/update/mesh_update.h"
+#include "hippo/update/viewpoint_sphere.h"
+
+namespace hippo {
+
+struct PipelineOptions {
+  DreamerOptions dreamer;
+  TrackerOptions tracker;
+  ViewpointOptions viewpoints;
+  UpdateOptions update;
+  bool updates = true;          // false: track with the dreamer's mesh only
+  // When an update started at frame k is swapped into the tracker:
+  //  ≥ 0: at frame k + swap_after_frames, waiting for it if it is not done
+  //       (reproducible: the same frames see the same mesh on every run);
+  //  −1:  at the first frame after it is done (live cameras, never waits).
+  int swap_after_frames = 15;
+  void Check() const;
+  nlohmann::json ToJson() const;
+};
+
+struct FrameResult {
+  int frame_index = 0;          // 0 = the frame Start() was given
+  Eigen::Isometry3d cam_from_obj = Eigen::Isometry3d::Identity();
+  double score = 0;
+  TrackStatus status = TrackStatus::kLost;
+  FitScore fit;
+  bool keyframe = false;        // this frame was taken for a mesh update
+  int viewpoint = -1;           // its viewpoint on the sphere
+  int mesh_version = 0;         // the mesh the tracker used (0 = the dreamer's)
+  double track_ms = 0;          // tracker time
+  double wait_ms = 0;           // time spent waiting for an update to swap in
+};
+
+// One mesh the tracker used, and how it came about.
+struct MeshVersion {
+  int version = 0;
+  std::shared_ptr<const Mesh> mesh;   // object frame, metres
+  int newest_keyframe = 0;            // frame index of its newest keyframe
+  int keyframes = 0;                  // keyframes that went into it
+  int started_frame = 0, swapped_frame = 0;
+  UpdateResult stats;                 // no mesh copy: `mesh` holds it
+};
+
+class Pipeline {
+ public:
+  explicit Pipeline(const PipelineOptions& options);
+  ~Pipeline();
+  Pipeline(const Pipeline&) = delete;
+  Pipeline& operator=(const Pipeline&) = delete;
+
+  // Dreams the mesh from the first frame (mask: the object's) and starts the
+  // track at the dreamer's pose. A failed dream (status != ok) leaves the
+  // pipeline unstarted, so a later frame can be tried.
+  DreamerResult Start(const RgbdFrame& frame, const MaskImage& mask);
+  // Tracks the next frame. `mask` (optional) is the segmenter's: it helps
+  // the score, re-registration when lost, and the keyframe's points.
+  // Throws InputError before a successful Start().
+  FrameResult Track(const RgbdFrame& frame, const MaskImage* mask = nullptr);
+  // Waits for the update in flight and swaps it in (end of a sequence).
+  void Finish();
+
+  bool started() const { return tracker_ != nullptr; }
+  std::shared_ptr<const Mesh> mesh() const { return versions_.empty() ? nullptr : versions_.back().mesh; }
+  const std::vector<MeshVersion>& versions() const { return versions_; }
+  const PointCloud& prior() const { return prior_obj_; }  // object frame
+  const PipelineOptions& options() const { return options_; }
+  int frames() const { return next_frame_; }
+
+ private:
+  struct RawKeyframe {
+    RgbdFrame frame;
+    MaskImage mask;  // empty: derive from the render
+    Eigen::Isometry3d cam_from_obj;
+    int frame_index;
+  };
+  struct Job {
+    std::future<void> done;
+    int started_frame = 0;
+    // Filled by the worker:
+    std::vector<std::shared_ptr<const Keyframe>> keyframes;
+    UpdateResult result;
+    std::shared_ptr<const Refiner> refiner;
+  };
+  void StartJob();
+  void SwapIn(double* wait_ms);
+
+  PipelineOptions options_;
+  std::unique_ptr<Tracker> tracker_;
+  ViewpointSphere sphere_;
+  PointCloud prior_obj_;
+  std::vector<std::shared_ptr<const Keyframe>> keyframes_;
+  std::vector<RawKeyframe> pending_;
+  std::unique_ptr<Job> job_;
+  std::vector<MeshVersion> versions_;
+  int next_frame_ = 0;
+};
+
+}  // namespace hippo

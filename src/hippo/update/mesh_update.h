@@ -1,0 +1,83 @@
+#pragma once
+// The mesh update of paper §III-C (Fig. 4): measured points of the keyframes,
+// registered into the object frame with the estimated poses, replace the
+// dreamer's prior points; the result is re-meshed.
+#include <Eigen/Geometry>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "hippo/dreamer/cloud_ops.h"
+#include "hippo/dreamer/mesher.h"
+#include "hippo/segment/segment.h"
+#include "hippo/types/frame.h"
+#include "hippo/types/mesh.h"
+
+namespace hippo {
+
+enum class ReplaceMode {
+  // Paper: for each measured point, the nearest prior point (KD-tree) takes
+  // its position and colour. The point count stays that of the prior.
+  kNearest,
+  // Ours: keep every measured point; drop the prior points that lie within
+  // `replace_radius_m` of a measurement or in space a keyframe saw to be
+  // empty (in front of its measured depth); keep the rest of the prior.
+  kCarve,
+};
+const char* ToString(ReplaceMode m);
+ReplaceMode ReplaceModeFromString(const std::string& s);
+
+struct UpdateOptions {
+  ReplaceMode mode = ReplaceMode::kCarve;
+  size_t max_points = 30000;        // FPS the measured cloud down to this (paper: 30,000)
+  int stride = 2;                   // back-project every stride-th pixel of a keyframe
+  MaskCleanupOptions cleanup;       // keyframe mask erosion and depth outliers
+  SorOptions sor;                   // per keyframe, in its camera frame (Eq. 2)
+  int normal_neighbours = 20;
+  double replace_radius_m = 0.008;  // kCarve: prior points this close to a measurement go
+  double free_space_tol_m = 0.01;   // kCarve: a prior point this far in front of a keyframe's depth goes
+  MeshingOptions meshing;           // re-meshing of the updated cloud
+  UpdateOptions() { meshing.resolution = 96; }
+  void Check() const;
+};
+
+// One keyframe's contribution, kept for every later update.
+struct Keyframe {
+  int frame_index = 0;                      // position in the sequence
+  Eigen::Isometry3d cam_from_obj = Eigen::Isometry3d::Identity();
+  PointCloud points;                        // measured, SOR-filtered, oriented, coloured; object frame
+  DepthImage depth;                         // kCarve: the measured depth, for free space
+  Intrinsics camera;
+};
+
+// The keyframe's measured cloud (mask → back-projection → SOR → normals
+// towards the camera → object frame). Returns a keyframe with no points when
+// the mask holds too little depth.
+Keyframe MakeKeyframe(const RgbdFrame& frame, const MaskImage& mask, const Eigen::Isometry3d& cam_from_obj,
+                      int frame_index, const UpdateOptions& options);
+
+struct UpdateResult {
+  bool ok = false;
+  std::string status = "ok";
+  Mesh mesh;                      // object frame, metres, vertex colours
+  PointCloud cloud;               // the updated cloud that was meshed
+  size_t measured_points = 0;     // before FPS
+  size_t sampled_points = 0;      // after FPS
+  size_t prior_kept = 0;          // prior points in the updated cloud
+  std::map<std::string, double> timings_ms;
+};
+
+// prior: the dreamer's complete oriented cloud in the object frame.
+UpdateResult UpdateMesh(const PointCloud& prior, const std::vector<std::shared_ptr<const Keyframe>>& keyframes,
+                        const UpdateOptions& options);
+
+}  // namespace hippo
+
+namespace hippo {
+// A keyframe mask when no segmenter's mask is given: the pixels the mesh
+// covers at the tracked pose whose measured depth is within `gate_m` of the
+// rendered depth.
+MaskImage MaskFromRender(const RgbdFrame& frame, const Mesh& mesh, const Eigen::Isometry3d& cam_from_obj,
+                         double gate_m = 0.02);
+}  // namespace hippo

@@ -1,0 +1,133 @@
+// Viewpoint sphere, farthest point sampling and the mesh update (paper §III-C).
+#include <gtest/gtest.h>
+
+#include <open3d/geometry/PointCloud.h>
+
+#include <random>
+
+#include "../dreamer/dreamer_test_util.h"
+#include "hippo/dreamer/dreamer.h"
+#include "hippo/update/fps.h"
+#include "hippo/update/mesh_update.h"
+#include "hippo/update/viewpoint_sphere.h"
+
+namespace hippo {
+namespace {
+
+double AngleDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::acos(std::clamp(a.dot(b), -1.0, 1.0)) * 180 / M_PI;
+}
+
+TEST(ViewpointSphere, FibonacciIsExactAndNearUniform) {
+  for (int n : {1, 25, 36, 64, 500}) {
+    const auto p = FibonacciSphere(n);
+    ASSERT_EQ(int(p.size()), n);
+    for (const auto& v : p) EXPECT_NEAR(v.norm(), 1.0, 1e-12);
+    if (n == 1) continue;
+    // Spacing of an ideal uniform spread: sqrt(4π / n) rad.
+    const double ideal = std::sqrt(4 * M_PI / n) * 180 / M_PI;
+    double min_pair = 180;
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j) min_pair = std::min(min_pair, AngleDeg(p[i], p[j]));
+    EXPECT_GT(min_pair, 0.6 * ideal) << n;
+    // Every direction has a viewpoint within the covering radius.
+    std::mt19937 rng(n);
+    std::normal_distribution<double> g;
+    double worst = 0;
+    for (int k = 0; k < 2000; ++k) {
+      const Eigen::Vector3d d = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+      double best = 180;
+      for (const auto& v : p) best = std::min(best, AngleDeg(v, d));
+      worst = std::max(worst, best);
+    }
+    EXPECT_LT(worst, 0.75 * ideal) << n;
+  }
+}
+
+Eigen::Isometry3d Pose(double yaw_deg, double pitch_deg = 0) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = (Eigen::AngleAxisd(pitch_deg * M_PI / 180, Eigen::Vector3d::UnitX()) *
+                Eigen::AngleAxisd(yaw_deg * M_PI / 180, Eigen::Vector3d::UnitY()))
+                   .toRotationMatrix();
+  T.translation() = Eigen::Vector3d(0.02, -0.01, 0.6);
+  return T;
+}
+
+TEST(ViewpointSphere, KeyframesAtNewViewpointsOnly) {
+  ViewpointSphere s({36, 20.0});
+  s.Start(Pose(0));
+  EXPECT_EQ(s.occupied_count(), 1);
+  EXPECT_EQ(s.Keyframe(Pose(0)), -1);      // the first view is occupied
+  EXPECT_EQ(s.Keyframe(Pose(5, 3)), -1);   // still its viewpoint
+  const int v = s.Keyframe(Pose(90));
+  ASSERT_GE(v, 0);
+  s.Occupy(v);
+  EXPECT_EQ(s.Keyframe(Pose(90)), -1);
+  EXPECT_EQ(s.occupied_count(), 2);
+  // A full turn about one axis visits several viewpoints, but never more than N.
+  int keyframes = 0;
+  for (int a = 0; a < 360; a += 5) {
+    const int k = s.Keyframe(Pose(a));
+    if (k >= 0) s.Occupy(k), ++keyframes;
+  }
+  EXPECT_GE(keyframes, 3);
+  EXPECT_LE(s.occupied_count(), 36);
+  // N = 1: no keyframes ever.
+  ViewpointSphere one({1, 20.0});
+  one.Start(Pose(0));
+  for (int a = 0; a < 360; a += 10) EXPECT_EQ(one.Keyframe(Pose(a, a / 3.0)), -1);
+}
+
+TEST(ViewpointSphere, BadOptionsNamed) {
+  test::ExpectInputErrorContaining([] { ViewpointOptions{0, 20}.Check(); }, {"viewpoints", "count"});
+  test::ExpectInputErrorContaining([] { ViewpointOptions{36, 0}.Check(); }, {"tolerance_deg"});
+}
+
+std::vector<Eigen::Vector3d> RandomPoints(size_t n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-0.1, 0.1);
+  std::vector<Eigen::Vector3d> p(n);
+  for (auto& x : p) x = Eigen::Vector3d(u(rng), u(rng), 0.3 * u(rng));
+  return p;
+}
+
+// Differential: the same samples as Open3D 0.16's plain O(N·k) FPS (its
+// SelectByIndex returns them in index order, so the sets are compared).
+TEST(FarthestPointSample, EqualsOpen3d) {
+  for (unsigned seed : {1u, 2u}) {
+    const auto pts = RandomPoints(6000, seed);
+    open3d::geometry::PointCloud pc;
+    pc.points_ = pts;
+    const auto ref = pc.FarthestPointDownSample(700);
+    auto idx = FarthestPointSample(pts, 700);
+    EXPECT_EQ(idx[0], 0u);  // Open3D's start
+    std::sort(idx.begin(), idx.end());
+    ASSERT_EQ(idx.size(), ref->points_.size());
+    for (size_t i = 0; i < idx.size(); ++i) ASSERT_EQ(pts[idx[i]], ref->points_[i]) << "sample " << i;
+  }
+}
+
+TEST(FarthestPointSample, EdgeCases) {
+  EXPECT_TRUE(FarthestPointSample({}, 10).empty());
+  const auto pts = RandomPoints(50, 3);
+  auto all = FarthestPointSample(pts, 80);
+  ASSERT_EQ(all.size(), 50u);
+  std::sort(all.begin(), all.end());
+  for (size_t i = 0; i < all.size(); ++i) EXPECT_EQ(all[i], i);  // each point once
+  // The covering radius shrinks as samples are added (FPS's defining property).
+  double last = 1e9;
+  for (size_t k : {5, 10, 20, 40}) {
+    const auto s = FarthestPointSample(pts, k);
+    double cover = 0;
+    for (const auto& p : pts) {
+      double best = 1e9;
+      for (size_t i : s) best = std::min(best, (p - pts[i]).norm());
+      cover = std::max(cover, best);
+    }
+    EXPECT_LE(cover, last);
+    last = cover;
+  }
+}
+
+}  // namespace
+}  // namespace hippo
