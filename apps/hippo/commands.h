@@ -12,6 +12,9 @@ void AddBench(CLI::App& app);
 void AddDream(CLI::App& app);
 void AddStandinPrior(CLI::App& app);
 void AddTrackOnly(CLI::App& app);
+void AddBenchUpdate(CLI::App* bench);  // `bench update`, `bench recon`
+void AddTrack(CLI::App& app);
+
 
 // Thrown by a subcommand to end with a given exit code after printing its
 // own result (e.g. 3: ran, but produced no result; the status says why).

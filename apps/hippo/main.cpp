@@ -1,6 +1,7 @@
 // hippo: model-free 6D object pose estimation and tracking from RGB-D video.
 // Exit codes: 0 success, 1 internal error, 2 bad input or options, 3 ran
-// but produced no result (the printed status says why).
+// but produced no result (the printed status says why), 4 `track` ran but
+// lost the object for some frames.
 #include <iostream>
 
 #include "commands.h"
@@ -16,6 +17,7 @@ int main(int argc, char** argv) {
   hippo::cli::AddDream(app);
   hippo::cli::AddStandinPrior(app);
   hippo::cli::AddTrackOnly(app);
+  hippo::cli::AddTrack(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,10 +1,13 @@
 #pragma once
 // Watertight coloured mesh from an oriented, coloured point cloud (paper
 // §III-A ends with Poisson). Two methods:
-//  - kSdf (default): signed distance to the nearest oriented points on a
-//    uniform grid (nanoflann), zero level set by Open3D's marching cubes
+//  - kSdf (default): signed point-to-plane distances of the oriented points
+//    splatted onto a uniform grid (inverse-square weights, 2 cells reach),
+//    zero level set by Open3D's marching cubes
 //    (UniformTSDFVolume::ExtractTriangleMesh). Tens of milliseconds.
 //  - kPoisson: Open3D's screened Poisson, the reference (≈ 0.2–2 s here).
+#include <limits>
+
 #include "hippo/types/mesh.h"
 
 namespace hippo {
@@ -14,15 +17,18 @@ enum class MeshMethod { kSdf, kPoisson };
 struct MeshingOptions {
   MeshMethod method = MeshMethod::kSdf;
   int resolution = 64;        // kSdf: grid cells along the longest side
-  int sdf_neighbours = 4;     // kSdf: oriented points averaged per grid vertex
   int poisson_depth = 7;      // kPoisson: octree depth
   bool largest_component = true;  // drop floating pieces
+  int weak_band = 4;          // kSdf: reach of weak points [cells] (strong points: 2)
+  double weak_weight = 0.2;   // kSdf: their weight relative to strong points
   void Check() const;
 };
 
 // The cloud needs outward normals; colours are optional. Returns an empty
 // mesh (never throws) when the cloud has fewer than 10 points.
-Mesh MeshFromPoints(const PointCloud& cloud, const MeshingOptions& options = {});
+// kSdf: the points from index `weak_from` on are weak (see MeshingOptions).
+Mesh MeshFromPoints(const PointCloud& cloud, const MeshingOptions& options = {},
+                    size_t weak_from = std::numeric_limits<size_t>::max());
 
 // Normals from k nearest neighbours, each turned to face `viewpoint`
 // (a camera position) when `toward_viewpoint`, else away from it (an inside point).

@@ -61,7 +61,8 @@ DreamerResult Pipeline::Start(const RgbdFrame& frame, const MaskImage& mask) {
   versions_.push_back(std::move(v0));
   // The first frame's points are in the prior already; they join every
   // update as the first keyframe (paper: all measured points).
-  pending_.push_back({frame, mask, d.cam_from_obj, 0});
+  first_ = TrackOnly(frame, &mask);
+  pending_.push_back({frame, mask, first_.cam_from_obj, 0});
   next_frame_ = 1;
   return d;
 }
@@ -110,6 +111,20 @@ void Pipeline::SwapIn(double* wait_ms) {
   job_.reset();
 }
 
+FrameResult Pipeline::TrackOnly(const RgbdFrame& frame, const MaskImage* mask) {
+  FrameResult out;
+  out.frame_index = next_frame_;
+  const auto t = std::chrono::steady_clock::now();
+  const TrackResult tr = tracker_->Track(frame, mask);
+  out.track_ms = MsSince(t);
+  out.cam_from_obj = tr.cam_from_obj;
+  out.score = tr.score;
+  out.status = tr.status;
+  out.fit = tr.fit;
+  out.mesh_version = versions_.back().version;
+  return out;
+}
+
 FrameResult Pipeline::Track(const RgbdFrame& frame, const MaskImage* mask) {
   Require(started(), "pipeline", "Track() called before a successful Start()");
   FrameResult out;
@@ -123,14 +138,13 @@ FrameResult Pipeline::Track(const RgbdFrame& frame, const MaskImage* mask) {
   }
   if (!job_ && !pending_.empty() && pending_.size() + keyframes_.size() > 1) StartJob();
 
-  const auto t = std::chrono::steady_clock::now();
-  const TrackResult tr = tracker_->Track(frame, mask);
-  out.track_ms = MsSince(t);
+  const FrameResult tr = TrackOnly(frame, mask);
+  out.mesh_version = tr.mesh_version;
+  out.track_ms = tr.track_ms;
   out.cam_from_obj = tr.cam_from_obj;
   out.score = tr.score;
   out.status = tr.status;
   out.fit = tr.fit;
-  out.mesh_version = versions_.back().version;
 
   // Viewpoint sphere (§III-C): only a confident track adds measurements.
   if (options_.updates && tr.status == TrackStatus::kTracking) {

@@ -63,10 +63,12 @@ class Pipeline {
   Pipeline(const Pipeline&) = delete;
   Pipeline& operator=(const Pipeline&) = delete;
 
-  // Dreams the mesh from the first frame (mask: the object's) and starts the
-  // track at the dreamer's pose. A failed dream (status != ok) leaves the
-  // pipeline unstarted, so a later frame can be tried.
+  // Dreams the mesh from the first frame (mask: the object's), starts the
+  // track at the dreamer's pose and refines it on that frame (first()). A
+  // failed dream (status != ok) leaves the pipeline unstarted, so a later
+  // frame can be tried.
   DreamerResult Start(const RgbdFrame& frame, const MaskImage& mask);
+  const FrameResult& first() const { return first_; }
   // Tracks the next frame. `mask` (optional) is the segmenter's: it helps
   // the score, re-registration when lost, and the keyframe's points.
   // Throws InputError before a successful Start().
@@ -97,6 +99,7 @@ class Pipeline {
     std::shared_ptr<const Refiner> refiner;
   };
   void StartJob();
+  FrameResult TrackOnly(const RgbdFrame& frame, const MaskImage* mask);
   void SwapIn(double* wait_ms);
 
   PipelineOptions options_;
@@ -108,6 +111,7 @@ class Pipeline {
   std::unique_ptr<Job> job_;
   std::vector<MeshVersion> versions_;
   int next_frame_ = 0;
+  FrameResult first_;
 };
 
 }  // namespace hippo

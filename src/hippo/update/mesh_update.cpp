@@ -26,6 +26,7 @@ void UpdateOptions::Check() const {
   Require(normal_neighbours >= 3, "update", "normal_neighbours must be >= 3");
   Require(replace_radius_m >= 0 && replace_radius_m < 0.1, "update", "replace_radius_m must be in [0, 0.1)");
   Require(free_space_tol_m > 0, "update", "free_space_tol_m must be > 0");
+  Require(carve_support_m >= 0, "update", "carve_support_m must be >= 0");
   meshing.Check();
 }
 
@@ -121,14 +122,16 @@ UpdateResult UpdateMesh(const PointCloud& prior, const std::vector<std::shared_p
     KdTree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(10));
     tree.buildIndex();
     const double r2 = o.replace_radius_m * o.replace_radius_m;
+    const double support2 = o.carve_support_m * o.carve_support_m;
     for (size_t i = 0; i < prior.points_.size(); ++i) {
       size_t idx = 0;
       double d2 = 0;
       tree.knnSearch(prior.points_[i].data(), 1, &idx, &d2);
       if (d2 < r2) continue;
       bool free = false;
-      for (const auto& kf : keyframes)
-        if ((free = InFreeSpace(prior.points_[i], *kf, o.free_space_tol_m))) break;
+      if (o.free_space && d2 < support2)
+        for (const auto& kf : keyframes)
+          if ((free = InFreeSpace(prior.points_[i], *kf, o.free_space_tol_m))) break;
       if (free) continue;
       Append(&out, prior, i);
       ++r.prior_kept;
@@ -137,7 +140,8 @@ UpdateResult UpdateMesh(const PointCloud& prior, const std::vector<std::shared_p
   r.timings_ms["replace"] = Ms(t);
   t = std::chrono::steady_clock::now();
 
-  r.mesh = MeshFromPoints(out, o.meshing);
+  // kCarve: the prior points (after the measured ones) are weak in meshing.
+  r.mesh = MeshFromPoints(out, o.meshing, o.mode == ReplaceMode::kCarve ? r.sampled_points : out.points_.size());
   r.timings_ms["mesh"] = Ms(t);
   if (r.mesh.triangles_.empty()) {
     r.status = "meshing_failed";

@@ -29,14 +29,22 @@ const char* ToString(ReplaceMode m);
 ReplaceMode ReplaceModeFromString(const std::string& s);
 
 struct UpdateOptions {
+  // kCarve measured better on YCB loop16 (bench recon, CD×10³ at 16 frames:
+  // sugar 0.19 vs 0.48, mustard 4.1 vs 4.8, drill 3.6 vs 40.6).
   ReplaceMode mode = ReplaceMode::kCarve;
   size_t max_points = 30000;        // FPS the measured cloud down to this (paper: 30,000)
   int stride = 2;                   // back-project every stride-th pixel of a keyframe
   MaskCleanupOptions cleanup;       // keyframe mask erosion and depth outliers
   SorOptions sor;                   // per keyframe, in its camera frame (Eq. 2)
   int normal_neighbours = 20;
-  double replace_radius_m = 0.008;  // kCarve: prior points this close to a measurement go
-  double free_space_tol_m = 0.01;   // kCarve: a prior point this far in front of a keyframe's depth goes
+  double replace_radius_m = 0.003;  // kCarve: prior points this close to a measurement go
+  // kCarve: a prior point this far in front of a keyframe's depth is in seen
+  // free space and goes, but only when a measurement within
+  // `carve_support_m` can close the surface in its place (otherwise the
+  // unseen side would open up).
+  bool free_space = true;
+  double free_space_tol_m = 0.01;
+  double carve_support_m = 0.02;
   MeshingOptions meshing;           // re-meshing of the updated cloud
   UpdateOptions() { meshing.resolution = 96; }
   void Check() const;

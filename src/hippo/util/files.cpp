@@ -71,4 +71,16 @@ void StagedDir::Commit() {
   committed_ = true;
 }
 
+TempFolder::TempFolder(const std::string& name) {
+  path_ = fs::temp_directory_path() / ("hippo_" + name + "_" + std::to_string(::getpid()));
+  std::error_code ec;
+  fs::remove_all(path_, ec);
+  fs::create_directories(path_);
+}
+
+TempFolder::~TempFolder() {
+  std::error_code ec;
+  fs::remove_all(path_, ec);
+}
+
 }  // namespace hippo

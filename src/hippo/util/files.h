@@ -39,4 +39,18 @@ class StagedDir {
   bool committed_ = false;
 };
 
+// A fresh folder under the system temp folder, removed with its contents by
+// the destructor (benchmarks' scratch scenes).
+class TempFolder {
+ public:
+  explicit TempFolder(const std::string& name);
+  ~TempFolder();
+  TempFolder(const TempFolder&) = delete;
+  TempFolder& operator=(const TempFolder&) = delete;
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
 }  // namespace hippo

@@ -1,0 +1,156 @@
+#include "hippo/pipeline/run_outputs.h"
+
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "hippo/eval/mesh_metrics.h"
+#include "hippo/eval/sequence_eval.h"
+#include "hippo/io/mesh_io.h"
+#include "hippo/report/report.h"
+#include "hippo/util/json_file.h"
+#include "hippo/util/stats.h"
+
+namespace hippo {
+
+double PeakRssMiB() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss / 1024.0;  // kB on Linux
+}
+
+namespace {
+
+std::string Id6(int im) {
+  char b[16];
+  std::snprintf(b, sizeof b, "%06d", im);
+  return b;
+}
+
+}  // namespace
+
+nlohmann::json WriteRunOutputs(const std::filesystem::path& dir, const BopScene& scene, const RunSceneResult& run,
+                               const RunSceneOptions& o, const Mesh* gt_model, const OutputOptions& out,
+                               const nlohmann::json& extra_options) {
+  namespace fs = std::filesystem;
+  WriteResultsCsv(dir / "poses.csv", run.poses);
+  nlohmann::json options = {{"obj_id", o.obj_id}, {"mask", o.mask}, {"min_mask_px", o.min_mask_px},
+                            {"pipeline", o.pipeline.ToJson()}, {"report_every", out.report_every}};
+  for (auto it = extra_options.begin(); it != extra_options.end(); ++it) options[it.key()] = it.value();
+  WriteJsonFile(dir / "options.json", options);
+
+  // Meshes: the prior and one per update, named by its newest keyframe.
+  fs::create_directories(dir / "meshes");
+  // frame_index counts from the start frame; map it to image ids.
+  std::vector<int> im_of_index;
+  for (const auto& f : run.frames)
+    if (f.status != "not_started") im_of_index.push_back(f.im_id);
+  std::vector<std::string> labels;
+  for (const auto& v : run.versions)
+    labels.push_back(v.version == 0 ? "prior" : "keyframe_" + Id6(im_of_index.at(v.newest_keyframe)));
+  for (size_t i = 0; i < run.versions.size(); ++i)
+    WritePly(dir / "meshes" / (labels[i] + ".ply"), *run.versions[i].mesh);
+  if (!run.versions.empty()) WritePly(dir / "mesh_final.ply", *run.versions.back().mesh);
+
+  // Timings.
+  nlohmann::json frames = nlohmann::json::array();
+  std::vector<double> track_ms, wait_ms;
+  int keyframes = 0, lost = 0, tracked = 0;
+  for (const auto& f : run.frames) {
+    frames.push_back({{"im_id", f.im_id}, {"status", f.status}, {"score", f.result.score},
+                      {"track_ms", f.result.track_ms}, {"wait_ms", f.result.wait_ms}, {"load_ms", f.load_ms},
+                      {"mask_ms", f.mask_ms}, {"mask_px", f.mask_px}, {"keyframe", f.result.keyframe},
+                      {"viewpoint", f.result.viewpoint}, {"mesh_version", f.result.mesh_version}});
+    if (f.status == "not_started") continue;
+    track_ms.push_back(f.result.track_ms);
+    wait_ms.push_back(f.result.wait_ms);
+    keyframes += f.result.keyframe;
+    lost += f.status == "lost";
+    tracked += f.has_pose;
+  }
+  nlohmann::json updates = nlohmann::json::array();
+  for (size_t i = 1; i < run.versions.size(); ++i) {
+    const auto& v = run.versions[i];
+    updates.push_back({{"version", v.version}, {"mesh", labels[i]}, {"keyframes", v.keyframes},
+                       {"started_frame_index", v.started_frame}, {"swapped_frame_index", v.swapped_frame},
+                       {"measured_points", v.stats.measured_points}, {"sampled_points", v.stats.sampled_points},
+                       {"prior_points_kept", v.stats.prior_kept}, {"steps_ms", v.stats.timings_ms},
+                       {"vertices", v.mesh->vertices_.size()}});
+  }
+  WriteJsonFile(dir / "timings.json", {{"dreamer_ms", run.dream.timings_ms}, {"frames", frames}, {"updates", updates}});
+
+  // Summary (+ accuracy when GT exists).
+  const double med = track_ms.empty() ? 0 : Median(track_ms);
+  nlohmann::json s = {{"status", run.status}, {"message", run.message}, {"start_im_id", run.start_im_id},
+                      {"frames", run.frames.size()}, {"frames_with_pose", tracked}, {"frames_lost", lost},
+                      {"keyframes", keyframes}, {"mesh_updates", int(run.versions.size()) - 1},
+                      {"track_ms_median", med}, {"track_fps", med > 0 ? 1000 / med : 0},
+                      {"wait_ms_total", std::accumulate(wait_ms.begin(), wait_ms.end(), 0.0)},
+                      {"first_mesh_ms", run.dream.timings_ms.count("total") ? run.dream.timings_ms.at("total") : 0.0},
+                      {"peak_rss_mib", PeakRssMiB()}};
+  if (!run.dream_attempts.empty()) s["dream_attempts"] = run.dream_attempts;
+  if (!run.dream.warnings.empty()) s["dreamer_warnings"] = run.dream.warnings;
+  std::vector<FramePoseError> errors;
+  if (gt_model && !run.poses.empty()) {
+    PoseEvalOptions po;
+    po.obj_id = o.obj_id;
+    po.align_first_frame = true;
+    const PoseEvalResult aligned = EvaluatePoses(scene.gt(), run.poses, *gt_model, po);
+    po.align_first_frame = false;
+    const PoseEvalResult raw = EvaluatePoses(scene.gt(), run.poses, *gt_model, po);
+    s["add_auc"] = aligned.add_auc;
+    s["adds_auc"] = aligned.adds_auc;
+    s["eval_aligned"] = aligned.ToJson();
+    s["eval_raw"] = raw.ToJson();
+    errors = aligned.frames;
+    const auto gi = scene.GtIndex(run.start_im_id, o.obj_id);
+    if (gi) {
+      const Eigen::Isometry3d gt0 = scene.gt().at(run.start_im_id)[*gi].cam_from_model;
+      Eigen::Isometry3d start_pose = Eigen::Isometry3d::Identity();
+      for (const auto& f : run.frames)
+        if (f.im_id == run.start_im_id) start_pose = f.result.cam_from_obj;
+      auto cd = [&](const Mesh& m) {
+        return CompareMeshes(TransformedCopy(m, GtFromPred(gt0, start_pose)), *gt_model).chamfer_x1e3;
+      };
+      s["cd_x1e3_prior"] = cd(*run.versions.front().mesh);
+      s["cd_x1e3_final"] = cd(*run.versions.back().mesh);
+    }
+  }
+  WriteJsonFile(dir / "summary.json", s);
+
+  if (out.report && !run.versions.empty()) {
+    fs::create_directories(dir / "report");
+    ReportInput in;
+    in.title = "hippo track: scene " + std::to_string(scene.scene_id()) + ", object " + std::to_string(o.obj_id);
+    in.summary = s;
+    for (const auto& f : run.frames) {
+      if (f.status == "not_started") continue;
+      ReportFrame rf{f.im_id, f.status, f.result.score, f.result.track_ms, f.result.wait_ms, f.result.keyframe,
+                     f.result.mesh_version, NAN, NAN};
+      for (const auto& e : errors)
+        if (e.im_id == f.im_id && e.has_result) rf.add_m = e.add_m, rf.adds_m = e.adds_m;
+      in.frames.push_back(rf);
+    }
+    for (size_t i = 0; i < run.versions.size(); ++i)
+      in.meshes.push_back({run.versions[i].version, labels[i], run.versions[i].mesh.get()});
+    for (const auto& f : run.frames)
+      if (f.im_id == run.start_im_id) in.view_rotation = f.result.cam_from_obj.linear();
+    int n = 0;
+    for (const auto& f : run.frames) {
+      if (f.status == "not_started") continue;
+      const bool every = out.report_every > 0 && n++ % out.report_every == 0;
+      if (!(f.result.keyframe || every) || !f.has_pose) continue;
+      const Mesh& mesh = *run.versions.at(f.result.mesh_version).mesh;
+      char cap[200];
+      std::snprintf(cap, sizeof cap, "image %d%s: %s, score %.2f, mesh v%d", f.im_id,
+                    f.result.keyframe ? " (keyframe)" : "", f.status.c_str(), f.result.score, f.result.mesh_version);
+      in.panels.push_back({f.im_id, cap, SixPanels(scene.LoadFrame(f.im_id), mesh, f.result.cam_from_obj)});
+    }
+    WriteReport(dir / "report", in);
+  }
+  return s;
+}
+
+}  // namespace hippo

@@ -1,0 +1,127 @@
+#include "hippo/pipeline/run_scene.h"
+
+#include <chrono>
+
+#include "hippo/io/image_io.h"
+#include "hippo/segment/segment.h"
+#include "hippo/util/error.h"
+
+namespace hippo {
+
+namespace {
+double MsSince(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+}
+}  // namespace
+
+void RunSceneOptions::Check() const {
+  Require(!mask.empty(), "run", "mask source is empty (gt | tabletop | folder)");
+  Require(min_mask_px >= 1, "run", "min_mask_px must be >= 1");
+  pipeline.Check();
+}
+
+MaskImage SceneMask(const BopScene& scene, int im_id, const RgbdFrame& frame, const RunSceneOptions& o,
+                    const Eigen::Vector2d* prompt_px) {
+  const int w = frame.camera.width, h = frame.camera.height;
+  if (o.mask == "gt") {
+    const auto k = scene.GtIndex(im_id, o.obj_id);
+    if (!k) return MaskImage(w, h, 1, 0);
+    return scene.LoadMask(im_id, *k, true);
+  }
+  if (o.mask == "tabletop") {
+    Prompt prompt;
+    if (prompt_px) prompt.pixel = Eigen::Vector2i(int(std::lround(prompt_px->x())), int(std::lround(prompt_px->y())));
+    const TabletopResult t = SegmentTabletop(frame, prompt);
+    return t.mask.empty() ? MaskImage(w, h, 1, 0) : t.mask;
+  }
+  const std::filesystem::path file = std::filesystem::path(o.mask) / BopImageName(im_id);
+  if (!std::filesystem::exists(file)) return MaskImage(w, h, 1, 0);
+  MaskImage m = ReadMaskImage(file);
+  Require(m.SameSize(w, h), file.string(), "mask size differs from the frame");
+  return m;
+}
+
+RunSceneResult RunScene(const BopScene& scene, const RunSceneOptions& o,
+                        const std::function<void(int, int)>& progress) {
+  o.Check();
+  if (o.mask != "gt" && o.mask != "tabletop")
+    Require(std::filesystem::is_directory(o.mask), o.mask, "mask folder does not exist");
+  RunSceneResult res;
+  Pipeline pipe(o.pipeline);
+  const std::vector<int> ids = scene.ImageIds();
+  Eigen::Vector2d prompt;
+  bool have_prompt = false;
+  for (size_t n = 0; n < ids.size(); ++n) {
+    const int im = ids[n];
+    SceneFrameRecord rec;
+    rec.im_id = im;
+    auto t = std::chrono::steady_clock::now();
+    const RgbdFrame frame = scene.LoadFrame(im);
+    rec.load_ms = MsSince(t);
+    t = std::chrono::steady_clock::now();
+    const MaskImage mask = SceneMask(scene, im, frame, o, have_prompt ? &prompt : nullptr);
+    rec.mask_ms = MsSince(t);
+    rec.mask_px = CountMask(mask);
+    const bool seen = rec.mask_px >= o.min_mask_px;
+    if (!pipe.started()) {
+      rec.status = "not_started";
+      if (seen && res.status != "prior_failed") {
+        DreamerResult d = pipe.Start(frame, mask);
+        if (d.ok()) {
+          res.start_im_id = im;
+          d.partial = PointCloud();
+          d.prior = PointCloud();
+          res.dream = std::move(d);
+          rec.result = pipe.first();
+        } else {
+          res.dream_attempts.push_back("im " + std::to_string(im) + ": " + ToString(d.status) + ": " + d.message);
+          if (d.status == DreamStatus::kPriorFailed) {
+            res.status = "prior_failed";
+            res.message = d.message;
+          }
+        }
+      }
+    } else {
+      rec.result = pipe.Track(frame, seen ? &mask : nullptr);
+    }
+    if (pipe.started()) {
+      rec.status = ToString(rec.result.status);
+      rec.has_pose = rec.result.status != TrackStatus::kLost;
+      if (rec.has_pose) {
+        PoseResult p;
+        p.scene_id = scene.scene_id();
+        p.im_id = im;
+        p.obj_id = o.obj_id;
+        p.score = rec.result.score;
+        p.cam_from_model = rec.result.cam_from_obj;
+        p.time_s = (rec.result.track_ms + rec.result.wait_ms + rec.mask_ms) / 1000.0;
+        res.poses.push_back(p);
+        // The next tabletop prompt: the object's centre, projected.
+        const Eigen::Vector3d c = rec.result.cam_from_obj * Eigen::Vector3d::Zero();
+        if (c.z() > 0) prompt = frame.camera.Project(c), have_prompt = true;
+      }
+    }
+    res.frames.push_back(std::move(rec));
+    if (progress) progress(int(n + 1), int(ids.size()));
+  }
+  pipe.Finish();
+  res.versions = pipe.versions();
+  if (!pipe.started()) {
+    if (res.status != "prior_failed") {
+      res.status = res.dream_attempts.empty() ? "object_never_seen" : "dream_failed";
+      res.message = res.dream_attempts.empty() ? "no frame shows the object (mask source: " + o.mask + ")"
+                                               : res.dream_attempts.back();
+    }
+    return res;
+  }
+  int lost = 0;
+  for (const auto& f : res.frames)
+    if (f.status == "lost") ++lost;
+  if (lost > 0) {
+    res.status = "partial";
+    res.message = std::to_string(lost) + " frames after the start have no pose (track lost)";
+  }
+  return res;
+}
+
+}  // namespace hippo
