@@ -131,3 +131,88 @@ TEST(FarthestPointSample, EdgeCases) {
 
 }  // namespace
 }  // namespace hippo
+
+namespace hippo {
+namespace {
+
+// Keyframe k of a loop16 scene in the dreamer's object frame (GT relative pose).
+Eigen::Isometry3d GtRelative(const BopScene& s, int k, const Eigen::Isometry3d& cam0_from_obj) {
+  return s.gt().at(k)[0].cam_from_model * s.gt().at(0)[0].cam_from_model.inverse() * cam0_from_obj;
+}
+
+// Paper Table II protocol on one object: the Chamfer distance must not grow as
+// frames are added, and 16 frames must beat the single-frame prior clearly.
+TEST(MeshUpdate, ChamferDoesNotGrowWithFrames) {
+  const test::SceneFrame& s = test::DemoLoop16();
+  const BopScene scene = BopScene::Open(s.dir);
+  const DreamerResult d = Dream(s.frame, s.mask, DreamerOptions());
+  ASSERT_TRUE(d.ok()) << d.message;
+  PointCloud prior = d.prior;
+  prior.Transform(d.cam_from_obj.inverse().matrix());
+  for (ReplaceMode mode : {ReplaceMode::kCarve, ReplaceMode::kNearest}) {
+    UpdateOptions o;
+    o.mode = mode;
+    std::vector<std::shared_ptr<const Keyframe>> kfs;
+    double last = test::ChamferX1e3(d.mesh, d.cam_from_obj, s);
+    const double first = last;
+    for (int count : {4, 8, 12, 16}) {
+      while (int(kfs.size()) < count) {
+        const int id = int(kfs.size());
+        kfs.push_back(std::make_shared<const Keyframe>(MakeKeyframe(
+            scene.LoadFrame(id), scene.LoadMask(id, 0), GtRelative(scene, id, d.cam_from_obj), id, o)));
+      }
+      const UpdateResult u = UpdateMesh(prior, kfs, o);
+      ASSERT_TRUE(u.ok) << u.status;
+      EXPECT_GT(u.measured_points, 1000u);
+      const double cd = test::ChamferX1e3(u.mesh, d.cam_from_obj, s);
+      // 5 %: the sampling noise of a 30k-sample Chamfer distance is ≈ 2–3 %.
+      EXPECT_LE(cd, last * 1.05) << ToString(mode) << " after " << count << " frames";
+      last = cd;
+    }
+    EXPECT_LT(last, 0.5 * first) << ToString(mode);
+  }
+}
+
+TEST(MeshUpdate, FpsCapsTheMeasuredPoints) {
+  const test::SceneFrame& s = test::DemoLoop16();
+  const BopScene scene = BopScene::Open(s.dir);
+  const DreamerResult d = Dream(s.frame, s.mask, DreamerOptions());
+  ASSERT_TRUE(d.ok());
+  PointCloud prior = d.prior;
+  prior.Transform(d.cam_from_obj.inverse().matrix());
+  UpdateOptions o;
+  o.stride = 1;
+  o.max_points = 2000;
+  std::vector<std::shared_ptr<const Keyframe>> kfs;
+  for (int id : {0, 4}) kfs.push_back(std::make_shared<const Keyframe>(MakeKeyframe(
+      scene.LoadFrame(id), scene.LoadMask(id, 0), GtRelative(scene, id, d.cam_from_obj), id, o)));
+  const UpdateResult u = UpdateMesh(prior, kfs, o);
+  ASSERT_TRUE(u.ok);
+  EXPECT_GT(u.measured_points, 2000u);
+  EXPECT_EQ(u.sampled_points, 2000u);
+  // Measured points registered into the object frame lie on the GT surface
+  // (the poses are exact): the carve cloud holds them first.
+  PointCloud measured;
+  measured.points_.assign(u.cloud.points_.begin(), u.cloud.points_.begin() + u.sampled_points);
+  measured.Transform(GtFromPred(s.cam_from_model, d.cam_from_obj).matrix());
+  Mesh model = s.model;
+  const auto surface = model.SamplePointsUniformly(50000);
+  std::vector<double> dist = measured.ComputePointCloudDistance(*surface);
+  std::nth_element(dist.begin(), dist.begin() + dist.size() / 2, dist.end());
+  EXPECT_LT(dist[dist.size() / 2], 0.0015);
+}
+
+TEST(MeshUpdate, NoPointsIsAStatus) {
+  PointCloud prior;
+  prior.points_ = {Eigen::Vector3d::Zero()};
+  prior.normals_ = {Eigen::Vector3d::UnitZ()};
+  const UpdateResult u = UpdateMesh(prior, {}, UpdateOptions());
+  EXPECT_FALSE(u.ok);
+  EXPECT_EQ(u.status, "no_measured_points");
+  UpdateOptions bad;
+  bad.max_points = 5;
+  test::ExpectInputErrorContaining([&] { bad.Check(); }, {"update", "max_points"});
+}
+
+}  // namespace
+}  // namespace hippo

@@ -1,5 +1,9 @@
 #include "hippo/segment/segment.h"
 
+#include <open3d/utility/Random.h>
+
+#include <mutex>
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -53,7 +57,13 @@ std::optional<Eigen::Vector4d> FitPlane(const std::vector<Eigen::Vector3d>& pts,
   if (pts.size() < 50) return std::nullopt;
   PointCloud cloud;
   cloud.points_ = pts;
+  // Open3D's RANSAC draws from one global generator: seed it for every fit
+  // so that a run gives the same plane (and poses) every time.
+  static std::mutex mutex;
+  std::unique_lock<std::mutex> lock(mutex);
+  open3d::utility::random::Seed(0);
   auto [plane, in] = cloud.SegmentPlane(thr, 3, iters);
+  lock.unlock();
   if (in.size() < 30 || plane.head<3>().norm() < 1e-9) return std::nullopt;
   plane /= plane.head<3>().norm();
   if (plane[3] < 0) plane = -plane;  // n·0 + d > 0: camera on the positive side

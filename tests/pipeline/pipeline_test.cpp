@@ -1,0 +1,92 @@
+// The whole pipeline on generated sequences with known ground truth.
+#include <gtest/gtest.h>
+
+#include "../test_data.h"
+#include "hippo/eval/sequence_eval.h"
+#include "hippo/pipeline/run_scene.h"
+#include "hippo/synth/procedural.h"
+#include "hippo/synth/synth.h"
+
+namespace hippo {
+namespace {
+
+// A noisy 90-frame orbit of the demo object (rendered once per process).
+const std::filesystem::path& Orbit() {
+  static const std::filesystem::path dir = [] {
+    const auto d = test::TempDir("pipeline_orbit") / "scene";
+    SynthOptions o;
+    o.trajectory.kind = "orbit";
+    o.trajectory.num_frames = 90;
+    o.depth_noise.enabled = true;
+    o.color_noise.enabled = true;
+    SynthesizeScene(MakeDemoObject(), o, d);
+    return d;
+  }();
+  return dir;
+}
+
+TEST(Pipeline, TracksAndUpdatesAnOrbit) {
+  const BopScene scene = BopScene::Open(Orbit());
+  RunSceneOptions o;
+  const RunSceneResult r = RunScene(scene, o);
+  EXPECT_EQ(r.status, "ok") << r.message;
+  ASSERT_EQ(r.poses.size(), 90u);
+  int keyframes = 0;
+  for (const auto& f : r.frames) keyframes += f.result.keyframe;
+  EXPECT_GE(keyframes, 3);
+  EXPECT_GE(r.versions.size(), 3u);
+  // Later frames track with updated meshes.
+  EXPECT_GT(r.frames.back().result.mesh_version, 0);
+  PoseEvalOptions po;
+  po.align_first_frame = true;
+  const PoseEvalResult e = EvaluatePoses(scene.gt(), r.poses, MakeDemoObject(), po);
+  EXPECT_GT(e.add_auc, 93.0);
+  EXPECT_GT(e.adds_auc, 95.0);
+}
+
+// swap_after_frames >= 0: the same frames see the same meshes, so two runs
+// give the same poses to the last bit.
+TEST(Pipeline, ReproducibleSwaps) {
+  const BopScene scene = BopScene::Open(Orbit());
+  RunSceneOptions o;
+  o.pipeline.swap_after_frames = 5;
+  const RunSceneResult a = RunScene(scene, o), b = RunScene(scene, o);
+  ASSERT_EQ(a.poses.size(), b.poses.size());
+  for (size_t i = 0; i < a.poses.size(); ++i)
+    ASSERT_TRUE(a.poses[i].cam_from_model.matrix() == b.poses[i].cam_from_model.matrix()) << i;
+  ASSERT_EQ(a.versions.size(), b.versions.size());
+  for (size_t i = 1; i < a.versions.size(); ++i) EXPECT_EQ(a.versions[i].swapped_frame, a.versions[i].started_frame + 5);
+}
+
+// swap_after_frames = −1 (live cameras): tracking never waits for an update.
+TEST(Pipeline, AsyncSwapsNeverWait) {
+  const BopScene scene = BopScene::Open(Orbit());
+  RunSceneOptions o;
+  o.pipeline.swap_after_frames = -1;
+  const RunSceneResult r = RunScene(scene, o);
+  EXPECT_EQ(r.status, "ok");
+  // (wait_ms then only times taking a finished result: microseconds)
+  for (const auto& f : r.frames) EXPECT_LT(f.result.wait_ms, 1.0) << f.im_id;
+  EXPECT_GE(r.versions.size(), 2u);
+}
+
+TEST(Pipeline, ObjectNeverSeenIsAStatus) {
+  const BopScene scene = BopScene::Open(Orbit());
+  RunSceneOptions o;
+  o.obj_id = 77;  // not in the scene
+  const RunSceneResult r = RunScene(scene, o);
+  EXPECT_EQ(r.status, "object_never_seen");
+  EXPECT_TRUE(r.poses.empty());
+}
+
+TEST(Pipeline, TrackBeforeStartThrows) {
+  Pipeline p{PipelineOptions()};
+  RgbdFrame f;
+  test::ExpectInputErrorContaining([&] { p.Track(f); }, {"pipeline", "Start"});
+  PipelineOptions bad;
+  bad.swap_after_frames = -3;
+  test::ExpectInputErrorContaining([&] { Pipeline q(bad); }, {"swap_after_frames"});
+}
+
+}  // namespace
+}  // namespace hippo
