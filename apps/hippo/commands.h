@@ -2,6 +2,10 @@
 // The hippo CLI is a table of subcommands, each a thin layer that fills a
 // library options struct, calls the library and prints JSON.
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "hippo/pipeline/run_outputs.h"
 
 namespace hippo::cli {
 
@@ -14,6 +18,11 @@ void AddStandinPrior(CLI::App& app);
 void AddTrackOnly(CLI::App& app);
 void AddBenchUpdate(CLI::App* bench);  // `bench update`, `bench recon`
 void AddTrack(CLI::App& app);
+
+// `hippo track` into out_dir (staged); prints a brief JSON; returns the exit
+// code (0 ok, 4 some frames lost, 3 no pose).
+int RunTrackToDir(const std::string& scene_dir, RunSceneOptions options, const std::string& model_path,
+                  const std::string& out_dir, const OutputOptions& output, bool quiet, const nlohmann::json& extra);
 
 
 // Thrown by a subcommand to end with a given exit code after printing its

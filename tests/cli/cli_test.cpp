@@ -10,7 +10,9 @@
 #include "../cli_runner.h"
 #include "../test_data.h"
 #include "hippo/io/bop.h"
+#include "hippo/io/image_io.h"
 #include "hippo/io/results_csv.h"
+#include "hippo/util/files.h"
 
 namespace hippo {
 namespace {
@@ -117,17 +119,101 @@ TEST(Cli, MissingMeshFileNamesIt) {
 namespace hippo {
 namespace {
 
-// The README's main job: renders, tracks and evaluates its own sequence.
-TEST(Cli, DemoTracksItsOwnSequence) {
+// The README's main job: renders its own sequence and runs the whole pipeline.
+TEST(Cli, DemoRunsThePipelineOnItsOwnSequence) {
   const fs::path dir = test::TempDir("cli_demo") / "demo";
-  const CliRun r = test::Hippo("demo --frames 40 --out " + dir.string(), /*with_stderr=*/false);
+  const CliRun r = test::Hippo("demo --frames 60 --out " + dir.string(), /*with_stderr=*/false);
   ASSERT_EQ(r.code, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
-  EXPECT_GT(j["tracked_poses"]["add_auc"].get<double>(), 90.0);
-  EXPECT_DOUBLE_EQ(j["gt_poses"]["add_auc"].get<double>(), 100.0);
-  EXPECT_LT(j["perturbed_poses_1cm_2deg"]["add_auc"].get<double>(), 100.0);
-  EXPECT_TRUE(fs::exists(dir / "summary.json"));
-  EXPECT_TRUE(fs::exists(dir / "scene" / "scene_gt.json"));
+  EXPECT_EQ(j["status"], "ok");
+  EXPECT_GT(j["add_auc"].get<double>(), 90.0);
+  EXPECT_GT(j["mesh_updates"].get<int>(), 0);
+  EXPECT_LT(j["cd_x1e3_final"].get<double>(), j["cd_x1e3_prior"].get<double>());
+  for (const char* f : {"poses.csv", "mesh_final.ply", "meshes/prior.ply", "timings.json", "options.json",
+                        "summary.json", "report/index.html", "report/score.svg", "report/accuracy.svg"})
+    EXPECT_TRUE(fs::exists(dir / "track" / f)) << f;
+  EXPECT_EQ(ReadResultsCsv(dir / "track" / "poses.csv").size(), 60u);
+}
+
+}  // namespace
+}  // namespace hippo
+
+namespace hippo {
+namespace {
+
+// A 40-frame noisy orbit of the demo object, rendered once per process.
+const fs::path& TrackScene() {
+  static const fs::path dir = [] {
+    const fs::path d = test::TempDir("cli_track_scene") / "scene";
+    const CliRun r = test::Hippo("synth --trajectory orbit --frames 40 --noise --out " + d.string());
+    EXPECT_EQ(r.code, 0) << r.out;
+    return d;
+  }();
+  return dir;
+}
+
+nlohmann::json Summary(const fs::path& out) { return nlohmann::json::parse(ReadTextFile(out / "summary.json")); }
+
+TEST(CliTrack, ObjectNeverAppears) {
+  const fs::path out = test::TempDir("cli_track_absent") / "out";
+  const CliRun r = test::Hippo("track --quiet --obj-id 5 --scene " + TrackScene().string() + " --out " + out.string());
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_EQ(Summary(out)["status"], "object_never_seen");
+  EXPECT_TRUE(ReadResultsCsv(out / "poses.csv").empty());
+}
+
+TEST(CliTrack, FailingExternalPrior) {
+  const fs::path out = test::TempDir("cli_track_prior") / "out";
+  const CliRun r = test::Hippo("track --quiet --prior external --prior-cmd /bin/false --scene " +
+                               TrackScene().string() + " --out " + out.string());
+  EXPECT_EQ(r.code, 3) << r.out;
+  const auto s = Summary(out);
+  EXPECT_EQ(s["status"], "prior_failed");
+  EXPECT_NE(s["message"].get<std::string>().find("/bin/false"), std::string::npos) << s.dump();
+}
+
+// The object leaves the view at image 25: no mask, no depth there any more.
+TEST(CliTrack, ObjectLeavesTheView) {
+  const fs::path root = test::TempDir("cli_track_leave");
+  const fs::path scene = root / "scene";
+  fs::copy(TrackScene(), scene, fs::copy_options::recursive);
+  GtMap gt = ReadSceneGt(scene / "scene_gt.json");
+  for (int im = 25; im < 40; ++im) {
+    const fs::path depth = scene / "depth" / BopImageName(im);
+    Image<uint16_t> d = ReadPng16(depth);
+    const MaskImage m = ReadMaskImage(scene / "mask_visib" / BopMaskName(im, 0));
+    for (size_t i = 0; i < d.data.size(); ++i)
+      if (m.data[i]) d.data[i] = 0;
+    WritePng16(depth, d);
+    gt.erase(im);
+  }
+  WriteSceneGt(scene / "scene_gt.json", gt);
+  const fs::path out = root / "out";
+  const CliRun r = test::Hippo("track --quiet --scene " + scene.string() + " --out " + out.string());
+  EXPECT_EQ(r.code, 4) << r.out;
+  const auto s = Summary(out);
+  EXPECT_EQ(s["status"], "partial");
+  const auto poses = ReadResultsCsv(out / "poses.csv");
+  EXPECT_GE(poses.size(), 25u);
+  EXPECT_LE(poses.size(), 29u);  // at most bad_frames_to_lose frames past the exit
+  for (const auto& p : poses) EXPECT_LT(p.im_id, 29);
+  EXPECT_GT(s["eval_aligned"]["add_auc"].get<double>(), 50.0);
+}
+
+TEST(CliTrack, BadInputNamesIt) {
+  const fs::path out = test::TempDir("cli_track_bad") / "out";
+  CliRun r = test::Hippo("track --scene /nonexistent/scene --out " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("/nonexistent/scene"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(out));
+  r = test::Hippo("track --mask /no/masks --scene " + TrackScene().string() + " --out " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("/no/masks"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(out));
+  r = test::Hippo("track --viewpoints 0 --scene " + TrackScene().string() + " --out " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("viewpoints"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(out));
 }
 
 }  // namespace
