@@ -20,6 +20,8 @@ find_package(Threads REQUIRED)
 file(GLOB HIPPO_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/hippo/*/*.cpp)
 add_library(hippo_core ${HIPPO_SOURCES})
 target_include_directories(hippo_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
+# PIC: the Python module links the same library.
+set_target_properties(hippo_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(hippo_core PUBLIC Eigen3::Eigen Open3D::Open3D nlohmann_json::nlohmann_json
                                         PRIVATE PNG::PNG Threads::Threads)
 target_compile_options(hippo_core PRIVATE -Wall -Wextra)
@@ -40,3 +42,19 @@ target_compile_definitions(hippo_tests PRIVATE HIPPO_SOURCE_DIR="${CMAKE_SOURCE_
 add_dependencies(hippo_tests hippo)
 include(GoogleTest)
 gtest_discover_tests(hippo_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+
+# Python module `hippo` (Debian's pybind11, for /usr/bin/python3), in build/python/.
+set(PYTHON_EXECUTABLE /usr/bin/python3)
+set(Python_EXECUTABLE /usr/bin/python3)
+find_package(pybind11 CONFIG QUIET)
+if(pybind11_FOUND)
+  # NO_EXTRAS: no LTO (a serial LTO link of the whole library costs minutes on 2 cores).
+  pybind11_add_module(hippo_python NO_EXTRAS ${CMAKE_SOURCE_DIR}/python/hippo_module.cpp)
+  set_target_properties(hippo_python PROPERTIES OUTPUT_NAME hippo LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
+  target_link_libraries(hippo_python PRIVATE hippo_core)
+  add_test(NAME python_tests COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/python/tests)
+  set_tests_properties(python_tests PROPERTIES TIMEOUT 900
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;HIPPO_CLI=$<TARGET_FILE:hippo>;HIPPO_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+else()
+  message(WARNING "pybind11 not found: the Python module is not built (scripts/setup.sh installs pybind11-dev)")
+endif()

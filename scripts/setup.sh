@@ -9,6 +9,7 @@ packages=(
   libeigen3-dev libopen3d-dev libembree-dev libtbb-dev libnanoflann-dev
   nlohmann-json3-dev libcli11-dev libstb-dev libpng-dev libjpeg-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  python3-dev pybind11-dev python3-numpy python3-pytest python3-pil
 )
 
 missing=()
@@ -32,4 +33,9 @@ if ! cmake --build build -j2 >"$log" 2>&1; then
   echo "setup: build failed, full log in $log" >&2
   exit 1
 fi
-echo "setup: build ready in build/" >&2
+# Make `import hippo` work for Debian's /usr/bin/python3 without PYTHONPATH:
+# a .pth file in the user's site-packages pointing at build/python.
+if site=$(/usr/bin/python3 -m site --user-site 2>/dev/null) && mkdir -p "$site" 2>/dev/null; then
+  echo "$PWD/build/python" >"$site/hippo.pth" || true
+fi
+echo "setup: build ready in build/ (Python: /usr/bin/python3 -c 'import hippo')" >&2

@@ -19,8 +19,9 @@ const char* ToString(DreamStatus s) {
 }
 
 void DreamerOptions::Check() const {
-  Require(backend == "builtin" || backend == "external", "dreamer",
-          "backend must be builtin or external, got '" + backend + "'");
+  Require(backend == "builtin" || backend == "external" || backend == "callback", "dreamer",
+          "backend must be builtin, external or callback, got '" + backend + "'");
+  Require(backend != "callback" || bool(prior_callback), "dreamer", "backend callback needs a prior_callback");
   cleanup.Check();
   sor.Check();
   prior.Check();
@@ -111,8 +112,8 @@ DreamerResult Dream(const RgbdFrame& frame, const MaskImage& mask, const Dreamer
   } else {
     ExternalPrior ext;
     try {
-      ext = RunExternalPrior(frame, mask, o.external);
-    } catch (const InputError& e) {
+      ext = o.backend == "callback" ? o.prior_callback(frame, mask) : RunExternalPrior(frame, mask, o.external);
+    } catch (const std::exception& e) {  // InputError, or an error raised in a callback
       return Fail(r, DreamStatus::kPriorFailed, e.what());
     }
     timer.Lap("external_prior");

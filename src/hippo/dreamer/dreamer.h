@@ -2,6 +2,7 @@
 // HIPPo Dreamer (paper §III-A, DESIGN.md §1): from the first RGB-D frame and
 // a mask, a complete, watertight, coloured mesh in metres in an object frame,
 // with cam_from_obj for that frame.
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -16,12 +17,18 @@
 
 namespace hippo {
 
+// An in-process image-to-3D model (e.g. from Python): the same contract as
+// the external command (DESIGN.md §3): the complete object and the input
+// view's points, camera frame, any scale. Throw InputError on failure.
+using PriorCallback = std::function<ExternalPrior(const RgbdFrame& frame, const MaskImage& mask)>;
+
 struct DreamerOptions {
-  std::string backend = "builtin";  // builtin | external
+  std::string backend = "builtin";  // builtin | external | callback
   MaskCleanupOptions cleanup;
   SorOptions sor;
   ShapePriorOptions prior;          // builtin backend
   ExternalPriorOptions external;    // external backend
+  PriorCallback prior_callback;     // callback backend
   ScaleOptions scale;               // external backend
   MeshingOptions meshing;
   int min_points = 100;             // fewer measured points: status kTooFewPoints

@@ -279,9 +279,7 @@ RgbdFrame BopScene::LoadFrame(int im_id) const {
               "x" + std::to_string(f.color.height));
   f.camera = Intrinsics::FromK(cam->second.K, raw.width, raw.height);
   f.camera.Check();
-  const float to_m = float(cam->second.depth_scale * 1e-3);
-  f.depth = DepthImage(raw.width, raw.height, 1);
-  for (size_t i = 0; i < raw.data.size(); ++i) f.depth.data[i] = raw.data[i] * to_m;
+  f.depth = DepthFromRaw(raw, cam->second.depth_scale);
   return f;
 }
 

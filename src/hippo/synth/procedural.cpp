@@ -139,7 +139,7 @@ Mesh MakeTable(double size_m) {
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) {
       const int v00 = j * (n + 1) + i, v10 = v00 + 1, v01 = v00 + n + 1, v11 = v01 + 1;
-      for (const Eigen::Vector3i t : {Eigen::Vector3i(v00, v10, v11), Eigen::Vector3i(v00, v11, v01)}) {
+      for (const Eigen::Vector3i& t : {Eigen::Vector3i(v00, v10, v11), Eigen::Vector3i(v00, v11, v01)}) {
         mesh.triangles_.push_back(t);
         for (int k = 0; k < 3; ++k)
           mesh.triangle_uvs_.emplace_back(repeat * (t[k] % (n + 1)) / n, repeat * (t[k] / (n + 1)) / n);

@@ -19,4 +19,11 @@ void RgbdFrame::Check() const {
           "mask is " + size_str(mask.width, mask.height) + ", camera is " + cam);
 }
 
+DepthImage DepthFromRaw(const Image<uint16_t>& raw, double depth_scale_mm) {
+  const float to_m = float(depth_scale_mm * 1e-3);
+  DepthImage d(raw.width, raw.height, 1);
+  for (size_t i = 0; i < raw.data.size(); ++i) d.data[i] = raw.data[i] * to_m;
+  return d;
+}
+
 }  // namespace hippo

@@ -17,4 +17,9 @@ struct RgbdFrame {
   void Check() const;
 };
 
+// Depth in metres from raw sensor counts: counts × depth_scale_mm / 1000
+// (BOP's `depth_scale`), in float exactly as the BOP reader does, so that a
+// frame built from the same PNG elsewhere (the Python module) is identical.
+DepthImage DepthFromRaw(const Image<uint16_t>& raw, double depth_scale_mm);
+
 }  // namespace hippo
