@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# End-to-end table of issue 5: `hippo synth orbit` (300 frames, D435-like noise) of each YCB mesh in
+# ../shared/data, then `hippo track` (builtin prior, dataset masks) with 1 / 25 / 36 / 64 viewpoints.
+# Prints a markdown table: ADD / ADD-S AUC (first-frame aligned), final and prior Chamfer x1e3,
+# tracking fps overall and while an update runs, updates, peak RSS.
+# Usage: bench/pipeline_table.sh [OUT=/tmp/pipeline_bench]   Env: HIPPO, HIPPO_DATA_DIR, FRAMES, VIEWS.
+set -euo pipefail
+OUT=${1:-/tmp/pipeline_bench}
+ROOT=$(cd "$(dirname "$0")/.." && pwd)
+H=${HIPPO:-$ROOT/build/hippo}
+DATA=${HIPPO_DATA_DIR:-$ROOT/../shared/data}
+FRAMES=${FRAMES:-300}
+VIEWS=${VIEWS:-"1 25 36 64"}
+mkdir -p "$OUT"
+meshes=("$DATA"/ycb_textured/*/*_textured.obj "$DATA/ycbv_models/obj_000015.ply")
+for m in "${meshes[@]}"; do
+  name=$(basename "$(dirname "$m")"); [[ $m == *obj_000015.ply ]] && name=035_power_drill
+  [[ -d $OUT/$name/scene ]] || "$H" synth --mesh "$m" --trajectory orbit --frames "$FRAMES" --noise \
+      --out "$OUT/$name/scene" >/dev/null
+  for v in $VIEWS; do
+    [[ -f $OUT/$name/v$v/summary.json ]] || "$H" track --quiet --scene "$OUT/$name/scene" --viewpoints "$v" \
+        --report-every 50 --out "$OUT/$name/v$v" >/dev/null || true
+  done
+done
+/usr/bin/python3 - "$OUT" $VIEWS <<'PY'
+import json, os, sys, statistics as st
+out, views = sys.argv[1], sys.argv[2:]
+print("| object | N | ADD AUC | ADD-S AUC | CD prior | CD final | fps | fps during updates | updates | peak RSS MiB | status |")
+print("|---|---|---|---|---|---|---|---|---|---|---|")
+for name in sorted(os.listdir(out)):
+    for v in views:
+        d = os.path.join(out, name, "v" + v)
+        if not os.path.exists(os.path.join(d, "summary.json")): continue
+        s = json.load(open(os.path.join(d, "summary.json")))
+        t = json.load(open(os.path.join(d, "timings.json")))
+        frames = [f for f in t["frames"] if f["status"] != "not_started"]
+        busy = set()
+        for u in t["updates"]:
+            busy.update(range(u["started_frame_index"], u["swapped_frame_index"]))
+        during = [f["track_ms"] + f["wait_ms"] for i, f in enumerate(frames) if i in busy]
+        fps_during = 1000 / st.median(during) if during else float("nan")
+        print("| %s | %s | %.2f | %.2f | %.2f | %.2f | %.0f | %.0f | %d | %.0f | %s |" % (
+            name, v, s.get("add_auc", float("nan")), s.get("adds_auc", float("nan")),
+            s.get("cd_x1e3_prior", float("nan")), s.get("cd_x1e3_final", float("nan")),
+            s["track_fps"], fps_during, s["mesh_updates"], s["peak_rss_mib"], s["status"]))
+PY
