@@ -25,8 +25,8 @@ done
 /usr/bin/python3 - "$OUT" $VIEWS <<'PY'
 import json, os, sys, statistics as st
 out, views = sys.argv[1], sys.argv[2:]
-print("| object | N | ADD AUC | ADD-S AUC | CD prior | CD final | fps | fps during updates | updates | peak RSS MiB | status |")
-print("|---|---|---|---|---|---|---|---|---|---|---|")
+print("| object | N | ADD AUC | ADD-S AUC | CD prior | CD final | fps | fps, no update running | fps, update running | updates | peak RSS MiB | status |")
+print("|---|---|---|---|---|---|---|---|---|---|---|---|")
 for name in sorted(os.listdir(out)):
     for v in views:
         d = os.path.join(out, name, "v" + v)
@@ -37,10 +37,12 @@ for name in sorted(os.listdir(out)):
         busy = set()
         for u in t["updates"]:
             busy.update(range(u["started_frame_index"], u["swapped_frame_index"]))
-        during = [f["track_ms"] + f["wait_ms"] for i, f in enumerate(frames) if i in busy]
-        fps_during = 1000 / st.median(during) if during else float("nan")
-        print("| %s | %s | %.2f | %.2f | %.2f | %.2f | %.0f | %.0f | %d | %.0f | %s |" % (
+        ms = [f["track_ms"] + f["wait_ms"] for f in frames]
+        during = [m for i, m in enumerate(ms) if i in busy]
+        idle = [m for i, m in enumerate(ms) if i not in busy]
+        fps = lambda x: 1000 / st.mean(x) if x else float("nan")
+        print("| %s | %s | %.2f | %.2f | %.2f | %.2f | %.0f | %.0f | %.0f | %d | %.0f | %s |" % (
             name, v, s.get("add_auc", float("nan")), s.get("adds_auc", float("nan")),
             s.get("cd_x1e3_prior", float("nan")), s.get("cd_x1e3_final", float("nan")),
-            s["track_fps"], fps_during, s["mesh_updates"], s["peak_rss_mib"], s["status"]))
+            fps(ms), fps(idle), fps(during), s["mesh_updates"], s["peak_rss_mib"], s["status"]))
 PY

@@ -87,6 +87,8 @@ void AddBenchUpdate(CLI::App* bench) {
     for (const auto& k : kfs) measured += k->points;
     nlohmann::json j = {{"measured_points", measured.points_.size()}, {"prior_points", prior.points_.size()},
                         {"keyframes", kfs.size()}, {"keyframe_prepare_ms_each", keyframe_ms}};
+    // Warm-up (first-use allocations, e.g. the meshing volume pool), not timed.
+    UpdateMesh(prior, kfs, uo);
     for (size_t n : a->points) {
       uo.max_points = n;
       const auto t0 = Clock::now();

@@ -5,6 +5,7 @@
 // dreamer or external prior failed); 2 bad input.
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <iostream>
 
@@ -40,13 +41,18 @@ int RunTrackToDir(const std::string& scene_dir, RunSceneOptions o, const std::st
   std::optional<Mesh> gt_model;
   if (model && fs::exists(*model)) gt_model = ReadMesh(*model);
   StagedDir out(out_dir);
+  const auto t0 = std::chrono::steady_clock::now();
   const RunSceneResult run = RunScene(scene, o, quiet ? std::function<void(int, int)>() : Progress);
-  const nlohmann::json s = WriteRunOutputs(out.path(), scene, run, o, gt_model ? &*gt_model : nullptr, oo, extra);
+  nlohmann::json more = extra;
+  // Wall time of the frame loop (reading, masks, tracking, updates), without outputs.
+  more["loop_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  nlohmann::json s = WriteRunOutputs(out.path(), scene, run, o, gt_model ? &*gt_model : nullptr, oo, more);
+  s["loop_s"] = more["loop_s"];
   out.Commit();
   nlohmann::json brief;
   for (const char* k : {"status", "message", "frames", "frames_with_pose", "frames_lost", "keyframes", "mesh_updates",
                         "track_fps", "first_mesh_ms", "add_auc", "adds_auc", "cd_x1e3_prior", "cd_x1e3_final",
-                        "peak_rss_mib"})
+                        "peak_rss_mib", "loop_s"})
     if (s.contains(k)) brief[k] = s[k];
   brief["out"] = out_dir;
   std::cout << brief.dump(1) << "\n";
@@ -81,6 +87,7 @@ void AddTrack(CLI::App& app) {
   cmd->add_option("--model", a->model, "GT mesh for ADD/Chamfer; default: the scene's models/ if present");
   cmd->add_option("--report-every", a->oo.report_every, "report panels every k-th frame")->capture_default_str();
   cmd->add_flag("--quiet", a->quiet, "no progress bar");
+  cmd->add_flag("!--no-report", a->oo.report, "skip report/");
   cmd->add_option("--out", a->out, "output folder")->required();
   cmd->callback([a] {
     a->o.pipeline.dreamer.backend = a->prior;

@@ -39,10 +39,14 @@ def read_csv_poses(path):
 
 def test_python_equals_cli(scene, tmp_path):
     out = tmp_path / "cli"
-    subprocess.run([CLI, "track", "--quiet", "--scene", scene, "--out", str(out)], check=True,
-                   capture_output=True)
+    # Reproducible swaps (an update swaps in 10 frames after it started) so
+    # that both runs see the same meshes at the same frames.
+    subprocess.run([CLI, "track", "--quiet", "--swap-after", "10", "--scene", scene, "--out", str(out)],
+                   check=True, capture_output=True)
     cli = read_csv_poses(out / "poses.csv")
-    py, p = track_sequence.run(scene, 1)
+    opts = hippo.PipelineOptions()
+    opts.swap_after_frames = 10
+    py, p = track_sequence.run(scene, 1, opts)
     assert len(py) == len(cli) == 40
     for im_id, pose, _, _ in py:
         assert np.max(np.abs(pose - cli[im_id])) < 1e-9, im_id

@@ -25,10 +25,11 @@ struct PipelineOptions {
   UpdateOptions update;
   bool updates = true;          // false: track with the dreamer's mesh only
   // When an update started at frame k is swapped into the tracker:
+  //  −1 (default): at the first frame after it is done: tracking never
+  //       waits (paper §III-C; what a live camera needs);
   //  ≥ 0: at frame k + swap_after_frames, waiting for it if it is not done
-  //       (reproducible: the same frames see the same mesh on every run);
-  //  −1:  at the first frame after it is done (live cameras, never waits).
-  int swap_after_frames = 15;
+  //       (reproducible: the same frames see the same mesh on every run).
+  int swap_after_frames = -1;
   void Check() const;
   nlohmann::json ToJson() const;
 };

@@ -203,7 +203,15 @@ void WriteReport(const std::filesystem::path& dir, const ReportInput& in) {
           ".cap{font-size:12px;color:#444}</style></head><body>\n<h1>"
        << Escape(in.title) << "</h1>\n<h2>Summary</h2><table>\n";
   for (auto it = in.summary.begin(); it != in.summary.end(); ++it)
-    if (!it.value().is_structured()) html << "<tr><th>" << Escape(it.key()) << "</th><td>" << Escape(it.value().dump()) << "</td></tr>\n";
+    if (!it.value().is_structured()) {
+      std::string v = it.value().is_string() ? it.value().get<std::string>() : it.value().dump();
+      if (it.value().is_number_float()) {
+        char b[32];
+        std::snprintf(b, sizeof b, "%.4g", it.value().get<double>());
+        v = b;
+      }
+      html << "<tr><th>" << Escape(it.key()) << "</th><td>" << Escape(v) << "</td></tr>\n";
+    }
   html << "</table>\n";
 
   // Plots.
