@@ -12,7 +12,7 @@ DATA=${HIPPO_DATA_DIR:-$ROOT/../shared/data}
 FRAMES=${FRAMES:-300}
 VIEWS=${VIEWS:-"1 25 36 64"}
 mkdir -p "$OUT"
-meshes=("$DATA"/ycb_textured/*/*_textured.obj "$DATA/ycbv_models/obj_000015.ply")
+meshes=("$DATA"/ycb_textured/*/*_textured.obj "$DATA"/ycb_textured/*/textured_simple_reoriented.obj "$DATA/ycbv_models/obj_000015.ply")
 for m in "${meshes[@]}"; do
   name=$(basename "$(dirname "$m")"); [[ $m == *obj_000015.ply ]] && name=035_power_drill
   [[ -d $OUT/$name/scene ]] || "$H" synth --mesh "$m" --trajectory orbit --frames "$FRAMES" --noise \
