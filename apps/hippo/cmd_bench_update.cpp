@@ -22,12 +22,12 @@
 #include "hippo/util/error.h"
 #include "hippo/util/files.h"
 #include "hippo/util/stats.h"
+#include "hippo/util/timer.h"
 
 namespace hippo::cli {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double Ms(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+using Clock = SteadyClock;
 
 struct Loop16 {
   BopScene scene;
@@ -82,7 +82,7 @@ void AddBenchUpdate(CLI::App* bench) {
     for (int id : l.ids)
       kfs.push_back(std::make_shared<const Keyframe>(MakeKeyframe(l.scene.LoadFrame(id), l.scene.LoadMask(id, 0),
                                                                   GtRelative(l.scene, id, d.cam_from_obj), id, uo)));
-    const double keyframe_ms = Ms(tk) / kfs.size();
+    const double keyframe_ms = MsSince(tk) / kfs.size();
     PointCloud measured;
     for (const auto& k : kfs) measured += k->points;
     nlohmann::json j = {{"measured_points", measured.points_.size()}, {"prior_points", prior.points_.size()},
@@ -93,14 +93,14 @@ void AddBenchUpdate(CLI::App* bench) {
       uo.max_points = n;
       const auto t0 = Clock::now();
       const UpdateResult r = UpdateMesh(prior, kfs, uo);
-      const double ours = Ms(t0);
+      const double ours = MsSince(t0);
       nlohmann::json row = {{"points", n}, {"hippo_ms", ours}, {"hippo_steps_ms", r.timings_ms},
                             {"hippo_ok", r.ok}};
       if (a->baseline) {
         // Open3D 0.16: FarthestPointDownSample, KDTreeFlann nearest search, Poisson depth 8.
         auto t = Clock::now();
         auto sampled = measured.FarthestPointDownSample(n);
-        const double fps_ms = Ms(t);
+        const double fps_ms = MsSince(t);
         t = Clock::now();
         PointCloud out = prior;
         open3d::geometry::KDTreeFlann tree(prior);
@@ -112,10 +112,10 @@ void AddBenchUpdate(CLI::App* bench) {
             out.colors_[idx[0]] = sampled->colors_[i];
             out.normals_[idx[0]] = sampled->normals_[i];
           }
-        const double kd_ms = Ms(t);
+        const double kd_ms = MsSince(t);
         t = Clock::now();
         auto [pm, dens] = open3d::geometry::TriangleMesh::CreateFromPointCloudPoisson(out, 8);
-        const double poisson_ms = Ms(t);
+        const double poisson_ms = MsSince(t);
         const double base = fps_ms + kd_ms + poisson_ms;
         row["open3d_ms"] = base;
         row["open3d_steps_ms"] = {{"fps", fps_ms}, {"kdtree_replace", kd_ms}, {"poisson_depth8", poisson_ms}};
@@ -152,7 +152,7 @@ void AddBenchUpdate(CLI::App* bench) {
     const RgbdFrame f0 = l.scene.LoadFrame(0);
     const DreamerResult d = Dream(f0, l.scene.LoadMask(0, 0), DreamerOptions());
     Require(d.ok(), "bench recon", std::string("dream failed: ") + d.message);
-    const double dream_ms = Ms(t0);
+    const double dream_ms = MsSince(t0);
     PointCloud prior = d.prior;
     prior.Transform(d.cam_from_obj.inverse().matrix());
     UpdateOptions uo;
@@ -192,15 +192,15 @@ void AddBenchUpdate(CLI::App* bench) {
         poses.push_back(pose);
         const auto tk = Clock::now();
         kfs.push_back(std::make_shared<const Keyframe>(MakeKeyframe(f, mask, pose, id, uo)));
-        keyframe_ms += Ms(tk);
+        keyframe_ms += MsSince(tk);
       }
       double ms = dream_ms, value = cd(d.mesh);
       nlohmann::json row = {{"frames", count}};
       if (count > 1) {
         const auto tu = Clock::now();
         const UpdateResult u = UpdateMesh(prior, kfs, uo);
-        row["update_ms"] = Ms(tu);
-        ms += keyframe_ms + Ms(tu);
+        row["update_ms"] = MsSince(tu);
+        ms += keyframe_ms + MsSince(tu);
         if (u.ok) value = cd(u.mesh);
         last = u.mesh;
         row["ok"] = u.ok;

@@ -3,14 +3,9 @@
 #include <chrono>
 
 #include "hippo/util/error.h"
+#include "hippo/util/timer.h"
 
 namespace hippo {
-
-namespace {
-double MsSince(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
-}
-}  // namespace
 
 void PipelineOptions::Check() const {
   dreamer.Check();
@@ -114,7 +109,7 @@ void Pipeline::SwapIn(double* wait_ms) {
 FrameResult Pipeline::TrackOnly(const RgbdFrame& frame, const MaskImage* mask) {
   FrameResult out;
   out.frame_index = next_frame_;
-  const auto t = std::chrono::steady_clock::now();
+  const auto t = SteadyClock::now();
   const TrackResult tr = tracker_->Track(frame, mask);
   out.track_ms = MsSince(t);
   out.cam_from_obj = tr.cam_from_obj;
@@ -127,33 +122,27 @@ FrameResult Pipeline::TrackOnly(const RgbdFrame& frame, const MaskImage* mask) {
 
 FrameResult Pipeline::Track(const RgbdFrame& frame, const MaskImage* mask) {
   Require(started(), "pipeline", "Track() called before a successful Start()");
-  FrameResult out;
-  out.frame_index = next_frame_;
   // A finished update goes in before this frame is tracked.
+  double wait_ms = 0;
   if (job_) {
     const bool due = options_.swap_after_frames >= 0
                          ? next_frame_ >= job_->started_frame + options_.swap_after_frames
                          : job_->done.wait_for(std::chrono::seconds(0)) == std::future_status::ready;
-    if (due) SwapIn(&out.wait_ms);
+    if (due) SwapIn(&wait_ms);
   }
   if (!job_ && !pending_.empty() && pending_.size() + keyframes_.size() > 1) StartJob();
 
-  const FrameResult tr = TrackOnly(frame, mask);
-  out.mesh_version = tr.mesh_version;
-  out.track_ms = tr.track_ms;
-  out.cam_from_obj = tr.cam_from_obj;
-  out.score = tr.score;
-  out.status = tr.status;
-  out.fit = tr.fit;
+  FrameResult out = TrackOnly(frame, mask);
+  out.wait_ms = wait_ms;
 
   // Viewpoint sphere (§III-C): only a confident track adds measurements.
-  if (options_.updates && tr.status == TrackStatus::kTracking) {
-    const int v = sphere_.Keyframe(tr.cam_from_obj);
+  if (options_.updates && out.status == TrackStatus::kTracking) {
+    const int v = sphere_.Keyframe(out.cam_from_obj);
     if (v >= 0) {
       sphere_.Occupy(v);
       out.keyframe = true;
       out.viewpoint = v;
-      pending_.push_back({frame, mask ? *mask : MaskImage(), tr.cam_from_obj, next_frame_});
+      pending_.push_back({frame, mask ? *mask : MaskImage(), out.cam_from_obj, next_frame_});
       if (!job_) StartJob();
     }
   }

@@ -21,16 +21,6 @@ double PeakRssMiB() {
   return u.ru_maxrss / 1024.0;  // kB on Linux
 }
 
-namespace {
-
-std::string Id6(int im) {
-  char b[16];
-  std::snprintf(b, sizeof b, "%06d", im);
-  return b;
-}
-
-}  // namespace
-
 nlohmann::json WriteRunOutputs(const std::filesystem::path& dir, const BopScene& scene, const RunSceneResult& run,
                                const RunSceneOptions& o, const Mesh* gt_model, const OutputOptions& out,
                                const nlohmann::json& extra_options) {
@@ -45,11 +35,15 @@ nlohmann::json WriteRunOutputs(const std::filesystem::path& dir, const BopScene&
   fs::create_directories(dir / "meshes");
   // frame_index counts from the start frame; map it to image ids.
   std::vector<int> im_of_index;
-  for (const auto& f : run.frames)
-    if (f.status != "not_started") im_of_index.push_back(f.im_id);
+  Eigen::Isometry3d start_pose = Eigen::Isometry3d::Identity();  // cam_from_obj of the start frame
+  for (const auto& f : run.frames) {
+    if (f.status == "not_started") continue;
+    if (im_of_index.empty()) start_pose = f.result.cam_from_obj;
+    im_of_index.push_back(f.im_id);
+  }
   std::vector<std::string> labels;
   for (const auto& v : run.versions)
-    labels.push_back(v.version == 0 ? "prior" : "keyframe_" + Id6(im_of_index.at(v.newest_keyframe)));
+    labels.push_back(v.version == 0 ? "prior" : "keyframe_" + BopImageName(im_of_index.at(v.newest_keyframe), ""));
   for (size_t i = 0; i < run.versions.size(); ++i)
     WritePly(dir / "meshes" / (labels[i] + ".ply"), *run.versions[i].mesh);
   if (!run.versions.empty()) WritePly(dir / "mesh_final.ply", *run.versions.back().mesh);
@@ -108,9 +102,6 @@ nlohmann::json WriteRunOutputs(const std::filesystem::path& dir, const BopScene&
     const auto gi = scene.GtIndex(run.start_im_id, o.obj_id);
     if (gi) {
       const Eigen::Isometry3d gt0 = scene.gt().at(run.start_im_id)[*gi].cam_from_model;
-      Eigen::Isometry3d start_pose = Eigen::Isometry3d::Identity();
-      for (const auto& f : run.frames)
-        if (f.im_id == run.start_im_id) start_pose = f.result.cam_from_obj;
       auto cd = [&](const Mesh& m) {
         return CompareMeshes(TransformedCopy(m, GtFromPred(gt0, start_pose)), *gt_model).chamfer_x1e3;
       };
@@ -135,8 +126,7 @@ nlohmann::json WriteRunOutputs(const std::filesystem::path& dir, const BopScene&
     }
     for (size_t i = 0; i < run.versions.size(); ++i)
       in.meshes.push_back({run.versions[i].version, labels[i], run.versions[i].mesh.get()});
-    for (const auto& f : run.frames)
-      if (f.im_id == run.start_im_id) in.view_rotation = f.result.cam_from_obj.linear();
+    in.view_rotation = start_pose.linear();
     int n = 0;
     for (const auto& f : run.frames) {
       if (f.status == "not_started") continue;

@@ -5,14 +5,9 @@
 #include "hippo/io/image_io.h"
 #include "hippo/segment/segment.h"
 #include "hippo/util/error.h"
+#include "hippo/util/timer.h"
 
 namespace hippo {
-
-namespace {
-double MsSince(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
-}
-}  // namespace
 
 void RunSceneOptions::Check() const {
   Require(!mask.empty(), "run", "mask source is empty (gt | tabletop | folder)");

@@ -8,6 +8,7 @@
 #include "hippo/dreamer/cloud_ops.h"
 #include "hippo/eval/surface_sampling.h"
 #include "hippo/util/error.h"
+#include "hippo/util/timer.h"
 
 namespace hippo {
 
@@ -17,10 +18,6 @@ void SequenceOptions::Check() const {
 }
 
 namespace {
-
-double Ms(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 
 // Image ids showing the object, with their GT index, in order.
 std::vector<std::pair<int, int>> FramesWithObject(const BopScene& scene, int obj_id) {
@@ -51,7 +48,7 @@ SequenceResult TrackSceneFromGt(const BopScene& scene, const Mesh& mesh, const S
     if (o.use_gt_mask) mask = scene.LoadMask(im, k, true);
     const auto t0 = std::chrono::steady_clock::now();
     const TrackResult t = tracker.Track(f, o.use_gt_mask ? &mask : nullptr);
-    const double ms = Ms(t0);
+    const double ms = MsSince(t0);
     res.poses.push_back({scene.scene_id(), im, o.obj_id, t.score, t.cam_from_obj, ms * 1e-3});
     res.status.push_back(ToString(t.status));
     res.ms.push_back(ms);
@@ -87,7 +84,7 @@ SequenceResult TrackSceneIcpBaseline(const BopScene& scene, const Mesh& mesh, in
       T.matrix() = icp.transformation_;
       pose = T.inverse() * pose;
     }
-    const double ms = Ms(t0);
+    const double ms = MsSince(t0);
     res.poses.push_back({scene.scene_id(), im, obj_id, 1.0, pose, ms * 1e-3});
     res.status.push_back("tracking");
     res.ms.push_back(ms);

@@ -7,6 +7,7 @@
 #include "hippo/update/fps.h"
 #include "hippo/util/error.h"
 #include "hippo/util/kdtree.h"
+#include "hippo/util/timer.h"
 
 namespace hippo {
 
@@ -47,10 +48,6 @@ Keyframe MakeKeyframe(const RgbdFrame& frame, const MaskImage& mask, const Eigen
 }
 
 namespace {
-
-double Ms(std::chrono::steady_clock::time_point a) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a).count();
-}
 
 void Append(PointCloud* to, const PointCloud& from, size_t i) {
   to->points_.push_back(from.points_[i]);
@@ -94,7 +91,7 @@ UpdateResult UpdateMesh(const PointCloud& prior, const std::vector<std::shared_p
     measured = *measured.SelectByIndex(keep);
   }
   r.sampled_points = measured.points_.size();
-  r.timings_ms["fps"] = Ms(t);
+  r.timings_ms["fps"] = MsSince(t);
   t = std::chrono::steady_clock::now();
 
   // Step two: replace the prior.
@@ -137,12 +134,12 @@ UpdateResult UpdateMesh(const PointCloud& prior, const std::vector<std::shared_p
       ++r.prior_kept;
     }
   }
-  r.timings_ms["replace"] = Ms(t);
+  r.timings_ms["replace"] = MsSince(t);
   t = std::chrono::steady_clock::now();
 
   // kCarve: the prior points (after the measured ones) are weak in meshing.
   r.mesh = MeshFromPoints(out, o.meshing, o.mode == ReplaceMode::kCarve ? r.sampled_points : out.points_.size());
-  r.timings_ms["mesh"] = Ms(t);
+  r.timings_ms["mesh"] = MsSince(t);
   if (r.mesh.triangles_.empty()) {
     r.status = "meshing_failed";
     return r;
