@@ -348,6 +348,7 @@ PYBIND11_MODULE(hippo, m) {
       .def_readwrite("silhouette_weight", &RefineOptions::silhouette_weight)
       .def_readwrite("coarse_crop_max", &RefineOptions::coarse_crop_max)
       .def_readwrite("coarse_triangles", &RefineOptions::coarse_triangles)
+      .def_readwrite("texture_max_px", &RefineOptions::texture_max_px)
       .def("check", &RefineOptions::Check);
   py::class_<RegisterOptions>(m, "RegisterOptions")
       .def(py::init<>())

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include "hippo/dreamer/dreamer.h"
 #include "hippo/eval/sequence_eval.h"
+#include "hippo/track/crop_render.h"
 #include "hippo/track/sequence.h"
 #include "hippo/io/bop.h"
 #include "hippo/io/mesh_io.h"
@@ -129,17 +130,27 @@ void AddBench(CLI::App& app) {
     so.obj_id = tb->obj_id;
     so.use_gt_mask = true;  // both trackers get the dataset mask
     const SequenceResult ours = TrackSceneFromGt(scene, mesh, so);
-    const SequenceResult icp = TrackSceneIcpBaseline(scene, mesh, tb->obj_id);
+    const SequenceResult icp = TrackSceneIcpBaseline(scene, mesh, tb->obj_id, IcpTarget::kModel);
+    const SequenceResult icp2 = TrackSceneIcpBaseline(scene, mesh, tb->obj_id, IcpTarget::kObserved);
     PoseEvalOptions po;
     po.obj_id = tb->obj_id;
     const PoseEvalResult eo = EvaluatePoses(scene.gt(), ours.poses, mesh, po);
     const PoseEvalResult ei = EvaluatePoses(scene.gt(), icp.poses, mesh, po);
-    const double mo = Median(ours.ms), mi = Median(icp.ms);
+    const PoseEvalResult ei2 = EvaluatePoses(scene.gt(), icp2.poses, mesh, po);
+    const double mo = Median(ours.ms), mi = Median(icp.ms), mi2 = Median(icp2.ms);
     nlohmann::json j = {
         {"frames", ours.poses.size()},
-        {"hippo", {{"add_auc", eo.add_auc}, {"adds_auc", eo.adds_auc}, {"median_ms", mo}, {"fps", 1000 / mo}}},
-        {"open3d_icp", {{"add_auc", ei.add_auc}, {"adds_auc", ei.adds_auc}, {"median_ms", mi}, {"fps", 1000 / mi}}},
-        {"speedup", mi / mo}};
+        {"hippo",
+         {{"add_auc", eo.add_auc}, {"adds_auc", eo.adds_auc}, {"median_ms", mo}, {"fps", 1000 / mo},
+          {"back_face_culling", CropRenderer(mesh, 512).culls_back_faces()}}},
+        {"open3d_icp",
+         {{"recipe", "observed -> model vertices with mesh normals"},
+          {"add_auc", ei.add_auc}, {"adds_auc", ei.adds_auc}, {"median_ms", mi}, {"fps", 1000 / mi}}},
+        {"open3d_icp_observed_target",
+         {{"recipe", "model vertices -> observed with EstimateNormals per frame"},
+          {"add_auc", ei2.add_auc}, {"adds_auc", ei2.adds_auc}, {"median_ms", mi2}, {"fps", 1000 / mi2}}},
+        {"speedup", mi / mo},
+        {"speedup_vs_observed_target", mi2 / mo}};
     std::cout << j.dump(1) << "\n";
   });
 }

@@ -56,11 +56,23 @@ Image<float> SquaredDistanceTo(const MaskImage& m, bool target) {
   const int n = std::max(w, h);
   std::vector<double> f(n), d(n), z(n + 1);
   std::vector<int> v(n);
+  // Columns: on a binary image the 1-D transform is the distance to the
+  // nearest target pixel above or below, found by two sweeps.
+  std::vector<int> up(h);
   for (int x = 0; x < w; ++x) {
-    f.resize(h), d.resize(h);
-    for (int y = 0; y < h; ++y) f[y] = (m.at(x, y) != 0) == target ? 0.0 : far;
-    Edt1d(f, &d, &v, &z);
-    for (int y = 0; y < h; ++y) out.at(x, y) = float(std::min(d[y], far));
+    int last = -1;
+    for (int y = 0; y < h; ++y) {
+      if ((m.at(x, y) != 0) == target) last = y;
+      up[y] = last;
+    }
+    last = -1;
+    for (int y = h - 1; y >= 0; --y) {
+      if ((m.at(x, y) != 0) == target) last = y;
+      int dist = -1;
+      if (up[y] >= 0) dist = y - up[y];
+      if (last >= 0 && (dist < 0 || last - y < dist)) dist = last - y;
+      out.at(x, y) = dist < 0 ? float(far) : float(dist) * float(dist);
+    }
   }
   for (int y = 0; y < h; ++y) {
     f.resize(w), d.resize(w);

@@ -41,18 +41,43 @@ Eigen::Vector3d SampleTexture(const open3d::geometry::Image& tex, double u, doub
   const double y = (1.0 - wrap(v)) * h - 0.5;
   const int x0 = int(std::floor(x)), y0 = int(std::floor(y));
   const double fx = x - x0, fy = y - y0;
-  auto px = [&](int xi, int yi, int c) {
-    xi = ((xi % w) + w) % w;
-    yi = std::clamp(yi, 0, h - 1);
-    return double(tex.data_[(size_t(yi) * w + xi) * ch + std::min(c, ch - 1)]);
-  };
+  // The four texel addresses once (wrap in u, clamp in v), then the channels.
+  const int xa = ((x0 % w) + w) % w, xb = (xa + 1) % w;
+  const int ya = std::clamp(y0, 0, h - 1), yb = std::clamp(y0 + 1, 0, h - 1);
+  const uint8_t* d = tex.data_.data();
+  const size_t i00 = (size_t(ya) * w + xa) * ch, i10 = (size_t(ya) * w + xb) * ch;
+  const size_t i01 = (size_t(yb) * w + xa) * ch, i11 = (size_t(yb) * w + xb) * ch;
+  const double w00 = (1 - fx) * (1 - fy), w10 = fx * (1 - fy), w01 = (1 - fx) * fy, w11 = fx * fy;
   Eigen::Vector3d rgb;
   for (int c = 0; c < 3; ++c) {
-    rgb[c] = ((1 - fx) * (1 - fy) * px(x0, y0, c) + fx * (1 - fy) * px(x0 + 1, y0, c) +
-              (1 - fx) * fy * px(x0, y0 + 1, c) + fx * fy * px(x0 + 1, y0 + 1, c)) /
-             255.0;
+    const int k = std::min(c, ch - 1);
+    rgb[c] = (w00 * d[i00 + k] + w10 * d[i10 + k] + w01 * d[i01 + k] + w11 * d[i11 + k]) / 255.0;
   }
   return rgb;
+}
+
+open3d::geometry::Image ShrinkTexture(const open3d::geometry::Image& tex, int max_side) {
+  Require(max_side >= 1, "ShrinkTexture", "max_side must be >= 1");
+  int f = 1;
+  while (std::max(tex.width_, tex.height_) / f > max_side && tex.width_ % (2 * f) == 0 &&
+         tex.height_ % (2 * f) == 0)
+    f *= 2;
+  if (f == 1 || tex.bytes_per_channel_ != 1) return tex;
+  // Box filter over f × f texels: the texture seen from a crop is minified,
+  // and the mean is what a pixel sees (no aliasing).
+  open3d::geometry::Image out;
+  const int ch = tex.num_of_channels_;
+  out.Prepare(tex.width_ / f, tex.height_ / f, ch, 1);
+  for (int y = 0; y < out.height_; ++y)
+    for (int x = 0; x < out.width_; ++x)
+      for (int c = 0; c < ch; ++c) {
+        int sum = 0;
+        for (int dy = 0; dy < f; ++dy)
+          for (int dx = 0; dx < f; ++dx)
+            sum += tex.data_[(size_t(y * f + dy) * tex.width_ + x * f + dx) * ch + c];
+        out.data_[(size_t(y) * out.width_ + x) * ch + c] = uint8_t((sum + f * f / 2) / (f * f));
+      }
+  return out;
 }
 
 std::vector<Eigen::Vector3d> BakeVertexColors(const Mesh& mesh) {

@@ -45,6 +45,9 @@ void WritePointCloud(const std::filesystem::path& path, const PointCloud& cloud)
 std::vector<Eigen::Vector3d> BakeVertexColors(const Mesh& mesh);
 
 // Bilinear texture lookup at (u, v) in OBJ convention, returning RGB in [0, 1].
+// The texture box-filtered by the power of two that brings its longer side to
+// at most max_side (unchanged if it is already small or not 8-bit).
+open3d::geometry::Image ShrinkTexture(const open3d::geometry::Image& texture, int max_side);
 Eigen::Vector3d SampleTexture(const open3d::geometry::Image& texture, double u, double v);
 
 namespace detail {

@@ -37,31 +37,54 @@ Crop MakeCrop(const Intrinsics& K, const Eigen::Isometry3d& cam_from_obj, const 
 }
 
 CropObservation WarpToCrop(const RgbdFrame& f, const Crop& c, const MaskImage* mask) {
-  const int n = c.camera.width;
   CropObservation out;
-  out.depth = DepthImage(n, n, 1, 0.f);
-  out.gray = Image<float>(n, n, 1, 0.f);
-  if (mask && !mask->empty()) out.mask = MaskImage(n, n, 1, 0);
+  WarpToCrop(f, c, mask, &out);
+  return out;
+}
+
+void WarpToCrop(const RgbdFrame& f, const Crop& c, const MaskImage* mask, CropObservation* out) {
+  const int n = c.camera.width;
+  auto reset = [n](auto& im, int channels) {
+    im.width = im.height = n, im.channels = channels;
+    im.data.assign(size_t(n) * n, 0);
+  };
+  reset(out->depth, 1);
+  reset(out->gray, 1);
+  if (mask && !mask->empty()) {
+    reset(out->mask, 1);
+  } else {
+    out->mask = MaskImage();
+  }
   const int W = f.depth.width, H = f.depth.height;
   const bool color = !f.color.empty();
+  const uint8_t* rgb = color ? f.color.data.data() : nullptr;
+  // Luma of an RGB pixel ×255 (BT.601, as Luma()).
+  const int CW = color ? f.color.width : 0;
+  auto luma = [rgb, CW](int x, int y) {
+    const uint8_t* p = rgb + (size_t(y) * CW + x) * 3;
+    return 0.299f * p[0] + 0.587f * p[1] + 0.114f * p[2];
+  };
   for (int j = 0; j < n; ++j) {
     const double v = c.v0 + (j + 0.5) / c.scale - 0.5;
+    const int vi = int(std::floor(v + 0.5));
+    if (vi < 0 || vi >= H) continue;
+    const int y0 = std::clamp(int(std::floor(v)), 0, H - 2);
+    const float fy = float(std::clamp(v - y0, 0.0, 1.0));
     for (int i = 0; i < n; ++i) {
       const double u = c.u0 + (i + 0.5) / c.scale - 0.5;
-      const int ui = int(std::floor(u + 0.5)), vi = int(std::floor(v + 0.5));
-      if (ui < 0 || vi < 0 || ui >= W || vi >= H) continue;
-      out.depth.at(i, j) = f.depth.at(ui, vi);
-      if (!out.mask.empty()) out.mask.at(i, j) = mask->at(ui, vi);
+      const int ui = int(std::floor(u + 0.5));
+      if (ui < 0 || ui >= W) continue;
+      out->depth.at(i, j) = f.depth.at(ui, vi);
+      if (!out->mask.empty()) out->mask.at(i, j) = mask->at(ui, vi);
       if (color) {
-        const int x0 = std::clamp(int(std::floor(u)), 0, W - 2), y0 = std::clamp(int(std::floor(v)), 0, H - 2);
-        const double fx = std::clamp(u - x0, 0.0, 1.0), fy = std::clamp(v - y0, 0.0, 1.0);
-        auto g = [&](int x, int y) { return Luma(f.color, x, y); };
-        out.gray.at(i, j) = float((1 - fx) * (1 - fy) * g(x0, y0) + fx * (1 - fy) * g(x0 + 1, y0) +
-                                  (1 - fx) * fy * g(x0, y0 + 1) + fx * fy * g(x0 + 1, y0 + 1));
+        const int x0 = std::clamp(int(std::floor(u)), 0, W - 2);
+        const float fx = float(std::clamp(u - x0, 0.0, 1.0));
+        out->gray.at(i, j) = ((1 - fx) * (1 - fy) * luma(x0, y0) + fx * (1 - fy) * luma(x0 + 1, y0) +
+                              (1 - fx) * fy * luma(x0, y0 + 1) + fx * fy * luma(x0 + 1, y0 + 1)) /
+                             255.f;
       }
     }
   }
-  return out;
 }
 
 }  // namespace hippo

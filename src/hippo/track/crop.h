@@ -34,5 +34,7 @@ struct CropObservation {
 };
 
 CropObservation WarpToCrop(const RgbdFrame& frame, const Crop& crop, const MaskImage* mask = nullptr);
+// The same into `out`, reusing its buffers.
+void WarpToCrop(const RgbdFrame& frame, const Crop& crop, const MaskImage* mask, CropObservation* out);
 
 }  // namespace hippo

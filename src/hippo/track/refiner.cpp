@@ -7,7 +7,6 @@
 
 #include "hippo/dreamer/hull_prior.h"
 #include "hippo/io/mesh_io.h"
-#include "hippo/synth/rasterizer.h"
 #include "hippo/util/error.h"
 
 namespace hippo {
@@ -19,6 +18,7 @@ void RefineOptions::Check() const {
   Require(gate_m > 0 && huber_m > 0 && inlier_m > 0 && color_weight >= 0, "refine", "bad thresholds");
   Require(search_px >= 0 && search_px <= 8, "refine", "search_px must be in [0, 8]");
   Require(normal_cos >= -1 && normal_cos <= 1, "refine", "normal_cos must be in [-1, 1]");
+  Require(texture_max_px >= 16, "refine", "texture_max_px must be >= 16");
 }
 
 Refiner::Refiner(const Mesh& mesh, const RefineOptions& options) : mesh_(mesh), options_(options) {
@@ -41,6 +41,8 @@ Refiner::Refiner(const Mesh& mesh, const RefineOptions& options) : mesh_(mesh), 
     coarse_mesh_ = mesh_;
   }
   for (const auto& v : mesh_.vertices_) radius_ = std::max(radius_, (v - center_).norm());
+  render_ = std::make_shared<const CropRenderer>(mesh_, options_.texture_max_px);
+  coarse_render_ = std::make_shared<const CropRenderer>(coarse_mesh_, options_.texture_max_px);
 }
 
 RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& init,
@@ -49,9 +51,6 @@ RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& in
 }
 
 namespace {
-
-// Intensity in [0, 1] of a rendered colour pixel.
-float Gray(const ColorImage& c, int x, int y) { return float(Luma(c, x, y)); }
 
 // d(pixel)/d(point) of the pinhole projection at camera-frame point p.
 Eigen::Matrix<double, 2, 3> ProjectionJacobian(const Intrinsics& K, const Eigen::Vector3d& p) {
@@ -64,6 +63,59 @@ struct Stats {
   double mean = 0, std = 1;
 };
 
+// Gauss–Newton normal equations H δ = -g accumulated as weighted rank-one
+// updates on the upper triangle (Eigen's 6×6 outer products with their
+// temporaries were a tenth of a tracked frame).
+struct NormalEquations {
+  double h[6][6] = {};
+  double g[6] = {};
+  void Add(const double* J, double w, double e) {
+    for (int i = 0; i < 6; ++i) {
+      const double wj = w * J[i];
+      g[i] += wj * e;
+      for (int k = i; k < 6; ++k) h[i][k] += wj * J[k];
+    }
+  }
+  void Add(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double w, double e) {
+    const double J[6] = {a.x(), a.y(), a.z(), b.x(), b.y(), b.z()};
+    Add(J, w, e);
+  }
+  Eigen::Matrix<double, 6, 6> H() const {
+    Eigen::Matrix<double, 6, 6> m;
+    for (int i = 0; i < 6; ++i)
+      for (int k = i; k < 6; ++k) m(i, k) = m(k, i) = h[i][k];
+    return m;
+  }
+  Eigen::Matrix<double, 6, 1> G() const { return Eigen::Map<const Eigen::Matrix<double, 6, 1>>(g); }
+};
+
+// Observed camera-frame points and normals of the crop, computed once per
+// crop rather than once per association candidate.
+struct ObservedSurface {
+  std::vector<Eigen::Vector3d> xyz;     // zero where there is no depth
+  std::vector<Eigen::Vector3d> normal;  // facing the camera; zero where not computable
+};
+
+void ComputeObservedSurface(const CropObservation& obs, const Intrinsics& K, ObservedSurface* out) {
+  const int S = K.width;
+  out->xyz.assign(size_t(S) * S, Eigen::Vector3d::Zero());
+  out->normal.assign(size_t(S) * S, Eigen::Vector3d::Zero());
+  for (int y = 0; y < S; ++y)
+    for (int x = 0; x < S; ++x)
+      if (const float z = obs.depth.at(x, y); z > 0) out->xyz[size_t(y) * S + x] = K.Backproject(x, y, z);
+  for (int y = 1; y < S - 1; ++y)
+    for (int x = 1; x < S - 1; ++x) {
+      const size_t i = size_t(y) * S + x;
+      const auto &l = out->xyz[i - 1], &r = out->xyz[i + 1], &u = out->xyz[i - S], &d = out->xyz[i + S];
+      if (out->xyz[i].z() <= 0 || l.z() <= 0 || r.z() <= 0 || u.z() <= 0 || d.z() <= 0) continue;
+      Eigen::Vector3d n = (d - u).cross(r - l);
+      if (!(n.norm() > 0)) continue;
+      n.normalize();
+      if (n.dot(out->xyz[i]) > 0) n = -n;  // face the camera, like the rendered normals
+      out->normal[i] = n;
+    }
+}
+
 }  // namespace
 
 RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& init, const MaskImage* mask,
@@ -75,14 +127,12 @@ RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& in
     res.status = "pose_not_finite";
     return res;
   }
-  ShadeOptions shade;
-  shade.shading = false;  // albedo: compared after normalisation, lighting aside
-  shade.normals = true;
   Eigen::Isometry3d T = init;
   const double max_rot = o.max_rotation_step_deg * M_PI / 180.0;
   int last_size = -1;
   Crop crop;
-  CropObservation obs;
+  thread_local CropObservation obs;  // reused buffers
+  thread_local ObservedSurface surf;
   Image<float> sil;  // signed distance to the mask boundary in the crop [px]
   int sil_size = -1;
   const int n_iter = std::max(o.iterations, 1);  // 0 iterations: score only
@@ -97,14 +147,15 @@ RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& in
         res.status = "crop_outside_image";
         return res;
       }
-      obs = WarpToCrop(frame, crop, mask);
+      WarpToCrop(frame, crop, mask, &obs);
+      ComputeObservedSurface(obs, crop.camera, &surf);
       last_size = co.size;
     }
     const Intrinsics& K = crop.camera;
     const int S = K.width;
-    Rasterizer raster(K);
-    raster.Add(S <= o.coarse_crop_max ? coarse_mesh_ : mesh_, T);
-    const RenderResult r = raster.Resolve(shade);
+    thread_local CropRender r;  // reused: a warm render allocates nothing
+    (S <= o.coarse_crop_max ? *coarse_render_ : *render_).Render(K, T, &r);
+    auto rdepth = [&](int x, int y) { return r.depth[size_t(y) * S + x]; };
 
     // Association and photometric normalisation over the overlap.
     FitScore fit;
@@ -112,7 +163,7 @@ RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& in
     int n_pair = 0, n_in = 0, inter = 0, uni = 0;
     for (int y = 0; y < S; ++y)
       for (int x = 0; x < S; ++x) {
-        const float zr = r.depth.at(x, y), zo = obs.depth.at(x, y);
+        const float zr = rdepth(x, y), zo = obs.depth.at(x, y);
         if (!obs.mask.empty()) {
           const bool a = zr > 0, b = obs.mask.at(x, y) != 0;
           inter += a && b, uni += a || b;
@@ -121,7 +172,7 @@ RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& in
         ++fit.rendered_px;
         if (zo <= 0 || std::abs(zr - zo) > o.inlier_m) continue;
         ++n_in;
-        const double gr = Gray(r.color, x, y), go = obs.gray.at(x, y);
+        const double gr = r.gray[size_t(y) * S + x], go = obs.gray.at(x, y);
         sr += gr, sr2 += gr * gr, so += go, so2 += go * go, sro += gr * go, ++n_pair;
       }
     if (fit.rendered_px < 30) {
@@ -149,8 +200,7 @@ RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& in
     // centre c (camera frame) so that rotation and translation decouple:
     // p' = c + R(ω)(p − c) + v ≈ p + ω × (p − c) + v.
     const Eigen::Vector3d c = T * center_;
-    Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
-    Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
+    NormalEquations ne;
     int used = 0;
     // Photometric term only once the geometry is close (the last iteration):
     // its basin is a few pixels wide, and far from it texture misleads.
@@ -165,13 +215,14 @@ RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& in
     if (color) {
       Image<float> rg(S, S, 1, 0.f);
       for (int y = 0; y < S; ++y)
-        for (int x = 0; x < S; ++x) rg.at(x, y) = Gray(r.color, x, y);
+        for (int x = 0; x < S; ++x) rg.at(x, y) = r.gray[size_t(y) * S + x];
       // Box means over the rendered pixels by summed-area tables: O(pixels).
-      std::vector<double> sum_o((S + 1) * (S + 1), 0.0), sum_r(sum_o), cnt(sum_o);
+      thread_local std::vector<double> sum_o, sum_r, cnt;  // reused: 200 kB each at 160 px
+      sum_o.assign(size_t(S + 1) * (S + 1), 0.0), sum_r.assign(sum_o.size(), 0.0), cnt.assign(sum_o.size(), 0.0);
       auto at = [S](std::vector<double>& v, int x, int y) -> double& { return v[size_t(y) * (S + 1) + x]; };
       for (int y = 0; y < S; ++y)
         for (int x = 0; x < S; ++x) {
-          const bool in = r.depth.at(x, y) > 0;
+          const bool in = rdepth(x, y) > 0;
           at(sum_o, x + 1, y + 1) = (in ? obs.gray.at(x, y) : 0.0) + at(sum_o, x, y + 1) + at(sum_o, x + 1, y) - at(sum_o, x, y);
           at(sum_r, x + 1, y + 1) = (in ? rg.at(x, y) : 0.0) + at(sum_r, x, y + 1) + at(sum_r, x + 1, y) - at(sum_r, x, y);
           at(cnt, x + 1, y + 1) = (in ? 1.0 : 0.0) + at(cnt, x, y + 1) + at(cnt, x + 1, y) - at(cnt, x, y);
@@ -194,55 +245,42 @@ RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& in
     }
     for (int y = 1; y < S - 1; ++y)
       for (int x = 1; x < S - 1; ++x) {
-        const float zr = r.depth.at(x, y);
+        const float zr = rdepth(x, y);
         if (zr <= 0) continue;
         const Eigen::Vector3d p = K.Backproject(x, y, zr);
         // Association: the nearest observed point among the pixels within
         // search_px of the projection (projective association widened a
         // little, so that points at edges pull the object sideways too).
-        Eigen::Vector3d q = Eigen::Vector3d::Zero();
+        size_t qi = 0;
         double best = o.gate_m * o.gate_m;
         bool found = false;
         for (int dy = -search; dy <= search; ++dy)
           for (int dx = -search; dx <= search; ++dx) {
             const int xx = x + dx, yy = y + dy;
             if (xx < 0 || yy < 0 || xx >= S || yy >= S) continue;
-            const float zo = obs.depth.at(xx, yy);
-            if (zo <= 0) continue;
-            const Eigen::Vector3d cand = K.Backproject(xx, yy, zo);
-            const double d2 = (cand - p).squaredNorm();
-            if (d2 < best) best = d2, q = cand, found = true;
+            const size_t j = size_t(yy) * S + xx;
+            if (surf.xyz[j].z() <= 0) continue;
+            const double d2 = (surf.xyz[j] - p).squaredNorm();
+            if (d2 < best) best = d2, qi = j, found = true;
           }
         if (!found) continue;
+        const Eigen::Vector3d& q = surf.xyz[qi];
         {
           // Normal compatibility: a side of the object must not latch onto
           // the table it stands on. Observed normal from the crop's depth.
-          const Eigen::Vector2d qq = K.Project(q);
-          const int qx = std::clamp(int(std::lround(qq.x())), 1, S - 2), qy = std::clamp(int(std::lround(qq.y())), 1, S - 2);
-          const float zl = obs.depth.at(qx - 1, qy), zr2 = obs.depth.at(qx + 1, qy), zu = obs.depth.at(qx, qy - 1),
-                      zd = obs.depth.at(qx, qy + 1);
-          if (zl > 0 && zr2 > 0 && zu > 0 && zd > 0) {
-            const Eigen::Vector3d dx3 = K.Backproject(qx + 1, qy, zr2) - K.Backproject(qx - 1, qy, zl);
-            const Eigen::Vector3d dy3 = K.Backproject(qx, qy + 1, zd) - K.Backproject(qx, qy - 1, zu);
-            Eigen::Vector3d no = dy3.cross(dx3);
-            const Eigen::Vector3d nr(r.normal.at(x, y, 0), r.normal.at(x, y, 1), r.normal.at(x, y, 2));
-            if (no.norm() > 0) {
-              no.normalize();
-              if (no.dot(q) > 0) no = -no;  // face the camera, like the rendered normals
-              if (no.dot(nr) < o.normal_cos) continue;
-            }
+          const Eigen::Vector3d& no = surf.normal[qi];
+          if (no.z() != 0 || no.x() != 0 || no.y() != 0) {
+            const Eigen::Vector3d nr = r.normal[size_t(y) * S + x].cast<double>();
+            if (no.dot(nr) < o.normal_cos) continue;
           }
-          if (!obs.mask.empty() && !obs.mask.at(qx, qy)) continue;  // only the object's pixels
+          if (!obs.mask.empty() && !obs.mask.data[qi]) continue;  // only the object's pixels
         }
-        const Eigen::Vector3d n(r.normal.at(x, y, 0), r.normal.at(x, y, 1), r.normal.at(x, y, 2));
+        const Eigen::Vector3d n = r.normal[size_t(y) * S + x].cast<double>();
         if (n.squaredNorm() < 0.5) continue;
         // Point-to-plane depth term.
         const double e = n.dot(p - q);
         const double w = std::abs(e) <= o.huber_m ? 1.0 : o.huber_m / std::abs(e);
-        Eigen::Matrix<double, 6, 1> J;
-        J << (p - c).cross(n), n;
-        H += w * J * J.transpose();
-        g += w * J * e;
+        ne.Add((p - c).cross(n), n, w, e);
         ++used;
         if (!color) continue;
         // Photometric term: normalised observed intensity at the moved
@@ -252,11 +290,8 @@ RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& in
         const Eigen::Vector2d grad(0.5 * (io(x + 1, y) - io(x - 1, y)), 0.5 * (io(x, y + 1) - io(x, y - 1)));
         const Eigen::Vector3d gp = ProjectionJacobian(K, p).transpose() * grad;
         const double s = o.color_weight;
-        Eigen::Matrix<double, 6, 1> Jc;
-        Jc << s * (p - c).cross(gp), s * gp;
         const double wc = std::abs(s * ec) <= o.huber_m ? 1.0 : o.huber_m / std::abs(s * ec);
-        H += wc * Jc * Jc.transpose();
-        g += wc * Jc * (s * ec);
+        ne.Add(s * (p - c).cross(gp), s * gp, wc, s * ec);
       }
     // Silhouette term (with a mask): the rendered occluding contour should lie
     // on the mask's boundary. Residual = signed distance to that boundary at
@@ -269,10 +304,10 @@ RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& in
       }
       for (int y = 1; y < S - 1; ++y)
         for (int x = 1; x < S - 1; ++x) {
-          const float zr = r.depth.at(x, y);
+          const float zr = rdepth(x, y);
           if (zr <= 0) continue;
-          const bool contour = r.depth.at(x - 1, y) <= 0 || r.depth.at(x + 1, y) <= 0 ||
-                               r.depth.at(x, y - 1) <= 0 || r.depth.at(x, y + 1) <= 0;
+          const bool contour = rdepth(x - 1, y) <= 0 || rdepth(x + 1, y) <= 0 ||
+                               rdepth(x, y - 1) <= 0 || rdepth(x, y + 1) <= 0;
           if (!contour) continue;
           const Eigen::Vector3d p = K.Backproject(x, y, zr);
           const double m_per_px = zr / K.fx;
@@ -281,11 +316,8 @@ RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& in
           const double e = o.silhouette_weight * (sil.at(x, y) + 0.5) * m_per_px;
           const Eigen::Vector2d grad(0.5 * (sil.at(x + 1, y) - sil.at(x - 1, y)), 0.5 * (sil.at(x, y + 1) - sil.at(x, y - 1)));
           const Eigen::Vector3d gp = o.silhouette_weight * m_per_px * (ProjectionJacobian(K, p).transpose() * grad);
-          Eigen::Matrix<double, 6, 1> Js;
-          Js << (p - c).cross(gp), gp;
           const double ws = std::abs(e) <= o.huber_m ? 1.0 : o.huber_m / std::abs(e);
-          H += ws * Js * Js.transpose();
-          g += ws * Js * e;
+          ne.Add((p - c).cross(gp), gp, ws, e);
         }
     }
     if (used < 20) {
@@ -295,6 +327,8 @@ RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& in
     // Damping keeps weakly constrained directions still (a face seen head-on
     // says nothing about sliding along it): a Marquardt term plus a floor of
     // 1 % of the mean rotation / translation curvature.
+    Eigen::Matrix<double, 6, 6> H = ne.H();
+    const Eigen::Matrix<double, 6, 1> g = ne.G();
     const double rot_floor = 1e-2 * H.diagonal().head<3>().mean() + 1e-12;
     const double trans_floor = 1e-2 * H.diagonal().tail<3>().mean() + 1e-12;
     H.diagonal() *= 1.0 + 1e-3;

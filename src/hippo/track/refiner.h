@@ -6,9 +6,11 @@
 // photometric term, with the rotation of each step clamped. Updates are
 // applied in the camera frame: cam_from_obj ← exp(δ) · cam_from_obj.
 #include <Eigen/Geometry>
+#include <memory>
 #include <string>
 
 #include "hippo/track/crop.h"
+#include "hippo/track/crop_render.h"
 #include "hippo/types/frame.h"
 #include "hippo/types/mesh.h"
 
@@ -29,6 +31,7 @@ struct RefineOptions {
   double silhouette_weight = 1.0;  // contour-to-mask-boundary term, used when a mask is given
   int coarse_crop_max = 96;        // crops up to this size render a decimated mesh [px]
   int coarse_triangles = 2000;     // triangle budget of that mesh
+  int texture_max_px = 512;        // textures are box-filtered down to this side (a crop minifies them)
   void Check() const;
 };
 
@@ -67,6 +70,7 @@ class Refiner {
  private:
   Mesh mesh_;
   Mesh coarse_mesh_;  // decimated copy for small crops (renders cost per triangle)
+  std::shared_ptr<const CropRenderer> render_, coarse_render_;
   RefineOptions options_;
   Eigen::Vector3d center_ = Eigen::Vector3d::Zero();
   double radius_ = 0;

@@ -56,8 +56,8 @@ SequenceResult TrackSceneFromGt(const BopScene& scene, const Mesh& mesh, const S
   return res;
 }
 
-SequenceResult TrackSceneIcpBaseline(const BopScene& scene, const Mesh& mesh, int obj_id, double voxel_m,
-                                     double max_dist_m) {
+SequenceResult TrackSceneIcpBaseline(const BopScene& scene, const Mesh& mesh, int obj_id, IcpTarget which,
+                                     double voxel_m, double max_dist_m) {
   namespace reg = open3d::pipelines::registration;
   const auto frames = FramesWithObject(scene, obj_id);
   Mesh m = mesh;
@@ -72,17 +72,26 @@ SequenceResult TrackSceneIcpBaseline(const BopScene& scene, const Mesh& mesh, in
     const MaskImage mask = scene.LoadMask(im, k, true);
     const auto t0 = std::chrono::steady_clock::now();
     const auto observed = BackprojectMasked(f, mask).VoxelDownSample(voxel_m);
-    PointCloud target = model;
-    target.Transform(pose.matrix());
-    if (observed->points_.size() >= 10) {
+    PointCloud placed = model;
+    placed.Transform(pose.matrix());
+    const reg::ICPConvergenceCriteria stop(1e-6, 1e-6, 30);
+    if (observed->points_.size() >= 10 && which == IcpTarget::kModel) {
       // ICP moves the observation onto the model at the current estimate,
       // T · observed ≈ model(pose), so the object is at T⁻¹ · pose.
-      const auto icp = reg::RegistrationICP(*observed, target, max_dist_m, Eigen::Matrix4d::Identity(),
-                                            reg::TransformationEstimationPointToPlane(),
-                                            reg::ICPConvergenceCriteria(1e-6, 1e-6, 30));
+      const auto icp = reg::RegistrationICP(*observed, placed, max_dist_m, Eigen::Matrix4d::Identity(),
+                                            reg::TransformationEstimationPointToPlane(), stop);
       Eigen::Isometry3d T;
       T.matrix() = icp.transformation_;
       pose = T.inverse() * pose;
+    } else if (observed->points_.size() >= 10) {
+      // The model moves onto the observation: T · model(pose) ≈ observed.
+      observed->EstimateNormals(open3d::geometry::KDTreeSearchParamHybrid(3 * voxel_m, 30));
+      observed->OrientNormalsTowardsCameraLocation(Eigen::Vector3d::Zero());
+      const auto icp = reg::RegistrationICP(placed, *observed, max_dist_m, Eigen::Matrix4d::Identity(),
+                                            reg::TransformationEstimationPointToPlane(), stop);
+      Eigen::Isometry3d T;
+      T.matrix() = icp.transformation_;
+      pose = T * pose;
     }
     const double ms = MsSince(t0);
     res.poses.push_back({scene.scene_id(), im, obj_id, 1.0, pose, ms * 1e-3});

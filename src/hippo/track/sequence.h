@@ -28,9 +28,14 @@ struct SequenceResult {
 // registration on it (init_register).
 SequenceResult TrackSceneFromGt(const BopScene& scene, const Mesh& mesh, const SequenceOptions& options);
 
-// Baseline: Open3D RegistrationICP (point-to-plane) of the masked depth
-// (GT mask, `voxel_m` voxels) to the model's points, from the previous pose.
+// Baselines: Open3D RegistrationICP (point-to-plane) between the masked depth
+// (GT mask, `voxel_m` voxels) and the model's vertices, from the previous pose.
+enum class IcpTarget {
+  kModel,     // observed → model: the model's mesh normals, nothing estimated per frame (the lean one)
+  kObserved,  // model → observed: the observation's normals estimated per frame (Open3D's tutorial recipe)
+};
 SequenceResult TrackSceneIcpBaseline(const BopScene& scene, const Mesh& mesh, int obj_id,
-                                     double voxel_m = 0.003, double max_dist_m = 0.02);
+                                     IcpTarget target = IcpTarget::kModel, double voxel_m = 0.003,
+                                     double max_dist_m = 0.02);
 
 }  // namespace hippo
