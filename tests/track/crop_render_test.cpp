@@ -67,18 +67,23 @@ Eigen::Isometry3d ViewOf(const Mesh& m, double az, double dist) {
       .inverse();
 }
 
+// The full-resolution render agrees with the rasteriser at azimuth `az`;
+// normals agree to cos ≥ min_normal_dot.
+void ExpectAgreement(const Mesh& mesh, double az, double min_normal_dot) {
+  const Agreement a = Compare(mesh, ViewOf(mesh, az, 0.6), 4096);
+  ASSERT_GT(a.covered_ref, 1000);
+  // Edge pixels may flip between the float and the double rasteriser.
+  EXPECT_LT(std::abs(a.covered - a.covered_ref), 0.01 * a.covered_ref) << az;
+  EXPECT_LT(a.max_dz, 1e-4) << az;
+  EXPECT_GT(a.min_normal_dot, min_normal_dot) << az;
+  // Full-resolution texture: the intensity is the rasteriser's luma.
+  EXPECT_LT(a.mean_dgray, 0.01) << az;
+}
+
 TEST(CropRender, MatchesTheRasteriserOnTheDemoObject) {
   const Mesh mesh = MakeDemoObject(24);  // closed and consistently wound: culled
   ASSERT_TRUE(CropRenderer(mesh, 512).culls_back_faces());
-  for (double az : {0.3, 1.9, 4.0}) {
-    const Agreement a = Compare(mesh, ViewOf(mesh, az, 0.6), 4096);
-    ASSERT_GT(a.covered_ref, 1000);
-    // Edge pixels may flip between the float and the double rasteriser.
-    EXPECT_LT(std::abs(a.covered - a.covered_ref), 0.01 * a.covered_ref) << az;
-    EXPECT_LT(a.max_dz, 1e-4) << az;
-    EXPECT_GT(a.min_normal_dot, 0.999) << az;
-    EXPECT_LT(a.mean_dgray, 0.01) << az;
-  }
+  for (double az : {0.3, 1.9, 4.0}) ExpectAgreement(mesh, az, 0.999);
 }
 
 TEST(CropRender, MatchesTheRasteriserOnATexturedYcbMesh) {
@@ -87,13 +92,7 @@ TEST(CropRender, MatchesTheRasteriserOnATexturedYcbMesh) {
       ReadMesh(test::SharedData() / "ycb_textured/004_sugar_box/004_sugar_box_textured.obj");
   ASSERT_TRUE(HasTexture(mesh));
   for (double az : {0.5, 2.5}) {
-    // Full-resolution texture: the intensity is the rasteriser's luma.
-    const Agreement a = Compare(mesh, ViewOf(mesh, az, 0.6), 4096);
-    ASSERT_GT(a.covered_ref, 1000);
-    EXPECT_LT(std::abs(a.covered - a.covered_ref), 0.01 * a.covered_ref) << az;
-    EXPECT_LT(a.max_dz, 1e-4) << az;
-    EXPECT_GT(a.min_normal_dot, 0.99) << az;
-    EXPECT_LT(a.mean_dgray, 0.01) << az;
+    ExpectAgreement(mesh, az, 0.99);
     // The box-filtered texture differs only by the filtering.
     EXPECT_LT(Compare(mesh, ViewOf(mesh, az, 0.6), 512).mean_dgray, 0.05) << az;
   }
