@@ -5,18 +5,9 @@
 # tracking fps overall and while an update runs, updates, peak RSS.
 # Usage: bench/pipeline_table.sh [OUT=/tmp/pipeline_bench]   Env: HIPPO, HIPPO_DATA_DIR, FRAMES, VIEWS.
 set -euo pipefail
-OUT=${1:-/tmp/pipeline_bench}
-ROOT=$(cd "$(dirname "$0")/.." && pwd)
-H=${HIPPO:-$ROOT/build/hippo}
-DATA=${HIPPO_DATA_DIR:-$ROOT/../shared/data}
-FRAMES=${FRAMES:-300}
 VIEWS=${VIEWS:-"1 25 36 64"}
-mkdir -p "$OUT"
-meshes=("$DATA"/ycb_textured/*/*_textured.obj "$DATA"/ycb_textured/*/textured_simple_reoriented.obj "$DATA/ycbv_models/obj_000015.ply")
-for m in "${meshes[@]}"; do
-  name=$(basename "$(dirname "$m")"); [[ $m == *obj_000015.ply ]] && name=035_power_drill
-  [[ -d $OUT/$name/scene ]] || "$H" synth --mesh "$m" --trajectory orbit --frames "$FRAMES" --noise \
-      --out "$OUT/$name/scene" >/dev/null
+source "$(dirname "$0")/orbit_scenes.sh"
+for name in "${NAMES[@]}"; do
   for v in $VIEWS; do
     [[ -f $OUT/$name/v$v/summary.json ]] || "$H" track --quiet --scene "$OUT/$name/scene" --viewpoints "$v" \
         --report-every 50 --out "$OUT/$name/v$v" >/dev/null || true

@@ -4,17 +4,8 @@
 # two Open3D 0.16 point-to-plane ICP recipes in the same run. Prints a markdown table.
 # Usage: bench/track_table.sh [OUT=/tmp/pipeline_bench]   Env: HIPPO, HIPPO_DATA_DIR, FRAMES.
 set -euo pipefail
-OUT=${1:-/tmp/pipeline_bench}
-ROOT=$(cd "$(dirname "$0")/.." && pwd)
-H=${HIPPO:-$ROOT/build/hippo}
-DATA=${HIPPO_DATA_DIR:-$ROOT/../shared/data}
-FRAMES=${FRAMES:-300}
-mkdir -p "$OUT"
-meshes=("$DATA"/ycb_textured/*/*_textured.obj "$DATA/ycbv_models/obj_000015.ply")
-for m in "${meshes[@]}"; do
-  name=$(basename "$(dirname "$m")"); [[ $m == *obj_000015.ply ]] && name=035_power_drill
-  [[ -d $OUT/$name/scene ]] || "$H" synth --mesh "$m" --trajectory orbit --frames "$FRAMES" --noise \
-      --out "$OUT/$name/scene" >/dev/null
+source "$(dirname "$0")/orbit_scenes.sh"
+for name in "${NAMES[@]}"; do
   "$H" bench track --scene "$OUT/$name/scene" --obj-id 1 > "$OUT/$name/bench_track.json"
 done
 /usr/bin/python3 - "$OUT" <<'PY'
