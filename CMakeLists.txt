@@ -15,6 +15,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PNG REQUIRED)
 find_package(Threads REQUIRED)
+find_package(OpenMP REQUIRED)  # the register hypotheses and the tracker's crop loops
 
 # Core library: one folder per pipeline stage under src/hippo/.
 file(GLOB HIPPO_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/hippo/*/*.cpp)
@@ -23,7 +24,7 @@ target_include_directories(hippo_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
 # PIC: the Python module links the same library.
 set_target_properties(hippo_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(hippo_core PUBLIC Eigen3::Eigen Open3D::Open3D nlohmann_json::nlohmann_json
-                                        PRIVATE PNG::PNG Threads::Threads)
+                                        PRIVATE PNG::PNG Threads::Threads OpenMP::OpenMP_CXX)
 target_compile_options(hippo_core PRIVATE -Wall -Wextra)
 
 # CLI: a thin table of subcommands over the library.

@@ -17,6 +17,7 @@ void AddDream(CLI::App& app);
 void AddStandinPrior(CLI::App& app);
 void AddTrackOnly(CLI::App& app);
 void AddBenchUpdate(CLI::App* bench);  // `bench update`, `bench recon`
+void AddBenchRegister(CLI::App* bench);
 void AddTrack(CLI::App& app);
 
 // `hippo track` into out_dir (staged); prints a brief JSON; returns the exit

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <omp.h>
+
 #include <random>
 
 #include "../test_data.h"
@@ -88,6 +90,38 @@ TEST(TrackRegister, EmptyMaskIsAStatus) {
   const RegisterResult r = Register(refiner, f, MaskImage(64, 48, 1, 0));
   EXPECT_FALSE(r.valid);
   EXPECT_EQ(r.status, "empty_mask");
+}
+
+}  // namespace
+}  // namespace hippo
+
+namespace hippo {
+namespace {
+
+// The hypotheses run on all threads; each lands in its own slot, so the
+// result must not depend on the thread count.
+TEST(TrackRegister, SameResultOnOneAndTwoThreads) {
+  Intrinsics K;
+  K.width = 640, K.height = 480, K.fx = K.fy = 615, K.cx = 319.5, K.cy = 239.5;
+  const Mesh model = MakeDemoObject();
+  const Refiner refiner(model, RefineOptions{});
+  Eigen::Isometry3d gt = Eigen::Isometry3d::Identity();
+  gt.linear() = Eigen::AngleAxisd(2.0, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  gt.translation() = Eigen::Vector3d(0.02, -0.01, 0.6) - gt.linear() * refiner.center();
+  Rasterizer raster(K);
+  raster.Add(model, gt);
+  const RenderResult rr = raster.Resolve();
+  RgbdFrame f;
+  f.camera = K, f.color = rr.color, f.depth = rr.depth;
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const RegisterResult one = Register(refiner, f, raster.Coverage(0));
+  omp_set_num_threads(2);
+  const RegisterResult two = Register(refiner, f, raster.Coverage(0));
+  omp_set_num_threads(threads);
+  ASSERT_TRUE(one.valid && two.valid);
+  EXPECT_EQ(one.cam_from_obj.matrix(), two.cam_from_obj.matrix());
+  EXPECT_EQ(one.fit.score, two.fit.score);
 }
 
 }  // namespace

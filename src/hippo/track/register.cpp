@@ -4,6 +4,8 @@
 #include <cmath>
 
 #include "hippo/util/error.h"
+#include "hippo/util/parallel.h"
+#include "hippo/util/timer.h"
 
 namespace hippo {
 
@@ -11,7 +13,8 @@ void RegisterOptions::Check() const {
   Require(icosphere_subdivisions >= 0 && icosphere_subdivisions <= 3, "register",
           "icosphere_subdivisions must be in [0, 3]");
   Require(inplane >= 1 && inplane <= 72 && keep >= 1, "register", "bad hypothesis counts");
-  Require(coarse_crop >= 16 && coarse_iterations >= 0 && fine_iterations >= 0, "register", "bad refinement settings");
+  Require(coarse_crop >= 16 && coarse_iterations >= 0 && fine_iterations >= 0, "register",
+          "bad refinement settings");
 }
 
 std::vector<Eigen::Matrix3d> RotationHypotheses(const RegisterOptions& o) {
@@ -26,12 +29,14 @@ std::vector<Eigen::Matrix3d> RotationHypotheses(const RegisterOptions& o) {
     // towards the camera is `view` (object frame).
     const Eigen::Vector3d view = v.normalized();
     const Eigen::Vector3d z = -view;  // camera z axis in the object frame
-    Eigen::Vector3d helper = std::abs(z.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
+    Eigen::Vector3d helper =
+        std::abs(z.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
     const Eigen::Vector3d x = helper.cross(z).normalized(), y = z.cross(x);
     Eigen::Matrix3d obj_from_cam;
     obj_from_cam << x, y, z;
     for (int k = 0; k < o.inplane; ++k) {
-      const Eigen::Matrix3d roll = Eigen::AngleAxisd(2 * M_PI * k / o.inplane, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      const Eigen::Matrix3d roll =
+          Eigen::AngleAxisd(2 * M_PI * k / o.inplane, Eigen::Vector3d::UnitZ()).toRotationMatrix();
       out.push_back(roll * obj_from_cam.transpose());  // cam_from_obj
     }
   }
@@ -42,7 +47,8 @@ RegisterResult Register(const Refiner& refiner, const RgbdFrame& frame, const Ma
                         const RegisterOptions& o) {
   o.Check();
   frame.Check();
-  Require(mask.SameSize(frame.camera.width, frame.camera.height), "register", "mask and frame sizes differ");
+  Require(mask.SameSize(frame.camera.width, frame.camera.height), "register",
+          "mask and frame sizes differ");
   RegisterResult res;
   // Translation: the mask's box centre at the median masked depth, pushed
   // back by half the radius (the visible surface is in front of the centre).
@@ -60,7 +66,8 @@ RegisterResult Register(const Refiner& refiner, const RgbdFrame& frame, const Ma
   }
   std::nth_element(z.begin(), z.begin() + z.size() / 2, z.end());
   const double depth = z[z.size() / 2] + 0.5 * refiner.radius();
-  const Eigen::Vector3d center_cam = frame.camera.Backproject(0.5 * (x0 + x1), 0.5 * (y0 + y1), depth);
+  const Eigen::Vector3d center_cam =
+      frame.camera.Backproject(0.5 * (x0 + x1), 0.5 * (y0 + y1), depth);
 
   const auto rotations = RotationHypotheses(o);
   res.hypotheses = int(rotations.size());
@@ -73,36 +80,48 @@ RegisterResult Register(const Refiner& refiner, const RgbdFrame& frame, const Ma
     double score;
   };
   std::vector<Candidate> cands;
-  for (const auto& R : rotations) {
+  const auto t_coarse = SteadyClock::now();
+  // Hypotheses are independent: refine them on all threads, each into its
+  // own slot, so that the ranking does not depend on the scheduling.
+  std::vector<RefineResult> coarse_res(rotations.size());
+  ParallelFor(int(rotations.size()), [&](int i) {
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    T.linear() = R;
-    T.translation() = center_cam - R * refiner.center();
-    const RefineResult r = refiner.Refine(frame, T, &mask, coarse);
+    T.linear() = rotations[i];
+    T.translation() = center_cam - rotations[i] * refiner.center();
+    coarse_res[i] = refiner.Refine(frame, T, &mask, coarse);
+  });
+  for (const RefineResult& r : coarse_res)
     if (r.valid) cands.push_back({r.cam_from_obj, r.fit.score});
-  }
+  res.coarse_ms = MsSince(t_coarse);
   if (cands.empty()) {
     res.status = "no_hypothesis_in_view";
     return res;
   }
-  std::sort(cands.begin(), cands.end(), [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
+  std::stable_sort(cands.begin(), cands.end(),
+                   [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
   cands.resize(std::min<size_t>(cands.size(), size_t(o.keep)));
   RefineOptions fine = refiner.options();
   fine.iterations = o.fine_iterations;
-  double best = -1;
-  for (const Candidate& c : cands) {
-    const RefineResult r = refiner.Refine(frame, c.pose, &mask, fine);
-    if (!r.valid) continue;
+  RefineOptions score_only = fine;
+  score_only.iterations = 0;
+  const auto t_fine = SteadyClock::now();
+  std::vector<RefineResult> fine_res(cands.size()), scored(cands.size());
+  ParallelFor(int(cands.size()), [&](int i) {
+    fine_res[i] = refiner.Refine(frame, cands[i].pose, &mask, fine);
     // Score the refined pose itself (a 0-iteration pass renders it once).
-    RefineOptions score_only = fine;
-    score_only.iterations = 0;
-    const RefineResult s = refiner.Refine(frame, r.cam_from_obj, &mask, score_only);
-    if (s.valid && s.fit.score > best) {
-      best = s.fit.score;
-      res.cam_from_obj = r.cam_from_obj;
-      res.fit = s.fit;
+    if (fine_res[i].valid)
+      scored[i] = refiner.Refine(frame, fine_res[i].cam_from_obj, &mask, score_only);
+  });
+  double best = -1;
+  for (size_t i = 0; i < cands.size(); ++i) {
+    if (scored[i].valid && scored[i].fit.score > best) {
+      best = scored[i].fit.score;
+      res.cam_from_obj = fine_res[i].cam_from_obj;
+      res.fit = scored[i].fit;
       res.valid = true;
     }
   }
+  res.fine_ms = MsSince(t_fine);
   if (!res.valid) res.status = "refinement_failed";
   return res;
 }

@@ -27,6 +27,8 @@ struct RegisterResult {
   Eigen::Isometry3d cam_from_obj = Eigen::Isometry3d::Identity();
   FitScore fit;
   int hypotheses = 0;
+  double coarse_ms = 0;  // every hypothesis, small crop
+  double fine_ms = 0;    // the kept ones, full crop, and their scores
 };
 
 // `mask` is required (it gives the translation and the silhouette term).
