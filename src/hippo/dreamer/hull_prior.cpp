@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "hippo/util/error.h"
+#include "hippo/util/parallel.h"
 
 namespace hippo {
 
@@ -86,7 +87,8 @@ Image<float> SquaredDistanceTo(const MaskImage& m, bool target) {
 }  // namespace
 
 Image<float> SignedDistancePx(const MaskImage& mask) {
-  const Image<float> to_in = SquaredDistanceTo(mask, true), to_out = SquaredDistanceTo(mask, false);
+  Image<float> to_in, to_out;  // independent: one per thread
+  ParallelFor(2, [&](int i) { (i == 0 ? to_in : to_out) = SquaredDistanceTo(mask, i == 0); });
   Image<float> sd(mask.width, mask.height, 1, 0.f);
   for (size_t i = 0; i < sd.data.size(); ++i)
     sd.data[i] = mask.data[i] ? -std::sqrt(to_out.data[i]) + 0.5f : std::sqrt(to_in.data[i]) - 0.5f;

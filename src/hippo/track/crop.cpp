@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "hippo/util/error.h"
+#include "hippo/util/parallel.h"
 
 namespace hippo {
 
@@ -64,27 +66,42 @@ void WarpToCrop(const RgbdFrame& f, const Crop& c, const MaskImage* mask, CropOb
     const uint8_t* p = rgb + (size_t(y) * CW + x) * 3;
     return 0.299f * p[0] + 0.587f * p[1] + 0.114f * p[2];
   };
-  for (int j = 0; j < n; ++j) {
-    const double v = c.v0 + (j + 0.5) / c.scale - 0.5;
-    const int vi = int(std::floor(v + 0.5));
-    if (vi < 0 || vi >= H) continue;
-    const int y0 = std::clamp(int(std::floor(v)), 0, H - 2);
-    const float fy = float(std::clamp(v - y0, 0.0, 1.0));
-    for (int i = 0; i < n; ++i) {
-      const double u = c.u0 + (i + 0.5) / c.scale - 0.5;
-      const int ui = int(std::floor(u + 0.5));
-      if (ui < 0 || ui >= W) continue;
-      out->depth.at(i, j) = f.depth.at(ui, vi);
-      if (!out->mask.empty()) out->mask.at(i, j) = mask->at(ui, vi);
-      if (color) {
-        const int x0 = std::clamp(int(std::floor(u)), 0, W - 2);
-        const float fx = float(std::clamp(u - x0, 0.0, 1.0));
-        out->gray.at(i, j) = ((1 - fx) * (1 - fy) * luma(x0, y0) + fx * (1 - fy) * luma(x0 + 1, y0) +
-                              (1 - fx) * fy * luma(x0, y0 + 1) + fx * fy * luma(x0 + 1, y0 + 1)) /
-                             255.f;
+  // The sampling of a column is the same in every row: tabulate it once.
+  struct Column {
+    int ui, x0;  // nearest and left bilinear source column (ui < 0: outside)
+    float fx;
+  };
+  thread_local std::vector<Column> cols;
+  cols.resize(n);
+  for (int i = 0; i < n; ++i) {
+    const double u = c.u0 + (i + 0.5) / c.scale - 0.5;
+    const int ui = int(std::floor(u + 0.5));
+    const int x0 = std::clamp(int(std::floor(u)), 0, W - 2);
+    cols[i] = {ui >= 0 && ui < W ? ui : -1, x0, float(std::clamp(u - x0, 0.0, 1.0))};
+  }
+  const Column* col = cols.data();
+  ParallelBlocks(n, kCropBlocks, [&](int, int j0, int j1) {
+    for (int j = j0; j < j1; ++j) {
+      const double v = c.v0 + (j + 0.5) / c.scale - 0.5;
+      const int vi = int(std::floor(v + 0.5));
+      if (vi < 0 || vi >= H) continue;
+      const int y0 = std::clamp(int(std::floor(v)), 0, H - 2);
+      const float fy = float(std::clamp(v - y0, 0.0, 1.0));
+      for (int i = 0; i < n; ++i) {
+        const Column& k = col[i];
+        if (k.ui < 0) continue;
+        out->depth.at(i, j) = f.depth.at(k.ui, vi);
+        if (!out->mask.empty()) out->mask.at(i, j) = mask->at(k.ui, vi);
+        if (color) {
+          const int x0 = k.x0;
+          const float fx = k.fx;
+          out->gray.at(i, j) = ((1 - fx) * (1 - fy) * luma(x0, y0) + fx * (1 - fy) * luma(x0 + 1, y0) +
+                                (1 - fx) * fy * luma(x0, y0 + 1) + fx * fy * luma(x0 + 1, y0 + 1)) /
+                               255.f;
+        }
       }
     }
-  }
+  });
 }
 
 }  // namespace hippo

@@ -6,6 +6,7 @@
 
 #include "hippo/io/mesh_io.h"
 #include "hippo/util/error.h"
+#include "hippo/util/parallel.h"
 
 namespace hippo {
 
@@ -46,11 +47,15 @@ float Intensity(double r, double g, double b) { return float(0.299 * r + 0.587 *
 
 // Per-thread scratch of the rasteriser: reused so that a render allocates
 // nothing once warm (fresh pages cost more than the rendering here).
+struct ZBuffer {
+  std::vector<float> depth;
+  std::vector<int32_t> tri;
+  std::vector<float> l1, l2;  // screen-space weights of vertices 1 and 2
+};
 struct Scratch {
   std::vector<Eigen::Vector3f> cam;
   std::vector<float> sx, sy, iz;
-  std::vector<int32_t> tri;
-  std::vector<float> l1, l2;  // screen-space weights of vertices 1 and 2
+  ZBuffer part[2];  // the two halves of the triangle list, one per thread
 };
 
 }  // namespace
@@ -91,107 +96,141 @@ CropRenderer::CropRenderer(const Mesh& mesh, int texture_max_px) {
 
 void CropRenderer::Render(const Intrinsics& K, const Eigen::Isometry3d& cam_from_obj,
                           CropRender* out, double near_m) const {
-  thread_local Scratch s;
+  // The calling thread's scratch, shared with the loops' threads by
+  // reference (a thread_local named inside a lambda is the running thread's).
+  thread_local Scratch scratch;
+  Scratch& s = scratch;
   const int S = K.width;
   const size_t npx = size_t(S) * K.height;
   out->size = S;
-  out->depth.assign(npx, 0.f);
-  out->normal.assign(npx, Eigen::Vector3f::Zero());
-  out->gray.assign(npx, 0.f);
-  out->covered = 0;
-  s.tri.assign(npx, -1);
-  s.l1.resize(npx);
-  s.l2.resize(npx);
+  out->depth.resize(npx);
+  out->normal.resize(npx);
+  out->gray.resize(npx);
+  for (ZBuffer& z : s.part) {
+    z.depth.assign(npx, 0.f);
+    z.tri.assign(npx, -1);
+    z.l1.resize(npx);
+    z.l2.resize(npx);
+  }
   const Eigen::Matrix3f R = cam_from_obj.linear().cast<float>();
   const Eigen::Vector3f t = cam_from_obj.translation().cast<float>();
   const float fx = float(K.fx), fy = float(K.fy), cx = float(K.cx), cy = float(K.cy),
               near = float(near_m);
-  const size_t nv = v_.size();
+  const int nv = int(v_.size());
   s.cam.resize(nv), s.sx.resize(nv), s.sy.resize(nv), s.iz.resize(nv);
-  for (size_t i = 0; i < nv; ++i) {
-    const Eigen::Vector3f p = R * v_[i] + t;
-    s.cam[i] = p;
-    s.iz[i] = p.z() > near ? 1.f / p.z() : 0.f;
-    s.sx[i] = fx * p.x() * s.iz[i] + cx;
-    s.sy[i] = fy * p.y() * s.iz[i] + cy;
-  }
-  float* depth = out->depth.data();
-  for (int f = 0; f < int(tri_.size()); ++f) {
-    const int a = tri_[f][0], b = tri_[f][1], c = tri_[f][2];
-    if (s.iz[a] == 0.f || s.iz[b] == 0.f || s.iz[c] == 0.f) continue;
-    if (cull_sign_ != 0) {
-      // Back-facing: the outward normal points away from the camera.
-      const Eigen::Vector3f n = (s.cam[b] - s.cam[a]).cross(s.cam[c] - s.cam[a]);
-      if (cull_sign_ * n.dot(s.cam[a]) >= 0) continue;
+  ParallelBlocks(nv, kCropBlocks, [&](int, int i0, int i1) {
+    for (int i = i0; i < i1; ++i) {
+      const Eigen::Vector3f p = R * v_[i] + t;
+      s.cam[i] = p;
+      s.iz[i] = p.z() > near ? 1.f / p.z() : 0.f;
+      s.sx[i] = fx * p.x() * s.iz[i] + cx;
+      s.sy[i] = fy * p.y() * s.iz[i] + cy;
     }
-    const float x0f = s.sx[a], x1f = s.sx[b], x2f = s.sx[c];
-    const float y0f = s.sy[a], y1f = s.sy[b], y2f = s.sy[c];
-    const float area = (x1f - x0f) * (y2f - y0f) - (x2f - x0f) * (y1f - y0f);
-    if (std::abs(area) < 1e-12f) continue;
-    const int xa = std::max(0, int(std::ceil(std::min({x0f, x1f, x2f}))));
-    const int xb = std::min(S - 1, int(std::floor(std::max({x0f, x1f, x2f}))));
-    const int ya = std::max(0, int(std::ceil(std::min({y0f, y1f, y2f}))));
-    const int yb = std::min(K.height - 1, int(std::floor(std::max({y0f, y1f, y2f}))));
-    if (xa > xb || ya > yb) continue;
-    const float inv = 1.f / area;
-    // Edge functions (weights of vertices 1 and 2), affine in x and y.
-    const float e1x = -(y0f - y2f) * inv, e1y = (x0f - x2f) * inv;  // weight of b
-    const float e2x = -(y1f - y0f) * inv, e2y = (x1f - x0f) * inv;  // weight of c
-    const float e1c = ((x0f - x2f) * (ya - y2f) - (y0f - y2f) * (xa - x2f)) * inv;
-    const float e2c = ((x1f - x0f) * (ya - y0f) - (y1f - y0f) * (xa - x0f)) * inv;
-    const float iza = s.iz[a], izb = s.iz[b], izc = s.iz[c];
-    for (int y = ya; y <= yb; ++y) {
-      float w1 = e1c + e1y * (y - ya), w2 = e2c + e2y * (y - ya);
-      for (int x = xa; x <= xb; ++x, w1 += e1x, w2 += e2x) {
-        const float w0 = 1.f - w1 - w2;
-        if (w0 < 0 || w1 < 0 || w2 < 0) continue;
-        // 1/z is affine in screen space: perspective-correct depth.
-        const float z = 1.f / (w0 * iza + w1 * izb + w2 * izc);
-        const size_t i = size_t(y) * S + x;
-        if (depth[i] != 0.f && z >= depth[i]) continue;
-        depth[i] = z;
-        s.tri[i] = f;
-        s.l1[i] = w1, s.l2[i] = w2;
+  });
+  // Two z-buffers, each for alternate runs of triangles (halves would not
+  // balance: a scan's triangle order is spatial, so after culling one half
+  // can hold most of the visible ones). The merge keeps the nearer sample
+  // and, at equal depth, the lower triangle index: the same pixels as one
+  // pass over all triangles in order, on any number of threads.
+  const int nf = int(tri_.size());
+  constexpr int kRun = 256;
+  ParallelFor(2, [&](int part) {
+    ZBuffer& zb = s.part[part];
+    float* depth = zb.depth.data();
+    for (int run = part * kRun; run < nf; run += 2 * kRun)
+      for (int f = run; f < std::min(nf, run + kRun); ++f) {
+        const int a = tri_[f][0], b = tri_[f][1], c = tri_[f][2];
+        if (s.iz[a] == 0.f || s.iz[b] == 0.f || s.iz[c] == 0.f) continue;
+        if (cull_sign_ != 0) {
+          // Back-facing: the outward normal points away from the camera.
+          const Eigen::Vector3f n = (s.cam[b] - s.cam[a]).cross(s.cam[c] - s.cam[a]);
+          if (cull_sign_ * n.dot(s.cam[a]) >= 0) continue;
+        }
+        const float x0f = s.sx[a], x1f = s.sx[b], x2f = s.sx[c];
+        const float y0f = s.sy[a], y1f = s.sy[b], y2f = s.sy[c];
+        const float area = (x1f - x0f) * (y2f - y0f) - (x2f - x0f) * (y1f - y0f);
+        if (std::abs(area) < 1e-12f) continue;
+        const int xa = std::max(0, int(std::ceil(std::min({x0f, x1f, x2f}))));
+        const int xb = std::min(S - 1, int(std::floor(std::max({x0f, x1f, x2f}))));
+        const int ya = std::max(0, int(std::ceil(std::min({y0f, y1f, y2f}))));
+        const int yb = std::min(K.height - 1, int(std::floor(std::max({y0f, y1f, y2f}))));
+        if (xa > xb || ya > yb) continue;
+        const float inv = 1.f / area;
+        // Edge functions (weights of vertices 1 and 2), affine in x and y.
+        const float e1x = -(y0f - y2f) * inv, e1y = (x0f - x2f) * inv;  // weight of b
+        const float e2x = -(y1f - y0f) * inv, e2y = (x1f - x0f) * inv;  // weight of c
+        const float e1c = ((x0f - x2f) * (ya - y2f) - (y0f - y2f) * (xa - x2f)) * inv;
+        const float e2c = ((x1f - x0f) * (ya - y0f) - (y1f - y0f) * (xa - x0f)) * inv;
+        const float iza = s.iz[a], izb = s.iz[b], izc = s.iz[c];
+        for (int y = ya; y <= yb; ++y) {
+          float w1 = e1c + e1y * (y - ya), w2 = e2c + e2y * (y - ya);
+          for (int x = xa; x <= xb; ++x, w1 += e1x, w2 += e2x) {
+            const float w0 = 1.f - w1 - w2;
+            if (w0 < 0 || w1 < 0 || w2 < 0) continue;
+            // 1/z is affine in screen space: perspective-correct depth.
+            const float z = 1.f / (w0 * iza + w1 * izb + w2 * izc);
+            const size_t i = size_t(y) * S + x;
+            if (depth[i] != 0.f && z >= depth[i]) continue;
+            depth[i] = z;
+            zb.tri[i] = f;
+            zb.l1[i] = w1, zb.l2[i] = w2;
+          }
+        }
       }
-    }
-  }
+  });
   // Resolve each visible pixel once: perspective-correct barycentrics, then
   // normal and intensity.
   const bool textured = !tex_.empty();
-  for (size_t i = 0; i < npx; ++i) {
-    const int f = s.tri[i];
-    if (f < 0) continue;
-    ++out->covered;
-    const int a = tri_[f][0], b = tri_[f][1], c = tri_[f][2];
-    const float z = depth[i];
-    const float b1 = s.l1[i] * s.iz[b] * z, b2 = s.l2[i] * s.iz[c] * z, b0 = 1.f - b1 - b2;
-    Eigen::Vector3f n = R * (b0 * n_[a] + b1 * n_[b] + b2 * n_[c]);
-    const int x = int(i % S), y = int(i / S);
-    const Eigen::Vector3f ray((x - cx) / fx, (y - cy) / fy, 1.f);
-    if (n.dot(ray) > 0) n = -n;  // two-sided: face the camera
-    const float len = n.norm();
-    out->normal[i] = len > 0 ? Eigen::Vector3f(n / len) : Eigen::Vector3f::Zero();
-    if (!textured) {
-      out->gray[i] = b0 * vertex_gray_[a] + b1 * vertex_gray_[b] + b2 * vertex_gray_[c];
-      continue;
+  int covered[kCropBlocks] = {};
+  ParallelBlocks(int(npx), kCropBlocks, [&](int block, int i0, int i1) {
+    int n_covered = 0;  // a local count: a shared array would bounce its cache line
+    for (int i = i0; i < i1; ++i) {
+      const ZBuffer& z0 = s.part[0];
+      const ZBuffer& z1 = s.part[1];
+      const bool second = z1.tri[i] >= 0 && (z0.tri[i] < 0 || z1.depth[i] < z0.depth[i] ||
+                                             (z1.depth[i] == z0.depth[i] && z1.tri[i] < z0.tri[i]));
+      const ZBuffer& zb = second ? z1 : z0;
+      const int f = zb.tri[i];
+      out->depth[i] = 0.f, out->normal[i].setZero(), out->gray[i] = 0.f;
+      if (f < 0) continue;
+      ++n_covered;
+      const int a = tri_[f][0], b = tri_[f][1], c = tri_[f][2];
+      const float z = zb.depth[i];
+      out->depth[i] = z;
+      const float b1 = zb.l1[i] * s.iz[b] * z, b2 = zb.l2[i] * s.iz[c] * z, b0 = 1.f - b1 - b2;
+      Eigen::Vector3f n = R * (b0 * n_[a] + b1 * n_[b] + b2 * n_[c]);
+      const int x = int(i % S), y = int(i / S);
+      const Eigen::Vector3f ray((x - cx) / fx, (y - cy) / fy, 1.f);
+      if (n.dot(ray) > 0) n = -n;  // two-sided: face the camera
+      const float len = n.norm();
+      out->normal[i] = len > 0 ? Eigen::Vector3f(n / len) : Eigen::Vector3f::Zero();
+      if (!textured) {
+        out->gray[i] = b0 * vertex_gray_[a] + b1 * vertex_gray_[b] + b2 * vertex_gray_[c];
+        continue;
+      }
+      // Bilinear intensity, SampleTexture's convention (v = 0 at the bottom
+      // row, u wraps, v clamps).
+      const Eigen::Vector2f uv = b0 * uv_[3 * f] + b1 * uv_[3 * f + 1] + b2 * uv_[3 * f + 2];
+      const float u = (uv.x() >= 0 && uv.x() <= 1) ? uv.x() : uv.x() - std::floor(uv.x());
+      const float v = (uv.y() >= 0 && uv.y() <= 1) ? uv.y() : uv.y() - std::floor(uv.y());
+      const float tx = u * tex_w_ - 0.5f, ty = (1.f - v) * tex_h_ - 0.5f;
+      const int x0 = int(std::floor(tx)), y0 = int(std::floor(ty));
+      const float ax = tx - x0, ay = ty - y0;
+      // u is in [0, 1], so x0 is in [-1, tex_w_ - 1]: the wrap needs no modulo.
+      const int xa = x0 < 0 ? x0 + tex_w_ : x0 >= tex_w_ ? x0 - tex_w_ : x0;
+      const int xb = xa + 1 == tex_w_ ? 0 : xa + 1;
+      const int ya = std::clamp(y0, 0, tex_h_ - 1), yb = std::clamp(y0 + 1, 0, tex_h_ - 1);
+      const uint8_t* T = tex_.data();
+      const float g = (1 - ax) * (1 - ay) * T[size_t(ya) * tex_w_ + xa] +
+                      ax * (1 - ay) * T[size_t(ya) * tex_w_ + xb] +
+                      (1 - ax) * ay * T[size_t(yb) * tex_w_ + xa] +
+                      ax * ay * T[size_t(yb) * tex_w_ + xb];
+      out->gray[i] = g / 255.f;
     }
-    // Bilinear intensity, SampleTexture's convention (v = 0 at the bottom
-    // row, u wraps, v clamps).
-    const Eigen::Vector2f uv = b0 * uv_[3 * f] + b1 * uv_[3 * f + 1] + b2 * uv_[3 * f + 2];
-    const float u = (uv.x() >= 0 && uv.x() <= 1) ? uv.x() : uv.x() - std::floor(uv.x());
-    const float v = (uv.y() >= 0 && uv.y() <= 1) ? uv.y() : uv.y() - std::floor(uv.y());
-    const float tx = u * tex_w_ - 0.5f, ty = (1.f - v) * tex_h_ - 0.5f;
-    const int x0 = int(std::floor(tx)), y0 = int(std::floor(ty));
-    const float ax = tx - x0, ay = ty - y0;
-    const int xa = ((x0 % tex_w_) + tex_w_) % tex_w_, xb = (xa + 1) % tex_w_;
-    const int ya = std::clamp(y0, 0, tex_h_ - 1), yb = std::clamp(y0 + 1, 0, tex_h_ - 1);
-    const uint8_t* T = tex_.data();
-    const float g = (1 - ax) * (1 - ay) * T[size_t(ya) * tex_w_ + xa] +
-                    ax * (1 - ay) * T[size_t(ya) * tex_w_ + xb] +
-                    (1 - ax) * ay * T[size_t(yb) * tex_w_ + xa] +
-                    ax * ay * T[size_t(yb) * tex_w_ + xb];
-    out->gray[i] = g / 255.f;
-  }
+    covered[block] = n_covered;
+  });
+  out->covered = 0;
+  for (int c : covered) out->covered += c;
 }
 
 }  // namespace hippo

@@ -3,6 +3,7 @@
 // calls use). An exception thrown by `body` must not cross the OpenMP region
 // (that terminates the program): the first one is kept and rethrown after
 // the loop. Results are deterministic when `body(i)` writes only slot i.
+#include <cstdint>
 #include <exception>
 #include <mutex>
 
@@ -23,5 +24,18 @@ void ParallelFor(int n, Body&& body) {
   }
   if (error) std::rethrow_exception(error);
 }
+
+// [0, n) cut into `blocks` contiguous ranges, body(block, begin, end) run
+// in parallel. The cut depends on n and blocks only, not on the thread
+// count: a reduction that keeps one partial per block and sums the partials
+// in block order gives the same bits on any number of threads.
+template <typename Body>
+void ParallelBlocks(int n, int blocks, Body&& body) {
+  ParallelFor(blocks, [&](int b) { body(b, int(int64_t(n) * b / blocks), int(int64_t(n) * (b + 1) / blocks)); });
+}
+
+// Row blocks of the refiner's crop loops: enough for two to eight cores to
+// balance, few enough that a block is much more than the fork/join cost.
+constexpr int kCropBlocks = 8;
 
 }  // namespace hippo
