@@ -29,8 +29,10 @@ int RegisterRandomRotations(const Mesh& model, int trials, unsigned seed) {
   int ok = 0;
   for (int t = 0; t < trials; ++t) {
     Eigen::Isometry3d gt = Eigen::Isometry3d::Identity();
-    gt.linear() = Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized().toRotationMatrix();
-    gt.translation() = Eigen::Vector3d(0.05 * g(rng), 0.05 * g(rng), 0.6) - gt.linear() * refiner.center();
+    gt.linear() =
+        Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized().toRotationMatrix();
+    gt.translation() =
+        Eigen::Vector3d(0.05 * g(rng), 0.05 * g(rng), 0.6) - gt.linear() * refiner.center();
     Rasterizer raster(K);
     raster.Add(model, gt);
     const RenderResult rr = raster.Resolve();
@@ -40,7 +42,8 @@ int RegisterRandomRotations(const Mesh& model, int trials, unsigned seed) {
     EXPECT_TRUE(r.valid) << r.status;
     const double adds = err.Adds(r.cam_from_obj, gt);
     ok += adds < 0.01;
-    std::cout << "[ measured ] trial " << t << ": ADD-S " << adds * 1e3 << " mm, score " << r.fit.score << "\n";
+    std::cout << "[ measured ] trial " << t << ": ADD-S " << adds * 1e3 << " mm, score "
+              << r.fit.score << "\n";
   }
   return ok;
 }
@@ -73,7 +76,8 @@ TEST(TrackRegister, RealYcbvFramesWithGtMasks) {
       const PoseErrorModel err(ModelPointsForMetrics(model));
       const RegisterResult r = Register(refiner, f, scene.LoadMask(im, int(k), true));
       const double adds = err.Adds(r.cam_from_obj, g.cam_from_model);
-      std::cout << "[ measured ] image " << im << " object " << g.obj_id << ": ADD-S " << adds * 1e3 << " mm\n";
+      std::cout << "[ measured ] image " << im << " object " << g.obj_id << ": ADD-S " << adds * 1e3
+                << " mm\n";
       ok += adds < 0.01, ++n;
     }
   }
@@ -85,7 +89,8 @@ TEST(TrackRegister, EmptyMaskIsAStatus) {
   const Mesh model = MakeDemoObject();
   const Refiner refiner(model, RefineOptions{});
   RgbdFrame f;
-  f.camera.width = 64, f.camera.height = 48, f.camera.fx = f.camera.fy = 60, f.camera.cx = 32, f.camera.cy = 24;
+  f.camera.width = 64, f.camera.height = 48, f.camera.fx = f.camera.fy = 60, f.camera.cx = 32,
+  f.camera.cy = 24;
   f.depth = DepthImage(64, 48, 1, 0.5f);
   const RegisterResult r = Register(refiner, f, MaskImage(64, 48, 1, 0));
   EXPECT_FALSE(r.valid);

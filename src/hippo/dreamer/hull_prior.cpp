@@ -15,6 +15,8 @@ void HullOptions::Check() const {
   Require(resolution >= 8 && resolution <= 512, "hull prior", "resolution must be in [8, 512]");
   Require(silhouette_dilate_px >= 0 && depth_tol_m >= 0 && occluder_gap_m > 0, "hull prior",
           "bad tolerances");
+  Require(min_component_fraction >= 0 && min_component_fraction <= 1, "hull prior",
+          "min_component_fraction must be in [0, 1]");
 }
 
 namespace {
@@ -25,7 +27,9 @@ void Edt1d(const std::vector<double>& f, std::vector<double>* d, std::vector<int
            std::vector<double>* z) {
   const int n = int(f.size());
   const double inf = std::numeric_limits<double>::infinity();
-  auto cross = [&](int q, int p) { return ((f[q] + double(q) * q) - (f[p] + double(p) * p)) / (2.0 * (q - p)); };
+  auto cross = [&](int q, int p) {
+    return ((f[q] + double(q) * q) - (f[p] + double(p) * p)) / (2.0 * (q - p));
+  };
   int k = 0;
   (*v)[0] = 0;
   (*z)[0] = -inf;
@@ -85,6 +89,17 @@ Image<float> SquaredDistanceTo(const MaskImage& m, bool target) {
 }
 
 }  // namespace
+
+void RemoveSmallComponents(Mesh* mesh, double min_fraction) {
+  if (min_fraction <= 0 || mesh->triangles_.empty()) return;
+  const auto [cluster, count, area] = mesh->ClusterConnectedTriangles();
+  (void)area;
+  const size_t largest = *std::max_element(count.begin(), count.end());
+  std::vector<bool> drop(cluster.size());
+  for (size_t i = 0; i < cluster.size(); ++i) drop[i] = count[cluster[i]] < min_fraction * largest;
+  mesh->RemoveTrianglesByMask(drop);
+  mesh->RemoveUnreferencedVertices();
+}
 
 Image<float> SignedDistancePx(const MaskImage& mask) {
   Image<float> to_in, to_out;  // independent: one per thread
@@ -171,7 +186,8 @@ Mesh SymmetricHullMesh(const RgbdFrame& f, const MaskImage& silhouette, const Ma
         double gap1, gap2;
         double s = std::max(view_hull(X, &c1, &gap1), view_hull(Xm, &c2, &gap2));
         // The outermost layer is outside, so the surface always closes.
-        if (x == 0 || y == 0 || z == 0 || x == res - 1 || y == res - 1 || z == res - 1) s = std::max(s, trunc);
+        if (x == 0 || y == 0 || z == 0 || x == res - 1 || y == res - 1 || z == res - 1)
+          s = std::max(s, trunc);
         auto& vx = vol.voxels_[(size_t(x) * res + y) * res + z];
         vx.tsdf_ = float(std::clamp(s / trunc, -1.0, 1.0));
         vx.weight_ = 1.f;
@@ -182,7 +198,9 @@ Mesh SymmetricHullMesh(const RgbdFrame& f, const MaskImage& silhouette, const Ma
       }
   if (volume_m3) *volume_m3 = inside * voxel * voxel * voxel;
   if (inside == 0) return Mesh();
-  return *vol.ExtractTriangleMesh();
+  Mesh mesh = *vol.ExtractTriangleMesh();
+  RemoveSmallComponents(&mesh, o.min_component_fraction);
+  return mesh;
 }
 
 }  // namespace hippo

@@ -14,22 +14,25 @@
 namespace hippo {
 
 struct HullGeometry {
-  Eigen::Vector3d up;           // support-plane normal (camera frame)
-  double d = 0;                 // plane: up·x + d = 0
-  Eigen::Vector3d axis_point;   // a point on the symmetry axis (on the plane)
-  Eigen::Vector3d lo, hi;       // grid bounds in the camera frame [m]
+  Eigen::Vector3d up;          // support-plane normal (camera frame)
+  double d = 0;                // plane: up·x + d = 0
+  Eigen::Vector3d axis_point;  // a point on the symmetry axis (on the plane)
+  Eigen::Vector3d lo, hi;      // grid bounds in the camera frame [m]
 };
 
 struct HullOptions {
-  int resolution = 64;          // grid cells along the longest side
-  int silhouette_dilate_px = 1; // tolerance of the silhouette test [px]
-  double depth_tol_m = 0.004;   // the surface may lie this far in front of the depth [m]
+  int resolution = 64;           // grid cells along the longest side
+  int silhouette_dilate_px = 1;  // tolerance of the silhouette test [px]
+  double depth_tol_m = 0.004;    // the surface may lie this far in front of the depth [m]
   // Occlusion-aware silhouette: outside the mask, a voxel hidden behind
   // another object (a nearer measurement above the plane) is not carved.
   // Off by default: on the real YCB-V frames it helped the occluded sugar
   // box (CD 22 -> 10) but grew flaps on free-standing objects (can 5 -> 60).
   bool occlusion_aware = false;
-  double occluder_gap_m = 0.02; // a measurement this much nearer than X occludes it [m]
+  double occluder_gap_m = 0.02;  // a measurement this much nearer than X occludes it [m]
+  // Pieces of the hull mesh with fewer triangles than this fraction of the
+  // largest piece are dropped (0: keep all).
+  double min_component_fraction = 0.01;
   void Check() const;
 };
 
@@ -37,9 +40,15 @@ struct HullOptions {
 // (cleaned mask). Returns a coloured mesh in the camera frame (empty when
 // the hull is empty).
 // `volume_m3`, if given, receives the hull's volume (inside voxels).
-Mesh SymmetricHullMesh(const RgbdFrame& frame, const MaskImage& silhouette, const MaskImage& depth_mask,
-                       const HullGeometry& geometry, const HullOptions& options,
-                       double* volume_m3 = nullptr);
+Mesh SymmetricHullMesh(const RgbdFrame& frame, const MaskImage& silhouette,
+                       const MaskImage& depth_mask, const HullGeometry& geometry,
+                       const HullOptions& options, double* volume_m3 = nullptr);
+
+// Drops the connected pieces with fewer triangles than min_fraction of the
+// largest one's. An object is one piece; a voxel island that passed every
+// one-view test is an artefact of the single view (seen on the real chef
+// can: a 2 cm blob above the lid made the height 14 % too large).
+void RemoveSmallComponents(Mesh* mesh, double min_fraction);
 
 // Exact Euclidean distance transform (Felzenszwalb & Huttenlocher) of a mask:
 // signed distance in pixels to the mask boundary, negative inside.
