@@ -7,10 +7,18 @@
 #include <exception>
 #include <mutex>
 
+#include <omp.h>
+
 namespace hippo {
 
 template <typename Body>
 void ParallelFor(int n, Body&& body) {
+  if (n <= 1 || omp_in_parallel()) {
+    // Nested (e.g. a crop loop inside register's loop over hypotheses): the
+    // outer loop already has every thread, a team of one would be overhead.
+    for (int i = 0; i < n; ++i) body(i);
+    return;
+  }
   std::exception_ptr error;
   std::mutex error_mutex;
 #pragma omp parallel for schedule(dynamic, 1)
