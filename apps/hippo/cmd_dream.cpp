@@ -65,24 +65,31 @@ MaskImage ChooseMask(const BopScene& scene, const RgbdFrame& frame, const std::s
 }
 
 void AddDream(CLI::App& app) {
-  auto* cmd = app.add_subcommand("dream", "complete metric mesh from one RGB-D frame (HIPPo Dreamer)");
+  auto* cmd =
+      app.add_subcommand("dream", "complete metric mesh from one RGB-D frame (HIPPo Dreamer)");
   auto a = std::make_shared<DreamArgs>();
   cmd->add_option("--scene", a->scene, "BOP scene folder")->required();
   cmd->add_option("--im-id", a->im_id, "image id")->required();
-  cmd->add_option("--obj-id", a->obj_id, "object id (for gt masks and --eval)")->capture_default_str();
+  cmd->add_option("--obj-id", a->obj_id, "object id (for gt masks and --eval)")
+      ->capture_default_str();
   cmd->add_option("--mask", a->mask, "gt | tabletop | a mask PNG")->capture_default_str();
   cmd->add_option("--prompt", a->prompt, "tabletop: pixel u,v on the object");
-  cmd->add_option("--prior", a->prior, "builtin | external")->check(CLI::IsMember({"builtin", "external"}));
-  cmd->add_option("--prior-cmd", a->prior_cmd, "external prior command (words split on spaces, no shell)");
+  cmd->add_option("--prior", a->prior, "builtin | external")
+      ->check(CLI::IsMember({"builtin", "external"}));
+  cmd->add_option("--prior-cmd", a->prior_cmd,
+                  "external prior command (words split on spaces, no shell)");
   cmd->add_option("--prior-timeout", a->o.external.timeout_s, "external prior time limit [s]");
-  cmd->add_option("--variant", a->variant, "builtin prior: hull | mirror-auto | mirror-rect | raw")->capture_default_str();
+  cmd->add_option("--variant", a->variant, "builtin prior: hull | mirror-auto | mirror-rect | raw")
+      ->capture_default_str();
   cmd->add_option("--mesher", a->mesher, "sdf | poisson")->check(CLI::IsMember({"sdf", "poisson"}));
   cmd->add_option("--resolution", a->o.meshing.resolution, "sdf grid cells")->capture_default_str();
-  cmd->add_option("--axis", a->axis, "symmetry axis: best | contour | fit")->check(CLI::IsMember({"best", "contour", "fit"}));
+  cmd->add_option("--axis", a->axis, "symmetry axis: best | contour | fit")
+      ->check(CLI::IsMember({"best", "contour", "fit"}));
   cmd->add_flag("--no-sor", a->no_sor, "skip the SOR filter (Eq. 2)");
   cmd->add_option("--sor-k", a->o.sor.k, "SOR threshold k (Eq. 2)")->capture_default_str();
   cmd->add_flag("--sor-robust-sigma", a->o.sor.robust_sigma, "SOR with a MAD-based sigma");
-  cmd->add_flag("--sor-mean-distance", a->sor_mean, "classic SOR (mean neighbour distance) instead of Eq. 2");
+  cmd->add_flag("--sor-mean-distance", a->sor_mean,
+                "classic SOR (mean neighbour distance) instead of Eq. 2");
   cmd->add_flag("--eval", a->eval, "report Chamfer against the GT model (needs GT pose)");
   cmd->add_option("--model", a->model, "GT model for --eval (default: the scene's models/)");
   cmd->add_option("--out", a->out, "output folder")->required();
@@ -92,7 +99,9 @@ void AddDream(CLI::App& app) {
     o.sor.enabled = !a->no_sor;
     if (a->sor_mean) o.sor.mode = SorMode::kMeanDistance;
     o.prior.variant = PriorVariantFromString(a->variant);
-    o.prior.axis = a->axis == "fit" ? AxisMethod::kFit : a->axis == "contour" ? AxisMethod::kContour : AxisMethod::kBest;
+    o.prior.axis = a->axis == "fit"       ? AxisMethod::kFit
+                   : a->axis == "contour" ? AxisMethod::kContour
+                                          : AxisMethod::kBest;
     o.meshing.method = a->mesher == "poisson" ? MeshMethod::kPoisson : MeshMethod::kSdf;
     o.external.command = SplitWords(a->prior_cmd);
     o.Check();
@@ -100,9 +109,13 @@ void AddDream(CLI::App& app) {
     const RgbdFrame frame = scene.LoadFrame(a->im_id);
     const MaskImage mask = ChooseMask(scene, frame, a->mask, a->obj_id, a->prompt);
     const DreamerResult r = Dream(frame, mask, o);
-    nlohmann::json j = {{"status", ToString(r.status)}, {"message", r.message}, {"warnings", r.warnings},
-                        {"timings_ms", r.timings_ms}, {"measured_points", r.partial.points_.size()},
-                        {"prior_points", r.prior.points_.size()}, {"scale_s", r.scale}};
+    nlohmann::json j = {{"status", ToString(r.status)},
+                        {"message", r.message},
+                        {"warnings", r.warnings},
+                        {"timings_ms", r.timings_ms},
+                        {"measured_points", r.partial.points_.size()},
+                        {"prior_points", r.prior.points_.size()},
+                        {"scale_s", r.scale}};
     if (!r.ok()) {
       std::cout << j.dump(1) << "\n";
       throw ExitCode{3};
@@ -110,25 +123,40 @@ void AddDream(CLI::App& app) {
     const Eigen::Vector3d ext = r.mesh.GetMaxBound() - r.mesh.GetMinBound();
     Eigen::Vector3d obb = ComputeObb(r.mesh.vertices_).extent * 1e3;
     std::sort(obb.data(), obb.data() + 3);
-    j["mesh"] = {{"obb_extent_mm_sorted", {obb[0], obb[1], obb[2]}}, {"vertices", r.mesh.vertices_.size()}, {"triangles", r.mesh.triangles_.size()},
-                 {"closed_manifold", r.mesh.IsEdgeManifold(false) && r.mesh.IsVertexManifold()}, {"extent_mm", {ext.x() * 1e3, ext.y() * 1e3, ext.z() * 1e3}}};
+    j["mesh"] = {{"obb_extent_mm_sorted", {obb[0], obb[1], obb[2]}},
+                 {"vertices", r.mesh.vertices_.size()},
+                 {"triangles", r.mesh.triangles_.size()},
+                 {"closed_manifold", r.mesh.IsEdgeManifold(false) && r.mesh.IsVertexManifold()},
+                 {"extent_mm", {ext.x() * 1e3, ext.y() * 1e3, ext.z() * 1e3}}};
     if (a->eval) {
       const auto k = scene.GtIndex(a->im_id, a->obj_id);
       Require(k.has_value(), a->scene, "--eval needs a GT pose of the object in this image");
-      const auto model_path = a->model.empty() ? scene.FindModel(a->obj_id) : std::optional<fs::path>(a->model);
+      const auto model_path =
+          a->model.empty() ? scene.FindModel(a->obj_id) : std::optional<fs::path>(a->model);
       Require(model_path.has_value(), a->scene, "--eval: no GT model found; pass --model");
       const Mesh gt = ReadMesh(*model_path);
       const Eigen::Isometry3d gt0 = scene.gt().at(a->im_id)[*k].cam_from_model;
-      const MeshMetrics m = CompareMeshes(TransformedCopy(r.mesh, GtFromPred(gt0, r.cam_from_obj)), gt);
-      j["eval"] = {{"chamfer_x1e3", m.chamfer_x1e3}, {"mean_sym_dist_mm", m.mean_sym_dist_mm},
-                   {"fscore_5mm", m.fscore}};
+      const MeshMetrics m =
+          CompareMeshes(TransformedCopy(r.mesh, GtFromPred(gt0, r.cam_from_obj)), gt);
+      // The GT model's own OBB by the same method: models_info sizes are
+      // axis-aligned in the model frame, which for some models (the YCB-V
+      // gelatin box) is turned against the object's faces.
+      Eigen::Vector3d gt_obb = ComputeObb(gt.vertices_).extent * 1e3;
+      std::sort(gt_obb.data(), gt_obb.data() + 3);
+      j["eval"] = {{"chamfer_x1e3", m.chamfer_x1e3},
+                   {"mean_sym_dist_mm", m.mean_sym_dist_mm},
+                   {"fscore_5mm", m.fscore},
+                   {"gt_obb_extent_mm_sorted", {gt_obb[0], gt_obb[1], gt_obb[2]}}};
     }
     StagedDir out(a->out);
     WritePly(out.path() / "mesh.ply", r.mesh);
-    PoseResult pose{scene.scene_id(), a->im_id, a->obj_id, 1.0, r.cam_from_obj, r.timings_ms.at("total") * 1e-3};
+    PoseResult pose{scene.scene_id(), a->im_id,
+                    a->obj_id,        1.0,
+                    r.cam_from_obj,   r.timings_ms.at("total") * 1e-3};
     WriteResultsCsv(out.path() / "pose.csv", {pose});
     // The clouds behind the mesh, in the object frame (mm), for inspection.
-    for (auto [name, cloud] : {std::pair{"partial.ply", &r.partial}, std::pair{"prior.ply", &r.prior}}) {
+    for (auto [name, cloud] :
+         {std::pair{"partial.ply", &r.partial}, std::pair{"prior.ply", &r.prior}}) {
       PointCloud c = *cloud;
       c.Transform(r.cam_from_obj.inverse().matrix());
       for (auto& p : c.points_) p *= 1e3;

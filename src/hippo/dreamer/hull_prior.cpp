@@ -13,8 +13,8 @@ namespace hippo {
 
 void HullOptions::Check() const {
   Require(resolution >= 8 && resolution <= 512, "hull prior", "resolution must be in [8, 512]");
-  Require(silhouette_dilate_px >= 0 && depth_tol_m >= 0 && occluder_gap_m > 0, "hull prior",
-          "bad tolerances");
+  Require(silhouette_dilate_px >= 0 && depth_tol_m >= 0 && mirror_tol_m >= 0 && occluder_gap_m > 0,
+          "hull prior", "bad tolerances");
   Require(min_component_fraction >= 0 && min_component_fraction <= 1, "hull prior",
           "min_component_fraction must be in [0, 1]");
 }
@@ -147,7 +147,8 @@ Mesh SymmetricHullMesh(const RgbdFrame& f, const MaskImage& silhouette, const Ma
 
   // Signed distance [m] of the one-view hull at X: max of "behind the
   // measured depth", "inside the silhouette" and "above the plane".
-  auto view_hull = [&](const Eigen::Vector3d& X, Eigen::Vector3d* color, double* front_gap) {
+  auto view_hull = [&](const Eigen::Vector3d& X, double depth_tol, Eigen::Vector3d* color,
+                       double* front_gap) {
     *front_gap = 1e9;
     if (X.z() <= 1e-3) return big;
     const Eigen::Vector2d uv = K.Project(X);
@@ -166,7 +167,7 @@ Mesh SymmetricHullMesh(const RgbdFrame& f, const MaskImage& silhouette, const Ma
     }
     const double z = front.at(u, v);
     if (z > 0) {
-      s = std::max(s, z - o.depth_tol_m - X.z());
+      s = std::max(s, z - depth_tol - X.z());
       *front_gap = std::abs(z - X.z());
     }
     if (!f.color.empty())
@@ -184,7 +185,8 @@ Mesh SymmetricHullMesh(const RgbdFrame& f, const MaskImage& silhouette, const Ma
         const Eigen::Vector3d Xm = R * (X - g.axis_point) + g.axis_point;
         Eigen::Vector3d c1(128, 128, 128), c2 = c1;
         double gap1, gap2;
-        double s = std::max(view_hull(X, &c1, &gap1), view_hull(Xm, &c2, &gap2));
+        double s = std::max(view_hull(X, o.depth_tol_m, &c1, &gap1),
+                            view_hull(Xm, o.mirror_tol_m, &c2, &gap2));
         // The outermost layer is outside, so the surface always closes.
         if (x == 0 || y == 0 || z == 0 || x == res - 1 || y == res - 1 || z == res - 1)
           s = std::max(s, trunc);

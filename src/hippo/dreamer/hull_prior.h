@@ -23,7 +23,17 @@ struct HullGeometry {
 struct HullOptions {
   int resolution = 64;           // grid cells along the longest side
   int silhouette_dilate_px = 1;  // tolerance of the silhouette test [px]
-  double depth_tol_m = 0.004;    // the surface may lie this far in front of the depth [m]
+  // How far in front of the measured depth a point may lie and still be
+  // inside: for the point itself, and for its mirror image (the test that
+  // builds the unseen back). The mirror test is the fragile one: a back point
+  // is kept only if its image lands behind the observed front, so any error
+  // of the axis or the depth eats the back. Measured (CD x1e3, direct/mirror
+  // 4/4 mm -> 1/8 mm): synthetic loop16 frame 0 sugar 3.84 -> 1.38, mustard
+  // 50.1 -> 40.2, drill 102 -> 92, demo box 4.07 -> 1.70; real YCB-V gelatin
+  // 9.9 -> 4.7, foam brick 4.0 -> 2.9, chef can 4.9 -> 3.1, occluded meat can
+  // 257 -> 274 (the one worse). Larger mirror tolerances grow the boxes.
+  double depth_tol_m = 0.001;
+  double mirror_tol_m = 0.008;
   // Occlusion-aware silhouette: outside the mask, a voxel hidden behind
   // another object (a nearer measurement above the plane) is not carved.
   // Off by default: on the real YCB-V frames it helped the occluded sugar
