@@ -141,8 +141,10 @@ gt = json.load(open(f"{real}/scene_gt.json"))
 L.append("\n## 2. Real YCB-V frames (gt masks), CD×10³ and recovered size\n")
 L.append("extent ratio = sorted mesh OBB sides / sorted models_info size; 'GT-frame' = mesh AABB after mapping it "
          "into the BOP model frame with the estimated and GT poses (same axes as models_info).\n")
-L.append("| im | obj | CD hull | CD raw | size (mm, sorted) | hull extent (sorted) | ratios | max dev | ≤10% | GT-frame ratios (x,y,z) | raw max dev |")
-L.append("|---|---|---:|---:|---|---|---|---:|---|---|---:|")
+L.append("'vs GT OBB' = sorted mesh OBB sides / sorted OBB sides of the GT model by the same method (models_info sizes "
+         "are axis-aligned in the model frame, which for the gelatin box is turned against its faces).\n")
+L.append("| im | obj | CD hull | CD raw | size (mm, sorted) | hull extent (sorted) | ratios | max dev | ≤10% | GT OBB (sorted) | max dev vs GT OBB | GT-frame ratios (x,y,z) | raw max dev |")
+L.append("|---|---|---:|---:|---|---|---|---:|---|---|---:|---|---:|")
 for im in ["1", "2"]:
     for g in gt[im]:
         i = g["obj_id"]; nh, nr = f"t2_{im}_{i}_hull", f"t2_{im}_{i}_raw"
@@ -156,9 +158,11 @@ for im in ["1", "2"]:
         Rg = np.array(g["cam_R_m2c"]).reshape(3, 3); tg = np.array(g["cam_t_m2c"])
         v = (ply_vertices(f"{out}/runs/{nh}/mesh.ply") @ R.T + t - tg) @ Rg
         rg = (v.max(0) - v.min(0)) / size
+        go = np.array(d["eval"]["gt_obb_extent_mm_sorted"]); devo = np.abs(e / go - 1).max() * 100
         L.append(f"| {im} | {i} | {d['eval']['chamfer_x1e3']:.2f} | {dr['eval']['chamfer_x1e3']:.2f} | "
                  f"{'×'.join(f'{x:.0f}' for x in np.sort(size))} | {'×'.join(f'{x:.0f}' for x in e)} | "
                  f"{' '.join(f'{x:.2f}' for x in r)} | {dev:.0f}% | {'yes' if dev <= 10 else 'NO'} | "
+                 f"{'×'.join(f'{x:.0f}' for x in go)} | {devo:.0f}% | "
                  f"{' '.join(f'{x:.2f}' for x in rg)} | {devr:.0f}% |")
 
 # 3. scale recovery

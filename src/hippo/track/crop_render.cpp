@@ -127,9 +127,9 @@ void CropRenderer::Render(const Intrinsics& K, const Eigen::Isometry3d& cam_from
       s.sy[i] = fy * p.y() * s.iz[i] + cy;
     }
   });
-  // Two z-buffers, each for alternate runs of triangles (halves would not
-  // balance: a scan's triangle order is spatial, so after culling one half
-  // can hold most of the visible ones). The merge keeps the nearer sample
+  // Two z-buffers, each for alternate runs of triangles rather than halves:
+  // a scan's triangle order is spatial, and alternate runs give each thread
+  // a share of every part of the object. The merge keeps the nearer sample
   // and, at equal depth, the lower triangle index: the same pixels as one
   // pass over all triangles in order, on any number of threads.
   const int nf = int(tri_.size());
