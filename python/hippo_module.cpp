@@ -470,6 +470,30 @@ PYBIND11_MODULE(hippo, m) {
       .def_property_readonly("started", [](PyPipeline& p) { return p.pipeline().started(); })
       .def_property_readonly("versions", [](PyPipeline& p) { return p.pipeline().versions(); });
 
+  // A refiner built once per mesh (the build decimates the mesh and prepares
+  // its renderers: 0.2-0.35 s on a 31k-face YCB-V model), then used for
+  // every frame. The `refine` / `register` functions below build one per call.
+  py::class_<Refiner, std::shared_ptr<Refiner>>(m, "Refiner")
+      .def(py::init([](const py::array& v, const py::array& faces, const py::object& colors, const RefineOptions& o) {
+             const Mesh mesh = MeshFrom(v, faces, colors);
+             py::gil_scoped_release r;
+             return std::make_shared<Refiner>(mesh, o);
+           }),
+           py::arg("vertices"), py::arg("faces"), py::arg("colors") = py::none(), py::arg("options") = RefineOptions())
+      .def("refine", [](const Refiner& self, const RgbdFrame& f, const py::array& pose, const py::object& mask) {
+             const Pose T = PoseFrom(pose, "cam_from_obj");
+             MaskImage mk;
+             if (!mask.is_none()) mk = MakeMask(mask, f);
+             py::gil_scoped_release r;
+             return self.Refine(f, T, mk.empty() ? nullptr : &mk);
+           }, py::arg("frame"), py::arg("cam_from_obj"), py::arg("mask") = py::none())
+      .def("register", [](const Refiner& self, const RgbdFrame& f, const py::object& mask, const RegisterOptions& o) {
+             const MaskImage mk = MakeMask(mask, f);
+             py::gil_scoped_release r;
+             return Register(self, f, mk, o);
+           }, py::arg("frame"), py::arg("mask"), py::arg("options") = RegisterOptions())
+      .def_property_readonly("radius", &Refiner::radius);
+
   // ---- stage functions ----
   m.def("read_mesh", [](const std::string& path) { return MeshDict(ReadMesh(path)); }, py::arg("path"),
         "PLY (mm) or OBJ (m) -> dict(vertices [m], faces, colors)");

@@ -106,6 +106,25 @@ def test_bad_mask_pose_and_mesh(scene):
     assert r.valid and np.linalg.norm(r.cam_from_obj[:3, 3] - pose[:3, 3]) < 0.005
 
 
+def test_refiner_built_once_gives_the_functions_results(scene):
+    cameras, gt = track_sequence.load_scene(scene)
+    frame = track_sequence.read_frame(scene, 0, cameras[0])
+    mask = track_sequence.read_mask(scene, 0, gt, 1)
+    model = hippo.read_mesh(os.path.join(scene, "models", "obj_000001.ply"))
+    pose = track_sequence.gt_pose(gt, 0, 1)
+    refiner = hippo.Refiner(model["vertices"], model["faces"], model["colors"])
+    a = refiner.refine(frame, pose, mask)
+    b = hippo.refine(model["vertices"], model["faces"], model["colors"], frame, pose, mask)
+    assert a.valid and np.array_equal(a.cam_from_obj, b.cam_from_obj)
+    g = refiner.register(frame, mask)
+    h = hippo.register(model["vertices"], model["faces"], model["colors"], frame, mask)
+    assert g.valid and np.array_equal(g.cam_from_obj, h.cam_from_obj)
+    points = np.ascontiguousarray(model["vertices"][::10])
+    assert hippo.adds(points, g.cam_from_obj, pose) < 0.01  # registered from scratch
+    with pytest.raises(ValueError, match="faces"):
+        hippo.Refiner(model["vertices"], np.zeros((0, 3), np.int32))
+
+
 def test_segmenter_and_prior_model_hooks(scene):
     cameras, gt = track_sequence.load_scene(scene)
     frame = track_sequence.read_frame(scene, 0, cameras[0])

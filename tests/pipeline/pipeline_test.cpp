@@ -65,8 +65,16 @@ TEST(Pipeline, AsyncSwapsNeverWait) {
   o.pipeline.swap_after_frames = -1;
   const RunSceneResult r = RunScene(scene, o);
   EXPECT_EQ(r.status, "ok");
-  // (wait_ms then only times taking a finished result: microseconds)
-  for (const auto& f : r.frames) EXPECT_LT(f.result.wait_ms, 1.0) << f.im_id;
+  // wait_ms then only times taking a finished result: microseconds, unless
+  // the OS preempts the thread in that window (seen once under ctest -j2 with
+  // the tracker's and the update's threads on 2 cores). A real wait would be
+  // the rest of an update, tens of ms and more, so allow one scheduler slice.
+  int above_1ms = 0;
+  for (const auto& f : r.frames) {
+    EXPECT_LT(f.result.wait_ms, 20.0) << f.im_id;
+    above_1ms += f.result.wait_ms >= 1.0;
+  }
+  EXPECT_LE(above_1ms, 1);
   EXPECT_GE(r.versions.size(), 2u);
 }
 
