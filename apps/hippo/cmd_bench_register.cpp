@@ -82,6 +82,7 @@ void AddBenchRegister(CLI::App* bench) {
                             {{"adds_mm", adds_b}, {"fitness", b.fitness}, {"ms", Median(base)}}}});
       }
     }
+    Require(!ours_ms.empty(), a->scene, "no image of scene_gt.json has a frame");
     nlohmann::json j = {
         {"objects", objects},
         {"hippo_adds_below_1cm", ours_ok},

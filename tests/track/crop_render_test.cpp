@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "../test_data.h"
 #include "hippo/io/mesh_io.h"
 #include "hippo/synth/procedural.h"
@@ -109,6 +111,14 @@ TEST(CropRender, CullsOnlyClosedConsistentMeshes) {
   open.triangles_.pop_back();
   EXPECT_FALSE(CropRenderer(open, 512).culls_back_faces());
   EXPECT_THROW(CropRenderer(Mesh(), 512), InputError);
+}
+
+TEST(CropRender, NonFiniteTextureCoordinateIsAnInputError) {
+  Mesh mesh = MakeDemoObject(16);
+  ASSERT_TRUE(HasTexture(mesh));
+  mesh.triangle_uvs_[5].x() = std::numeric_limits<double>::quiet_NaN();
+  test::ExpectInputErrorContaining([&] { CropRenderer(mesh, 512); },
+                                   {"renderer", "texture coordinate"});
 }
 
 }  // namespace

@@ -49,7 +49,7 @@ struct HullOptions {
 // `silhouette`: the object mask; `depth_mask`: pixels whose depth is trusted
 // (cleaned mask). Returns a coloured mesh in the camera frame (empty when
 // the hull is empty).
-// `volume_m3`, if given, receives the hull's volume (inside voxels).
+// `volume_m3`, if given, receives the hull's volume (all inside voxels, small pieces included).
 Mesh SymmetricHullMesh(const RgbdFrame& frame, const MaskImage& silhouette,
                        const MaskImage& depth_mask, const HullGeometry& geometry,
                        const HullOptions& options, double* volume_m3 = nullptr);

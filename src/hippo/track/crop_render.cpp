@@ -83,7 +83,11 @@ CropRenderer::CropRenderer(const Mesh& mesh, int texture_max_px) {
       const uint8_t* p = &tex.data_[i * ch];
       tex_[i] = ch >= 3 ? uint8_t(std::lround(Intensity(p[0], p[1], p[2]))) : p[0];
     }
-    for (const auto& uv : m.triangle_uvs_) uv_.push_back(uv.cast<float>());
+    for (const auto& uv : m.triangle_uvs_) {
+      // The texture lookup wraps without a modulo, which needs finite UVs.
+      Require(uv.allFinite(), "renderer", "a texture coordinate is not finite");
+      uv_.push_back(uv.cast<float>());
+    }
   } else {
     for (size_t i = 0; i < v_.size(); ++i) {
       const Eigen::Vector3d c =
