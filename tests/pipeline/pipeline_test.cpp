@@ -53,15 +53,8 @@ TEST(Pipeline, ReproducibleSwaps) {
   o.pipeline.swap_after_frames = 5;
   const RunSceneResult a = RunScene(scene, o), b = RunScene(scene, o);
   ASSERT_EQ(a.poses.size(), b.poses.size());
-  // Equal to rounding: Open3D's OpenMP reductions add per-thread partials in
-  // completion order (one CI run differed at frame 0). A different swap or
-  // mesh would move the poses by millimetres, not by 1e-9.
-  for (size_t i = 0; i < a.poses.size(); ++i) {
-    const double diff = (a.poses[i].cam_from_model.matrix() - b.poses[i].cam_from_model.matrix())
-                            .cwiseAbs()
-                            .maxCoeff();
-    ASSERT_LT(diff, 1e-9) << "frame " << i;
-  }
+  for (size_t i = 0; i < a.poses.size(); ++i)
+    ASSERT_TRUE(a.poses[i].cam_from_model.matrix() == b.poses[i].cam_from_model.matrix()) << i;
   ASSERT_EQ(a.versions.size(), b.versions.size());
   for (size_t i = 1; i < a.versions.size(); ++i)
     EXPECT_EQ(a.versions[i].swapped_frame, a.versions[i].started_frame + 5);
