@@ -10,6 +10,7 @@
 
 #include "hippo/types/camera.h"
 #include "hippo/util/error.h"
+#include "hippo/util/parallel.h"
 
 namespace hippo {
 
@@ -98,6 +99,7 @@ ScaleResult RecoverScale(const PointCloud& first_view, const PointCloud& measure
   }
   if (o.icp_iterations > 0) {
     const reg::ICPConvergenceCriteria crit(1e-7, 1e-7, o.icp_iterations);
+    const SerialOpenMpScope serial;  // reproducible first pose
     reg::RegistrationResult icp;
     if (o.method == AlignMethod::kObbIcp) {
       icp = reg::RegistrationICP(source, target, o.icp_max_dist_m, init,

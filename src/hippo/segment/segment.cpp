@@ -11,6 +11,7 @@
 
 #include "hippo/types/mesh.h"
 #include "hippo/util/error.h"
+#include "hippo/util/parallel.h"
 
 namespace hippo {
 
@@ -62,6 +63,7 @@ std::optional<Eigen::Vector4d> FitPlane(const std::vector<Eigen::Vector3d>& pts,
   static std::mutex mutex;
   std::unique_lock<std::mutex> lock(mutex);
   open3d::utility::random::Seed(0);
+  const SerialOpenMpScope serial;  // a seed alone does not fix the plane under OpenMP
   auto [plane, in] = cloud.SegmentPlane(thr, 3, iters);
   lock.unlock();
   if (in.size() < 30 || plane.head<3>().norm() < 1e-9) return std::nullopt;

@@ -39,8 +39,30 @@ void ParallelFor(int n, Body&& body) {
 // in block order gives the same bits on any number of threads.
 template <typename Body>
 void ParallelBlocks(int n, int blocks, Body&& body) {
-  ParallelFor(blocks, [&](int b) { body(b, int(int64_t(n) * b / blocks), int(int64_t(n) * (b + 1) / blocks)); });
+  ParallelFor(blocks, [&](int b) {
+    body(b, int(int64_t(n) * b / blocks), int(int64_t(n) * (b + 1) / blocks));
+  });
 }
+
+// Open3D calls inside this scope run on the calling thread alone. Open3D
+// 0.16's ICP adds per-thread partial sums and appends per-thread
+// correspondence lists in the order the threads finish, and its RANSAC plane
+// fit stops on whichever thread first meets the target, so two runs on the
+// same input can differ; ICP then amplifies last-bit differences to tenths of
+// a millimetre (seen: the first pose of a pipeline run, 0.56 mm apart in two
+// runs under load). Where a result must be reproducible and the call is small
+// (the dreamer's scale ICP, the support plane) one thread is cheap. Only this
+// thread's setting changes: the tracker's thread keeps its team.
+class SerialOpenMpScope {
+ public:
+  SerialOpenMpScope() : saved_(omp_get_max_threads()) { omp_set_num_threads(1); }
+  ~SerialOpenMpScope() { omp_set_num_threads(saved_); }
+  SerialOpenMpScope(const SerialOpenMpScope&) = delete;
+  SerialOpenMpScope& operator=(const SerialOpenMpScope&) = delete;
+
+ private:
+  int saved_;
+};
 
 // Row blocks of the refiner's crop loops: enough for two to eight cores to
 // balance, few enough that a block is much more than the fork/join cost.
