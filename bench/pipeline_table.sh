@@ -3,13 +3,15 @@
 # ../shared/data, then `hippo track` (builtin prior, dataset masks) with 1 / 25 / 36 / 64 viewpoints.
 # Prints a markdown table: ADD / ADD-S AUC (first-frame aligned), final and prior Chamfer x1e3,
 # tracking fps overall and while an update runs, updates, peak RSS.
-# Usage: bench/pipeline_table.sh [OUT=/tmp/pipeline_bench]   Env: HIPPO, HIPPO_DATA_DIR, FRAMES, VIEWS.
+# Usage: bench/pipeline_table.sh [OUT=/tmp/pipeline_bench]   Env: HIPPO, HIPPO_DATA_DIR, FRAMES, VIEWS,
+# CAMERA_FPS (hand frames over at most at this rate, as a live camera would; default 0 = as fast as tracking).
 set -euo pipefail
 VIEWS=${VIEWS:-"1 25 36 64"}
+CAMERA_FPS=${CAMERA_FPS:-0}
 source "$(dirname "$0")/orbit_scenes.sh"
 for name in "${NAMES[@]}"; do
   for v in $VIEWS; do
-    [[ -f $OUT/$name/v$v/summary.json ]] || "$H" track --quiet --scene "$OUT/$name/scene" --viewpoints "$v" \
+    [[ -f $OUT/$name/v$v/summary.json ]] || "$H" track --quiet --camera-fps "$CAMERA_FPS" --scene "$OUT/$name/scene" --viewpoints "$v" \
         --report-every 50 --out "$OUT/$name/v$v" >/dev/null || true
   done
 done

@@ -29,15 +29,18 @@ void Progress(int done, int total) {
   last_tenth = tenth;
   const int width = 30, fill = done * width / std::max(1, total);
   std::fprintf(stderr, "%s[%s%s] %d/%d frames%s", tty ? "\r" : "", std::string(fill, '#').c_str(),
-               std::string(width - fill, '.').c_str(), done, total, tty && done != total ? "" : "\n");
+               std::string(width - fill, '.').c_str(), done, total,
+               tty && done != total ? "" : "\n");
 }
 
 }  // namespace
 
 int RunTrackToDir(const std::string& scene_dir, RunSceneOptions o, const std::string& model_path,
-                  const std::string& out_dir, const OutputOptions& oo, bool quiet, const nlohmann::json& extra) {
+                  const std::string& out_dir, const OutputOptions& oo, bool quiet,
+                  const nlohmann::json& extra) {
   const BopScene scene = BopScene::Open(scene_dir);
-  std::optional<fs::path> model = model_path.empty() ? scene.FindModel(o.obj_id) : std::optional<fs::path>(model_path);
+  std::optional<fs::path> model =
+      model_path.empty() ? scene.FindModel(o.obj_id) : std::optional<fs::path>(model_path);
   std::optional<Mesh> gt_model;
   if (model && fs::exists(*model)) gt_model = ReadMesh(*model);
   StagedDir out(out_dir);
@@ -46,13 +49,14 @@ int RunTrackToDir(const std::string& scene_dir, RunSceneOptions o, const std::st
   nlohmann::json more = extra;
   // Wall time of the frame loop (reading, masks, tracking, updates), without outputs.
   more["loop_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  nlohmann::json s = WriteRunOutputs(out.path(), scene, run, o, gt_model ? &*gt_model : nullptr, oo, more);
+  nlohmann::json s =
+      WriteRunOutputs(out.path(), scene, run, o, gt_model ? &*gt_model : nullptr, oo, more);
   s["loop_s"] = more["loop_s"];
   out.Commit();
   nlohmann::json brief;
-  for (const char* k : {"status", "message", "frames", "frames_with_pose", "frames_lost", "keyframes", "mesh_updates",
-                        "track_fps", "first_mesh_ms", "add_auc", "adds_auc", "cd_x1e3_prior", "cd_x1e3_final",
-                        "peak_rss_mib", "loop_s"})
+  for (const char* k : {"status", "message", "frames", "frames_with_pose", "frames_lost",
+                        "keyframes", "mesh_updates", "track_fps", "first_mesh_ms", "add_auc",
+                        "adds_auc", "cd_x1e3_prior", "cd_x1e3_final", "peak_rss_mib", "loop_s"})
     if (s.contains(k)) brief[k] = s[k];
   brief["out"] = out_dir;
   std::cout << brief.dump(1) << "\n";
@@ -62,7 +66,8 @@ int RunTrackToDir(const std::string& scene_dir, RunSceneOptions o, const std::st
 }
 
 void AddTrack(CLI::App& app) {
-  auto* cmd = app.add_subcommand("track", "dreamer + tracking + mesh updates over a BOP scene (the whole pipeline)");
+  auto* cmd = app.add_subcommand(
+      "track", "dreamer + tracking + mesh updates over a BOP scene (the whole pipeline)");
   struct Args {
     std::string scene, out, model, prior = "builtin", mode = "carve";
     std::vector<std::string> prior_cmd;
@@ -73,19 +78,32 @@ void AddTrack(CLI::App& app) {
   auto a = std::make_shared<Args>();
   cmd->add_option("--scene", a->scene, "BOP scene folder")->required();
   cmd->add_option("--obj-id", a->o.obj_id, "object id (dataset masks, GT)")->capture_default_str();
-  cmd->add_option("--mask", a->o.mask, "gt (mask_visib) | tabletop | folder of <im_id:06d>.png")->capture_default_str();
-  cmd->add_option("--prior", a->prior, "builtin | external")->check(CLI::IsMember({"builtin", "external"}));
+  cmd->add_option("--mask", a->o.mask, "gt (mask_visib) | tabletop | folder of <im_id:06d>.png")
+      ->capture_default_str();
+  cmd->add_option("--prior", a->prior, "builtin | external")
+      ->check(CLI::IsMember({"builtin", "external"}));
   cmd->add_option("--prior-cmd", a->prior_cmd, "external prior command (argv; DESIGN.md §3)");
-  cmd->add_option("--prior-timeout", a->o.pipeline.dreamer.external.timeout_s, "[s]")->capture_default_str();
-  cmd->add_option("--viewpoints", a->o.pipeline.viewpoints.count, "N on the viewpoint sphere")->capture_default_str();
-  cmd->add_option("--viewpoint-tolerance", a->o.pipeline.viewpoints.tolerance_deg, "[deg]")->capture_default_str();
-  cmd->add_option("--max-points", a->o.pipeline.update.max_points, "FPS budget of an update")->capture_default_str();
-  cmd->add_option("--update-mode", a->mode, "nearest (paper) | carve")->check(CLI::IsMember({"nearest", "carve"}));
+  cmd->add_option("--prior-timeout", a->o.pipeline.dreamer.external.timeout_s, "[s]")
+      ->capture_default_str();
+  cmd->add_option("--viewpoints", a->o.pipeline.viewpoints.count, "N on the viewpoint sphere")
+      ->capture_default_str();
+  cmd->add_option("--viewpoint-tolerance", a->o.pipeline.viewpoints.tolerance_deg, "[deg]")
+      ->capture_default_str();
+  cmd->add_option("--max-points", a->o.pipeline.update.max_points, "FPS budget of an update")
+      ->capture_default_str();
+  cmd->add_option("--update-mode", a->mode, "nearest (paper) | carve")
+      ->check(CLI::IsMember({"nearest", "carve"}));
   cmd->add_flag("--no-update", a->no_update, "keep the dreamer's mesh");
   cmd->add_option("--swap-after", a->o.pipeline.swap_after_frames,
-                  "frames until an update is swapped in (-1: as soon as done)")->capture_default_str();
-  cmd->add_option("--model", a->model, "GT mesh for ADD/Chamfer; default: the scene's models/ if present");
-  cmd->add_option("--report-every", a->oo.report_every, "report panels every k-th frame")->capture_default_str();
+                  "frames until an update is swapped in (-1: as soon as done)")
+      ->capture_default_str();
+  cmd->add_option("--camera-fps", a->o.camera_fps,
+                  "hand frames over no faster than this [Hz]; 0: as fast as tracking")
+      ->capture_default_str();
+  cmd->add_option("--model", a->model,
+                  "GT mesh for ADD/Chamfer; default: the scene's models/ if present");
+  cmd->add_option("--report-every", a->oo.report_every, "report panels every k-th frame")
+      ->capture_default_str();
   cmd->add_flag("--quiet", a->quiet, "no progress bar");
   cmd->add_flag("!--no-report", a->oo.report, "skip report/");
   cmd->add_option("--out", a->out, "output folder")->required();
@@ -94,7 +112,8 @@ void AddTrack(CLI::App& app) {
     a->o.pipeline.dreamer.external.command = a->prior_cmd;
     a->o.pipeline.update.mode = ReplaceModeFromString(a->mode);
     a->o.pipeline.updates = !a->no_update;
-    Require(a->prior != "external" || !a->prior_cmd.empty(), "--prior-cmd", "needed with --prior external");
+    Require(a->prior != "external" || !a->prior_cmd.empty(), "--prior-cmd",
+            "needed with --prior external");
     const int code = RunTrackToDir(a->scene, a->o, a->model, a->out, a->oo, a->quiet,
                                    {{"scene", a->scene}, {"prior_cmd", a->prior_cmd}});
     if (code != 0) throw ExitCode{code};

@@ -6,6 +6,7 @@
 #include "hippo/pipeline/run_scene.h"
 #include "hippo/synth/procedural.h"
 #include "hippo/synth/synth.h"
+#include "hippo/util/timer.h"
 
 namespace hippo {
 namespace {
@@ -55,7 +56,8 @@ TEST(Pipeline, ReproducibleSwaps) {
   for (size_t i = 0; i < a.poses.size(); ++i)
     ASSERT_TRUE(a.poses[i].cam_from_model.matrix() == b.poses[i].cam_from_model.matrix()) << i;
   ASSERT_EQ(a.versions.size(), b.versions.size());
-  for (size_t i = 1; i < a.versions.size(); ++i) EXPECT_EQ(a.versions[i].swapped_frame, a.versions[i].started_frame + 5);
+  for (size_t i = 1; i < a.versions.size(); ++i)
+    EXPECT_EQ(a.versions[i].swapped_frame, a.versions[i].started_frame + 5);
 }
 
 // swap_after_frames = −1 (live cameras): tracking never waits for an update.
@@ -85,6 +87,21 @@ TEST(Pipeline, ObjectNeverSeenIsAStatus) {
   const RunSceneResult r = RunScene(scene, o);
   EXPECT_EQ(r.status, "object_never_seen");
   EXPECT_TRUE(r.poses.empty());
+}
+
+TEST(Pipeline, CameraRatePacesTheReplay) {
+  const BopScene scene = BopScene::Open(Orbit());
+  RunSceneOptions o;
+  o.camera_fps = 200;  // the orbit's frames, handed over at most at 200 Hz
+  const auto t = SteadyClock::now();
+  const RunSceneResult r = RunScene(scene, o);
+  // A lower bound only (sleep_until never wakes early): frame n is not taken
+  // before n / 200 s.
+  EXPECT_GE(MsSince(t), 1000.0 * (scene.ImageIds().size() - 1) / o.camera_fps);
+  EXPECT_EQ(r.status, "ok");
+  RunSceneOptions bad;
+  bad.camera_fps = -1;
+  test::ExpectInputErrorContaining([&] { bad.Check(); }, {"camera_fps"});
 }
 
 TEST(Pipeline, TrackBeforeStartThrows) {

@@ -1,6 +1,7 @@
 #include "hippo/pipeline/run_scene.h"
 
 #include <chrono>
+#include <thread>
 
 #include "hippo/io/image_io.h"
 #include "hippo/segment/segment.h"
@@ -12,11 +13,13 @@ namespace hippo {
 void RunSceneOptions::Check() const {
   Require(!mask.empty(), "run", "mask source is empty (gt | tabletop | folder)");
   Require(min_mask_px >= 1, "run", "min_mask_px must be >= 1");
+  Require(camera_fps >= 0 && camera_fps <= 1000, "run",
+          "camera_fps must be in [0, 1000] (0: as fast as possible)");
   pipeline.Check();
 }
 
-MaskImage SceneMask(const BopScene& scene, int im_id, const RgbdFrame& frame, const RunSceneOptions& o,
-                    const Eigen::Vector2d* prompt_px) {
+MaskImage SceneMask(const BopScene& scene, int im_id, const RgbdFrame& frame,
+                    const RunSceneOptions& o, const Eigen::Vector2d* prompt_px) {
   const int w = frame.camera.width, h = frame.camera.height;
   if (o.mask == "gt") {
     const auto k = scene.GtIndex(im_id, o.obj_id);
@@ -25,7 +28,9 @@ MaskImage SceneMask(const BopScene& scene, int im_id, const RgbdFrame& frame, co
   }
   if (o.mask == "tabletop") {
     Prompt prompt;
-    if (prompt_px) prompt.pixel = Eigen::Vector2i(int(std::lround(prompt_px->x())), int(std::lround(prompt_px->y())));
+    if (prompt_px)
+      prompt.pixel =
+          Eigen::Vector2i(int(std::lround(prompt_px->x())), int(std::lround(prompt_px->y())));
     const TabletopResult t = SegmentTabletop(frame, prompt);
     return t.mask.empty() ? MaskImage(w, h, 1, 0) : t.mask;
   }
@@ -46,8 +51,12 @@ RunSceneResult RunScene(const BopScene& scene, const RunSceneOptions& o,
   const std::vector<int> ids = scene.ImageIds();
   Eigen::Vector2d prompt;
   bool have_prompt = false;
+  const auto replay_start = std::chrono::steady_clock::now();
   for (size_t n = 0; n < ids.size(); ++n) {
     const int im = ids[n];
+    if (o.camera_fps > 0)
+      std::this_thread::sleep_until(replay_start +
+                                    std::chrono::duration<double>(double(n) / o.camera_fps));
     SceneFrameRecord rec;
     rec.im_id = im;
     auto t = std::chrono::steady_clock::now();
@@ -69,7 +78,8 @@ RunSceneResult RunScene(const BopScene& scene, const RunSceneOptions& o,
           res.dream = std::move(d);
           rec.result = pipe.first();
         } else {
-          res.dream_attempts.push_back("im " + std::to_string(im) + ": " + ToString(d.status) + ": " + d.message);
+          res.dream_attempts.push_back("im " + std::to_string(im) + ": " + ToString(d.status) +
+                                       ": " + d.message);
           if (d.status == DreamStatus::kPriorFailed) {
             res.status = "prior_failed";
             res.message = d.message;
@@ -104,8 +114,9 @@ RunSceneResult RunScene(const BopScene& scene, const RunSceneOptions& o,
   if (!pipe.started()) {
     if (res.status != "prior_failed") {
       res.status = res.dream_attempts.empty() ? "object_never_seen" : "dream_failed";
-      res.message = res.dream_attempts.empty() ? "no frame shows the object (mask source: " + o.mask + ")"
-                                               : res.dream_attempts.back();
+      res.message = res.dream_attempts.empty()
+                        ? "no frame shows the object (mask source: " + o.mask + ")"
+                        : res.dream_attempts.back();
     }
     return res;
   }

@@ -15,16 +15,20 @@ namespace hippo {
 
 struct RunSceneOptions {
   int obj_id = 1;
-  std::string mask = "gt";      // gt (mask_visib) | tabletop | a folder of <im_id:06d>.png
-  int min_mask_px = 100;        // smaller masks count as "object not seen"
+  std::string mask = "gt";  // gt (mask_visib) | tabletop | a folder of <im_id:06d>.png
+  int min_mask_px = 100;    // smaller masks count as "object not seen"
+  // > 0: frames are handed over no faster than a camera at this rate [Hz].
+  // 0 replays as fast as tracking runs, which makes a mesh update span many
+  // more frames than it would live (≈ 60 instead of ≈ 8 at 30 Hz).
+  double camera_fps = 0;
   PipelineOptions pipeline;
   void Check() const;
 };
 
 struct SceneFrameRecord {
   int im_id = 0;
-  std::string status;           // not_started | tracking | uncertain | lost
-  bool has_pose = false;        // a pose was written for this frame
+  std::string status;     // not_started | tracking | uncertain | lost
+  bool has_pose = false;  // a pose was written for this frame
   FrameResult result;
   int mask_px = 0;
   double load_ms = 0, mask_ms = 0;
@@ -36,7 +40,7 @@ struct RunSceneResult {
   std::string status = "ok";
   std::string message;
   int start_im_id = -1;
-  DreamerResult dream;          // of the start frame (clouds cleared)
+  DreamerResult dream;                      // of the start frame (clouds cleared)
   std::vector<std::string> dream_attempts;  // why earlier frames did not start
   std::vector<SceneFrameRecord> frames;
   std::vector<PoseResult> poses;  // BOP results, frames with a pose
@@ -48,7 +52,7 @@ RunSceneResult RunScene(const BopScene& scene, const RunSceneOptions& options,
                         const std::function<void(int, int)>& progress = {});
 
 // The mask of `im_id` from the chosen source (empty image when absent).
-MaskImage SceneMask(const BopScene& scene, int im_id, const RgbdFrame& frame, const RunSceneOptions& options,
-                    const Eigen::Vector2d* prompt_px);
+MaskImage SceneMask(const BopScene& scene, int im_id, const RgbdFrame& frame,
+                    const RunSceneOptions& options, const Eigen::Vector2d* prompt_px);
 
 }  // namespace hippo
