@@ -17,7 +17,8 @@
 namespace hippo::cli {
 
 void AddTrackOnly(CLI::App& app) {
-  auto* cmd = app.add_subcommand("track-only", "track a known mesh through a BOP scene from the first GT pose");
+  auto* cmd = app.add_subcommand("track-only",
+                                 "track a known mesh through a BOP scene from the first GT pose");
   struct Args {
     std::string scene, model, out, init = "gt";
     SequenceOptions o;
@@ -28,15 +29,19 @@ void AddTrackOnly(CLI::App& app) {
   cmd->add_option("--model", a->model, "mesh (PLY mm / OBJ m); default: the scene's models/");
   cmd->add_option("--init", a->init, "gt | register (on the first frame's GT mask)")
       ->check(CLI::IsMember({"gt", "register"}));
-  cmd->add_option("--iterations", a->o.tracker.refine.iterations, "refiner iterations per frame")->capture_default_str();
-  cmd->add_flag("!--no-coarse", a->o.tracker.refine.coarse_to_fine, "all iterations at the full crop size");
+  cmd->add_option("--iterations", a->o.tracker.refine.iterations, "refiner iterations per frame")
+      ->capture_default_str();
+  cmd->add_flag("!--no-coarse", a->o.tracker.refine.coarse_to_fine,
+                "all iterations at the full crop size");
   cmd->add_option("--crop", a->o.tracker.refine.crop.size, "crop side [px]")->capture_default_str();
-  cmd->add_flag("--color", a->o.tracker.refine.use_color, "photometric term");
+  cmd->add_flag("--color,!--no-color", a->o.tracker.refine.use_color,
+                "photometric term (default on)");
   cmd->add_flag("--gt-mask", a->o.use_gt_mask, "give the dataset mask to the score");
   cmd->add_option("--out", a->out, "output folder")->required();
   cmd->callback([a] {
     const BopScene scene = BopScene::Open(a->scene);
-    std::optional<fs::path> model = a->model.empty() ? scene.FindModel(a->o.obj_id) : std::optional<fs::path>(a->model);
+    std::optional<fs::path> model =
+        a->model.empty() ? scene.FindModel(a->o.obj_id) : std::optional<fs::path>(a->model);
     Require(model.has_value(), a->scene, "no model found; pass --model");
     const Mesh mesh = ReadMesh(*model);
     a->o.init_register = a->init == "register";
@@ -45,16 +50,20 @@ void AddTrackOnly(CLI::App& app) {
     PoseEvalOptions po;
     po.obj_id = a->o.obj_id;
     const PoseEvalResult e = EvaluatePoses(scene.gt(), r.poses, mesh, po);
-    nlohmann::json j = {{"frames", r.poses.size()}, {"median_ms", Median(r.ms)},
-                        {"fps", 1000.0 / std::max(1e-9, Median(r.ms))}, {"eval", e.ToJson()},
+    nlohmann::json j = {{"frames", r.poses.size()},
+                        {"median_ms", Median(r.ms)},
+                        {"fps", 1000.0 / std::max(1e-9, Median(r.ms))},
+                        {"eval", e.ToJson()},
                         {"lost_frames", std::count(r.status.begin(), r.status.end(), "lost")}};
     StagedDir out(a->out);
     WriteResultsCsv(out.path() / "poses.csv", r.poses);
     WriteJsonFile(out.path() / "timings.json", {{"per_frame_ms", r.ms}, {"status", r.status}});
-    WriteJsonFile(out.path() / "options.json",
-                  {{"obj_id", a->o.obj_id}, {"iterations", a->o.tracker.refine.iterations},
-                   {"crop", a->o.tracker.refine.crop.size}, {"use_color", a->o.tracker.refine.use_color},
-                   {"gt_mask", a->o.use_gt_mask}, {"model", model->string()}});
+    WriteJsonFile(out.path() / "options.json", {{"obj_id", a->o.obj_id},
+                                                {"iterations", a->o.tracker.refine.iterations},
+                                                {"crop", a->o.tracker.refine.crop.size},
+                                                {"use_color", a->o.tracker.refine.use_color},
+                                                {"gt_mask", a->o.use_gt_mask},
+                                                {"model", model->string()}});
     out.Commit();
     std::cout << j.dump(1) << "\n";
   });
