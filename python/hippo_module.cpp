@@ -23,7 +23,9 @@ namespace {
 using Pose = Eigen::Isometry3d;
 using F64 = py::array_t<double, py::array::c_style>;
 
-[[noreturn]] void Bad(const std::string& arg, const std::string& what) { throw py::value_error(arg + ": " + what); }
+[[noreturn]] void Bad(const std::string& arg, const std::string& what) {
+  throw py::value_error(arg + ": " + what);
+}
 
 std::string Shape(const py::array& a) {
   std::string s = "(";
@@ -31,15 +33,21 @@ std::string Shape(const py::array& a) {
   return s + ")";
 }
 
-std::string DtypeName(const py::dtype& d) { return py::str(static_cast<const py::handle&>(d)).cast<std::string>(); }
+std::string DtypeName(const py::dtype& d) {
+  return py::str(static_cast<const py::handle&>(d)).cast<std::string>();
+}
 
 // Checks dtype, rank, trailing dimensions (-1 = any) and C contiguity.
-void CheckArray(const py::array& a, const std::string& arg, const py::dtype& dtype, std::vector<py::ssize_t> dims) {
-  if (!a.dtype().is(dtype)) Bad(arg, "dtype must be " + DtypeName(dtype) + ", got " + DtypeName(a.dtype()));
-  if (a.ndim() != py::ssize_t(dims.size())) Bad(arg, "must have " + std::to_string(dims.size()) + " dimensions, got shape " + Shape(a));
+void CheckArray(const py::array& a, const std::string& arg, const py::dtype& dtype,
+                std::vector<py::ssize_t> dims) {
+  if (!a.dtype().is(dtype))
+    Bad(arg, "dtype must be " + DtypeName(dtype) + ", got " + DtypeName(a.dtype()));
+  if (a.ndim() != py::ssize_t(dims.size()))
+    Bad(arg, "must have " + std::to_string(dims.size()) + " dimensions, got shape " + Shape(a));
   for (size_t i = 0; i < dims.size(); ++i)
     if (dims[i] >= 0 && a.shape(i) != dims[i]) Bad(arg, "bad shape " + Shape(a));
-  if (!(a.flags() & py::array::c_style)) Bad(arg, "must be C-contiguous (use numpy.ascontiguousarray)");
+  if (!(a.flags() & py::array::c_style))
+    Bad(arg, "must be C-contiguous (use numpy.ascontiguousarray)");
 }
 
 Pose PoseFrom(const py::array& a, const std::string& arg) {
@@ -49,7 +57,8 @@ Pose PoseFrom(const py::array& a, const std::string& arg) {
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 4; ++c) m(r, c) = p[r * 4 + c];
   if (!m.allFinite()) Bad(arg, "holds non-finite values");
-  if (!m.row(3).isApprox(Eigen::RowVector4d(0, 0, 0, 1), 1e-9)) Bad(arg, "last row must be [0, 0, 0, 1]");
+  if (!m.row(3).isApprox(Eigen::RowVector4d(0, 0, 0, 1), 1e-9))
+    Bad(arg, "last row must be [0, 0, 0, 1]");
   const Eigen::Matrix3d R = m.topLeftCorner<3, 3>();
   if (!(R.transpose() * R).isApprox(Eigen::Matrix3d::Identity(), 1e-6) || R.determinant() < 0)
     Bad(arg, "rotation part is not a rotation");
@@ -78,7 +87,8 @@ std::vector<Eigen::Vector3d> PointsFrom(const py::array& a, const std::string& a
   CheckArray(a, arg, py::dtype::of<double>(), {-1, 3});
   std::vector<Eigen::Vector3d> v(a.shape(0));
   const double* p = static_cast<const double*>(a.data());
-  for (size_t i = 0; i < v.size(); ++i) v[i] = Eigen::Vector3d(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
+  for (size_t i = 0; i < v.size(); ++i)
+    v[i] = Eigen::Vector3d(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
   return v;
 }
 
@@ -101,25 +111,29 @@ Mesh MeshFrom(const py::array& vertices, const py::array& faces, const py::objec
   const int32_t* f = static_cast<const int32_t*>(faces.data());
   for (py::ssize_t i = 0; i < faces.shape(0); ++i) {
     Eigen::Vector3i t(f[3 * i], f[3 * i + 1], f[3 * i + 2]);
-    if (t.minCoeff() < 0 || t.maxCoeff() >= int(m.vertices_.size())) Bad("faces", "index out of range at row " + std::to_string(i));
+    if (t.minCoeff() < 0 || t.maxCoeff() >= int(m.vertices_.size()))
+      Bad("faces", "index out of range at row " + std::to_string(i));
     m.triangles_.push_back(t);
   }
   if (!colors.is_none()) {
     m.vertex_colors_ = PointsFrom(colors.cast<py::array>(), "colors");
     if (m.vertex_colors_.size() != m.vertices_.size()) Bad("colors", "needs one row per vertex");
   }
-  if (m.vertices_.empty() || m.triangles_.empty()) Bad("vertices", "the mesh needs vertices and faces");
+  if (m.vertices_.empty() || m.triangles_.empty())
+    Bad("vertices", "the mesh needs vertices and faces");
   m.ComputeVertexNormals();
   return m;
 }
 
 // Frames: color HxWx3 uint8; depth HxW float32 metres or uint16 counts with
 // depth_scale (mm per count, BOP); K 3x3 float64.
-RgbdFrame MakeFrame(const py::array& color, const py::array& depth, const py::array& K, double depth_scale) {
+RgbdFrame MakeFrame(const py::array& color, const py::array& depth, const py::array& K,
+                    double depth_scale) {
   CheckArray(color, "color", py::dtype::of<uint8_t>(), {-1, -1, 3});
   const int h = int(color.shape(0)), w = int(color.shape(1));
   if (depth.ndim() != 2 || depth.shape(0) != h || depth.shape(1) != w)
-    Bad("depth", "shape must be (" + std::to_string(h) + ", " + std::to_string(w) + ") like color, got " + Shape(depth));
+    Bad("depth", "shape must be (" + std::to_string(h) + ", " + std::to_string(w) +
+                     ") like color, got " + Shape(depth));
   CheckArray(K, "K", py::dtype::of<double>(), {3, 3});
   RgbdFrame f;
   const double* k = static_cast<const double*>(K.data());
@@ -133,7 +147,8 @@ RgbdFrame MakeFrame(const py::array& color, const py::array& depth, const py::ar
     f.depth = DepthImage(w, h, 1);
     std::memcpy(f.depth.data.data(), depth.data(), f.depth.data.size() * sizeof(float));
     for (float z : f.depth.data)
-      if (!std::isfinite(z) || z < 0) Bad("depth", "metres must be finite and >= 0 (0 = no measurement)");
+      if (!std::isfinite(z) || z < 0)
+        Bad("depth", "metres must be finite and >= 0 (0 = no measurement)");
   } else if (depth.dtype().is(py::dtype::of<uint16_t>())) {
     CheckArray(depth, "depth", py::dtype::of<uint16_t>(), {h, w});
     if (!(depth_scale > 0)) Bad("depth_scale", "must be > 0 for uint16 depth");
@@ -141,7 +156,8 @@ RgbdFrame MakeFrame(const py::array& color, const py::array& depth, const py::ar
     std::memcpy(raw.data.data(), depth.data(), raw.data.size() * sizeof(uint16_t));
     f.depth = DepthFromRaw(raw, depth_scale);
   } else {
-    Bad("depth", "dtype must be float32 (metres) or uint16 (with depth_scale), got " + DtypeName(depth.dtype()));
+    Bad("depth", "dtype must be float32 (metres) or uint16 (with depth_scale), got " +
+                     DtypeName(depth.dtype()));
   }
   return f;
 }
@@ -170,7 +186,8 @@ py::array_t<float> DepthArray(const RgbdFrame& f) {
 // The stateful pipeline with optional Python hooks.
 class PyPipeline {
  public:
-  explicit PyPipeline(const PipelineOptions& o) : options_(o), pipe_(std::make_unique<Pipeline>(o)) {}
+  explicit PyPipeline(const PipelineOptions& o)
+      : options_(o), pipe_(std::make_unique<Pipeline>(o)) {}
 
   void set_segmenter(py::object fn) { segmenter_ = std::move(fn); }
 
@@ -188,7 +205,9 @@ class PyPipeline {
       const double vals[9] = {f.camera.fx, 0, f.camera.cx, 0, f.camera.fy, f.camera.cy, 0, 0, 1};
       std::copy(vals, vals + 9, k);
       py::tuple r = model(ColorArray(f), DepthArray(f), mask, K);
-      if (r.size() != 3) throw InputError("prior model: must return (prior_points, prior_colors, first_view_points)");
+      if (r.size() != 3)
+        throw InputError(
+            "prior model: must return (prior_points, prior_colors, first_view_points)");
       ExternalPrior e;
       e.prior.points_ = PointsFrom(r[0].cast<py::array>(), "prior_points");
       if (!r[1].is_none()) e.prior.colors_ = PointsFrom(r[1].cast<py::array>(), "prior_colors");
@@ -210,7 +229,8 @@ class PyPipeline {
   }
 
   FrameResult track(const RgbdFrame& frame, const py::object& mask) {
-    if (!pipe_->started()) throw py::value_error("track(): call start() first (and check that it returned a pose)");
+    if (!pipe_->started())
+      throw py::value_error("track(): call start() first (and check that it returned a pose)");
     const MaskImage m = Mask(frame, mask);
     py::gil_scoped_release release;
     return pipe_->Track(frame, m.empty() ? nullptr : &m);
@@ -243,7 +263,9 @@ class PyPipeline {
 }  // namespace
 
 PYBIND11_MODULE(hippo, m) {
-  m.doc() = "hippo: model-free 6D object pose estimation and tracking (HIPPo), the C++ pipeline from Python";
+  m.doc() =
+      "hippo: model-free 6D object pose estimation and tracking (HIPPo), the C++ pipeline from "
+      "Python";
   py::register_exception<InputError>(m, "InputError", PyExc_ValueError);
 
   py::class_<Intrinsics>(m, "Intrinsics")
@@ -259,11 +281,14 @@ PYBIND11_MODULE(hippo, m) {
       .def_readonly("camera", &RgbdFrame::camera)
       .def_property_readonly("color", &ColorArray)
       .def_property_readonly("depth", &DepthArray);
-  m.def("make_frame", &MakeFrame, py::arg("color"), py::arg("depth"), py::arg("K"), py::arg("depth_scale") = 1.0,
+  m.def("make_frame", &MakeFrame, py::arg("color"), py::arg("depth"), py::arg("K"),
+        py::arg("depth_scale") = 1.0,
         "color HxWx3 uint8, depth HxW float32 [m] or uint16 (× depth_scale mm), K 3x3 float64");
 
   // ---- options, field by field ----
-  py::enum_<SorMode>(m, "SorMode").value("eq2", SorMode::kEq2).value("mean_distance", SorMode::kMeanDistance);
+  py::enum_<SorMode>(m, "SorMode")
+      .value("eq2", SorMode::kEq2)
+      .value("mean_distance", SorMode::kMeanDistance);
   py::class_<SorOptions>(m, "SorOptions")
       .def(py::init<>())
       .def_readwrite("enabled", &SorOptions::enabled)
@@ -301,14 +326,20 @@ PYBIND11_MODULE(hippo, m) {
       .def_readwrite("timeout_s", &ExternalPriorOptions::timeout_s)
       .def_readwrite("job_dir", &ExternalPriorOptions::job_dir)
       .def_readwrite("keep_job", &ExternalPriorOptions::keep_job);
-  py::enum_<AlignMethod>(m, "AlignMethod").value("obb_icp", AlignMethod::kObbIcp).value("similarity", AlignMethod::kSimilarity);
-  py::enum_<ObbMethod>(m, "ObbMethod").value("pca", ObbMethod::kPca).value("min_volume", ObbMethod::kMinVolume);
+  py::enum_<AlignMethod>(m, "AlignMethod")
+      .value("obb_icp", AlignMethod::kObbIcp)
+      .value("similarity", AlignMethod::kSimilarity);
+  py::enum_<ObbMethod>(m, "ObbMethod")
+      .value("pca", ObbMethod::kPca)
+      .value("min_volume", ObbMethod::kMinVolume);
   py::class_<ScaleOptions>(m, "ScaleOptions")
       .def(py::init<>())
       .def_readwrite("method", &ScaleOptions::method)
       .def_readwrite("obb", &ScaleOptions::obb)
       .def_readwrite("icp_max_dist_m", &ScaleOptions::icp_max_dist_m);
-  py::enum_<MeshMethod>(m, "MeshMethod").value("sdf", MeshMethod::kSdf).value("poisson", MeshMethod::kPoisson);
+  py::enum_<MeshMethod>(m, "MeshMethod")
+      .value("sdf", MeshMethod::kSdf)
+      .value("poisson", MeshMethod::kPoisson);
   py::class_<MeshingOptions>(m, "MeshingOptions")
       .def(py::init<>())
       .def_readwrite("method", &MeshingOptions::method)
@@ -346,6 +377,7 @@ PYBIND11_MODULE(hippo, m) {
       .def_readwrite("color_weight", &RefineOptions::color_weight)
       .def_readwrite("inlier_m", &RefineOptions::inlier_m)
       .def_readwrite("silhouette_weight", &RefineOptions::silhouette_weight)
+      .def_readwrite("silhouette_rotation_last", &RefineOptions::silhouette_rotation_last)
       .def_readwrite("coarse_crop_max", &RefineOptions::coarse_crop_max)
       .def_readwrite("coarse_triangles", &RefineOptions::coarse_triangles)
       .def_readwrite("texture_max_px", &RefineOptions::texture_max_px)
@@ -370,7 +402,9 @@ PYBIND11_MODULE(hippo, m) {
       .def(py::init<>())
       .def_readwrite("count", &ViewpointOptions::count)
       .def_readwrite("tolerance_deg", &ViewpointOptions::tolerance_deg);
-  py::enum_<ReplaceMode>(m, "ReplaceMode").value("nearest", ReplaceMode::kNearest).value("carve", ReplaceMode::kCarve);
+  py::enum_<ReplaceMode>(m, "ReplaceMode")
+      .value("nearest", ReplaceMode::kNearest)
+      .value("carve", ReplaceMode::kCarve);
   py::class_<UpdateOptions>(m, "UpdateOptions")
       .def(py::init<>())
       .def_readwrite("mode", &UpdateOptions::mode)
@@ -408,7 +442,8 @@ PYBIND11_MODULE(hippo, m) {
       .def_readonly("score", &FitScore::score);
   py::class_<FrameResult>(m, "FrameResult")
       .def_readonly("frame_index", &FrameResult::frame_index)
-      .def_property_readonly("cam_from_obj", [](const FrameResult& r) { return PoseTo(r.cam_from_obj); })
+      .def_property_readonly("cam_from_obj",
+                             [](const FrameResult& r) { return PoseTo(r.cam_from_obj); })
       .def_readonly("score", &FrameResult::score)
       .def_readonly("status", &FrameResult::status)
       .def_readonly("fit", &FrameResult::fit)
@@ -431,18 +466,21 @@ PYBIND11_MODULE(hippo, m) {
       .def_readonly("scale", &DreamerResult::scale)
       .def_readonly("timings_ms", &DreamerResult::timings_ms)
       .def_property_readonly("ok", &DreamerResult::ok)
-      .def_property_readonly("cam_from_obj", [](const DreamerResult& r) { return PoseTo(r.cam_from_obj); })
+      .def_property_readonly("cam_from_obj",
+                             [](const DreamerResult& r) { return PoseTo(r.cam_from_obj); })
       .def_property_readonly("mesh", [](const DreamerResult& r) { return MeshDict(r.mesh); });
   py::class_<RefineResult>(m, "RefineResult")
       .def_readonly("valid", &RefineResult::valid)
       .def_readonly("status", &RefineResult::status)
-      .def_property_readonly("cam_from_obj", [](const RefineResult& r) { return PoseTo(r.cam_from_obj); })
+      .def_property_readonly("cam_from_obj",
+                             [](const RefineResult& r) { return PoseTo(r.cam_from_obj); })
       .def_readonly("fit", &RefineResult::fit)
       .def_readonly("iterations", &RefineResult::iterations);
   py::class_<RegisterResult>(m, "RegisterResult")
       .def_readonly("valid", &RegisterResult::valid)
       .def_readonly("status", &RegisterResult::status)
-      .def_property_readonly("cam_from_obj", [](const RegisterResult& r) { return PoseTo(r.cam_from_obj); })
+      .def_property_readonly("cam_from_obj",
+                             [](const RegisterResult& r) { return PoseTo(r.cam_from_obj); })
       .def_readonly("fit", &RegisterResult::fit)
       .def_readonly("hypotheses", &RegisterResult::hypotheses);
   py::class_<MeshVersion>(m, "MeshVersion")
@@ -458,14 +496,22 @@ PYBIND11_MODULE(hippo, m) {
   py::class_<PyPipeline>(m, "Pipeline")
       .def(py::init<const PipelineOptions&>(), py::arg("options") = PipelineOptions())
       .def("start", &PyPipeline::start, py::arg("frame"), py::arg("mask") = py::none(),
-           "dreamer on this frame, then the first pose: 4x4 cam_from_obj, or None when the dream failed "
+           "dreamer on this frame, then the first pose: 4x4 cam_from_obj, or None when the dream "
+           "failed "
            "(see last_dream.status / .message)")
       .def("track", &PyPipeline::track, py::arg("frame"), py::arg("mask") = py::none())
-      .def("finish", [](PyPipeline& p) { py::gil_scoped_release r; p.pipeline().Finish(); })
-      .def("mesh", &PyPipeline::mesh, "current mesh: dict(vertices Nx3, faces Mx3 int32, colors Nx3), object frame, metres")
-      .def("set_segmenter", &PyPipeline::set_segmenter, "fn(color, depth) -> HxW uint8/bool mask or None")
+      .def("finish",
+           [](PyPipeline& p) {
+             py::gil_scoped_release r;
+             p.pipeline().Finish();
+           })
+      .def("mesh", &PyPipeline::mesh,
+           "current mesh: dict(vertices Nx3, faces Mx3 int32, colors Nx3), object frame, metres")
+      .def("set_segmenter", &PyPipeline::set_segmenter,
+           "fn(color, depth) -> HxW uint8/bool mask or None")
       .def("set_prior_model", &PyPipeline::set_prior_model,
-           "fn(color, depth, mask, K) -> (prior_points Nx3, prior_colors Nx3 or None, first_view_points Mx3)")
+           "fn(color, depth, mask, K) -> (prior_points Nx3, prior_colors Nx3 or None, "
+           "first_view_points Mx3)")
       .def_property_readonly("last_dream", &PyPipeline::last_dream)
       .def_property_readonly("started", [](PyPipeline& p) { return p.pipeline().started(); })
       .def_property_readonly("versions", [](PyPipeline& p) { return p.pipeline().versions(); });
@@ -474,36 +520,52 @@ PYBIND11_MODULE(hippo, m) {
   // its renderers: 0.2-0.35 s on a 31k-face YCB-V model), then used for
   // every frame. The `refine` / `register` functions below build one per call.
   py::class_<Refiner, std::shared_ptr<Refiner>>(m, "Refiner")
-      .def(py::init([](const py::array& v, const py::array& faces, const py::object& colors, const RefineOptions& o) {
+      .def(py::init([](const py::array& v, const py::array& faces, const py::object& colors,
+                       const RefineOptions& o) {
              const Mesh mesh = MeshFrom(v, faces, colors);
              py::gil_scoped_release r;
              return std::make_shared<Refiner>(mesh, o);
            }),
-           py::arg("vertices"), py::arg("faces"), py::arg("colors") = py::none(), py::arg("options") = RefineOptions())
-      .def("refine", [](const Refiner& self, const RgbdFrame& f, const py::array& pose, const py::object& mask) {
-             const Pose T = PoseFrom(pose, "cam_from_obj");
-             MaskImage mk;
-             if (!mask.is_none()) mk = MakeMask(mask, f);
-             py::gil_scoped_release r;
-             return self.Refine(f, T, mk.empty() ? nullptr : &mk);
-           }, py::arg("frame"), py::arg("cam_from_obj"), py::arg("mask") = py::none())
-      .def("register", [](const Refiner& self, const RgbdFrame& f, const py::object& mask, const RegisterOptions& o) {
-             const MaskImage mk = MakeMask(mask, f);
-             py::gil_scoped_release r;
-             return Register(self, f, mk, o);
-           }, py::arg("frame"), py::arg("mask"), py::arg("options") = RegisterOptions())
+           py::arg("vertices"), py::arg("faces"), py::arg("colors") = py::none(),
+           py::arg("options") = RefineOptions())
+      .def(
+          "refine",
+          [](const Refiner& self, const RgbdFrame& f, const py::array& pose,
+             const py::object& mask) {
+            const Pose T = PoseFrom(pose, "cam_from_obj");
+            MaskImage mk;
+            if (!mask.is_none()) mk = MakeMask(mask, f);
+            py::gil_scoped_release r;
+            return self.Refine(f, T, mk.empty() ? nullptr : &mk);
+          },
+          py::arg("frame"), py::arg("cam_from_obj"), py::arg("mask") = py::none())
+      .def(
+          "register",
+          [](const Refiner& self, const RgbdFrame& f, const py::object& mask,
+             const RegisterOptions& o) {
+            const MaskImage mk = MakeMask(mask, f);
+            py::gil_scoped_release r;
+            return Register(self, f, mk, o);
+          },
+          py::arg("frame"), py::arg("mask"), py::arg("options") = RegisterOptions())
       .def_property_readonly("radius", &Refiner::radius);
 
   // ---- stage functions ----
-  m.def("read_mesh", [](const std::string& path) { return MeshDict(ReadMesh(path)); }, py::arg("path"),
-        "PLY (mm) or OBJ (m) -> dict(vertices [m], faces, colors)");
-  m.def("dream", [](const RgbdFrame& f, const py::object& mask, const DreamerOptions& o) {
+  m.def(
+      "read_mesh", [](const std::string& path) { return MeshDict(ReadMesh(path)); },
+      py::arg("path"), "PLY (mm) or OBJ (m) -> dict(vertices [m], faces, colors)");
+  m.def(
+      "dream",
+      [](const RgbdFrame& f, const py::object& mask, const DreamerOptions& o) {
         const MaskImage mk = MakeMask(mask, f);
         py::gil_scoped_release r;
         return Dream(f, mk, o);
-      }, py::arg("frame"), py::arg("mask"), py::arg("options") = DreamerOptions());
-  m.def("refine", [](const py::array& v, const py::array& faces, const py::object& colors, const RgbdFrame& f,
-                     const py::array& pose, const py::object& mask, const RefineOptions& o) {
+      },
+      py::arg("frame"), py::arg("mask"), py::arg("options") = DreamerOptions());
+  m.def(
+      "refine",
+      [](const py::array& v, const py::array& faces, const py::object& colors, const RgbdFrame& f,
+         const py::array& pose, const py::object& mask, const RefineOptions& o) {
         const Mesh mesh = MeshFrom(v, faces, colors);
         const Pose T = PoseFrom(pose, "cam_from_obj");
         MaskImage mk;
@@ -511,29 +573,44 @@ PYBIND11_MODULE(hippo, m) {
         py::gil_scoped_release r;
         const Refiner refiner(mesh, o);
         return refiner.Refine(f, T, mk.empty() ? nullptr : &mk);
-      }, py::arg("vertices"), py::arg("faces"), py::arg("colors"), py::arg("frame"), py::arg("cam_from_obj"),
-      py::arg("mask") = py::none(), py::arg("options") = RefineOptions());
-  m.def("register", [](const py::array& v, const py::array& faces, const py::object& colors, const RgbdFrame& f,
-                       const py::object& mask, const RegisterOptions& o) {
+      },
+      py::arg("vertices"), py::arg("faces"), py::arg("colors"), py::arg("frame"),
+      py::arg("cam_from_obj"), py::arg("mask") = py::none(), py::arg("options") = RefineOptions());
+  m.def(
+      "register",
+      [](const py::array& v, const py::array& faces, const py::object& colors, const RgbdFrame& f,
+         const py::object& mask, const RegisterOptions& o) {
         const Mesh mesh = MeshFrom(v, faces, colors);
         const MaskImage mk = MakeMask(mask, f);
         py::gil_scoped_release r;
         const Refiner refiner(mesh, RefineOptions());
         return Register(refiner, f, mk, o);
-      }, py::arg("vertices"), py::arg("faces"), py::arg("colors"), py::arg("frame"), py::arg("mask"),
+      },
+      py::arg("vertices"), py::arg("faces"), py::arg("colors"), py::arg("frame"), py::arg("mask"),
       py::arg("options") = RegisterOptions());
-  m.def("add", [](const py::array& pts, const py::array& est, const py::array& gt) {
-        return PoseErrorModel(PointsFrom(pts, "model_points")).Add(PoseFrom(est, "est"), PoseFrom(gt, "gt"));
-      }, py::arg("model_points"), py::arg("est"), py::arg("gt"), "ADD [m] (DESIGN.md §4)");
-  m.def("adds", [](const py::array& pts, const py::array& est, const py::array& gt) {
-        return PoseErrorModel(PointsFrom(pts, "model_points")).Adds(PoseFrom(est, "est"), PoseFrom(gt, "gt"));
-      }, py::arg("model_points"), py::arg("est"), py::arg("gt"), "ADD-S [m] (DESIGN.md §4)");
+  m.def(
+      "add",
+      [](const py::array& pts, const py::array& est, const py::array& gt) {
+        return PoseErrorModel(PointsFrom(pts, "model_points"))
+            .Add(PoseFrom(est, "est"), PoseFrom(gt, "gt"));
+      },
+      py::arg("model_points"), py::arg("est"), py::arg("gt"), "ADD [m] (DESIGN.md §4)");
+  m.def(
+      "adds",
+      [](const py::array& pts, const py::array& est, const py::array& gt) {
+        return PoseErrorModel(PointsFrom(pts, "model_points"))
+            .Adds(PoseFrom(est, "est"), PoseFrom(gt, "gt"));
+      },
+      py::arg("model_points"), py::arg("est"), py::arg("gt"), "ADD-S [m] (DESIGN.md §4)");
   m.def("voc_auc", &VocAuc, py::arg("errors"), py::arg("n_frames"), py::arg("max_threshold") = 0.1,
         "VOCap AUC x100 (DESIGN.md §4)");
-  m.def("chamfer_x1e3", [](const py::array& pv, const py::array& pf, const py::array& gv, const py::array& gf) {
+  m.def(
+      "chamfer_x1e3",
+      [](const py::array& pv, const py::array& pf, const py::array& gv, const py::array& gf) {
         const Mesh pred = MeshFrom(pv, pf, py::none()), gt = MeshFrom(gv, gf, py::none());
         py::gil_scoped_release r;
         return CompareMeshes(pred, gt).chamfer_x1e3;
-      }, py::arg("pred_vertices"), py::arg("pred_faces"), py::arg("gt_vertices"), py::arg("gt_faces"),
+      },
+      py::arg("pred_vertices"), py::arg("pred_faces"), py::arg("gt_vertices"), py::arg("gt_faces"),
       "Chamfer x10^3 of two meshes in the same frame (DESIGN.md §4)");
 }

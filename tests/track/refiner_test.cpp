@@ -34,8 +34,9 @@ const Scene& Orbit(bool noise, bool demo = false, int frames = 12) {
   static std::map<std::tuple<bool, bool, int>, Scene> cache;
   Scene& s = cache[{noise, demo, frames}];
   if (s.dir.empty()) {
-    s.dir = test::TempDir(std::string("track_") + (demo ? "demo" : "sugar") + (noise ? "_noisy_" : "_clean_") +
-                          std::to_string(frames)) / "scene";
+    s.dir = test::TempDir(std::string("track_") + (demo ? "demo" : "sugar") +
+                          (noise ? "_noisy_" : "_clean_") + std::to_string(frames)) /
+            "scene";
     SynthOptions o;
     o.trajectory.num_frames = frames;
     o.depth_noise.enabled = o.color_noise.enabled = noise;
@@ -45,8 +46,8 @@ const Scene& Orbit(bool noise, bool demo = false, int frames = 12) {
   return s;
 }
 
-Eigen::Isometry3d Perturb(const Eigen::Isometry3d& gt, const Eigen::Vector3d& center_obj, double deg,
-                          double metres, std::mt19937* rng) {
+Eigen::Isometry3d Perturb(const Eigen::Isometry3d& gt, const Eigen::Vector3d& center_obj,
+                          double deg, double metres, std::mt19937* rng) {
   std::normal_distribution<double> g(0, 1);
   const Eigen::Vector3d axis = Eigen::Vector3d(g(*rng), g(*rng), g(*rng)).normalized();
   const Eigen::Vector3d dt = Eigen::Vector3d(g(*rng), g(*rng), g(*rng)).normalized() * metres;
@@ -88,7 +89,8 @@ TEST(TrackRefiner, ConvergesFromTenDegreesTwoCentimetresNoiseFree) {
   HIPPO_REQUIRE_SHARED(kSugarBox);
   double worst;
   const double mean = MeanAddAfterRefine(false, 5, &worst);
-  std::cout << "[ measured ] sugar box, noise-free, 5 iterations: mean ADD " << mean << " mm, worst " << worst << " mm\n";
+  std::cout << "[ measured ] sugar box, noise-free, 5 iterations: mean ADD " << mean
+            << " mm, worst " << worst << " mm\n";
   EXPECT_LT(worst, 2.0);
 }
 
@@ -96,7 +98,8 @@ TEST(TrackRefiner, ConvergesWithD435Noise) {
   HIPPO_REQUIRE_SHARED(kSugarBox);
   double worst;
   const double mean = MeanAddAfterRefine(true, 5, &worst);
-  std::cout << "[ measured ] sugar box, D435 noise, 5 iterations: mean ADD " << mean << " mm, worst " << worst << " mm\n";
+  std::cout << "[ measured ] sugar box, D435 noise, 5 iterations: mean ADD " << mean
+            << " mm, worst " << worst << " mm\n";
   EXPECT_LT(worst, 5.0);
 }
 
@@ -104,7 +107,8 @@ TEST(TrackRefiner, ConvergesWithD435Noise) {
 TEST(TrackRefiner, ConvergesOnTheDemoBox) {
   double worst;
   const double mean = MeanAddAfterRefine(false, 5, &worst, /*demo=*/true);
-  std::cout << "[ measured ] demo box, noise-free, 5 iterations: mean ADD " << mean << " mm, worst " << worst << " mm\n";
+  std::cout << "[ measured ] demo box, noise-free, 5 iterations: mean ADD " << mean << " mm, worst "
+            << worst << " mm\n";
   EXPECT_LT(worst, 2.0);
 }
 
@@ -118,10 +122,46 @@ TEST(TrackRefiner, TracksAnOrbitFromTheFirstGtPose) {
   ASSERT_EQ(r.poses.size(), 90u);
   PoseEvalOptions po;
   const PoseEvalResult e = EvaluatePoses(scene.gt(), r.poses, s.model, po);
-  std::cout << "[ measured ] sugar box, 90-frame noisy orbit: ADD AUC " << e.add_auc << ", ADD-S AUC " << e.adds_auc << "\n";
+  std::cout << "[ measured ] sugar box, 90-frame noisy orbit: ADD AUC " << e.add_auc
+            << ", ADD-S AUC " << e.adds_auc << "\n";
   EXPECT_GT(e.add_auc, 95.0);
   EXPECT_GT(e.adds_auc, 95.0);
   for (const auto& st : r.status) EXPECT_NE(st, "lost");
+}
+
+// Largest rotation error [deg] over a tracked sequence.
+double MaxRotationErrorDeg(const BopScene& scene, const SequenceResult& r) {
+  double worst = 0;
+  for (const PoseResult& p : r.poses) {
+    const Eigen::Isometry3d gt = scene.gt().at(p.im_id)[0].cam_from_model;
+    const Eigen::AngleAxisd e(gt.linear().transpose() * p.cam_from_model.linear());
+    worst = std::max(worst, e.angle() * 180 / M_PI);
+  }
+  return worst;
+}
+
+// A prior is right where the first view saw the object and guessed where it
+// did not: here the demo box tracked with a mesh 25 % too thin along its
+// 6 cm side, over an orbit that shows every side. The silhouette of the
+// thin mesh is too narrow when the camera looks along the long faces, and
+// the outline then pulls the pose round; the last iteration must leave
+// rotation to depth and colour.
+TEST(TrackRefiner, AWrongUnseenDepthDoesNotTurnThePose) {
+  const Scene& s = Orbit(false, /*demo=*/true, 120);
+  const BopScene scene = BopScene::Open(s.dir);
+  Mesh thin = s.model;
+  for (auto& v : thin.vertices_) v.y() *= 0.75;
+  SequenceOptions o;
+  o.use_gt_mask = true;
+  const SequenceResult r = TrackSceneFromGt(scene, thin, o);
+  const double worst = MaxRotationErrorDeg(scene, r);
+  o.tracker.refine.silhouette_rotation_last = true;
+  const double worst_rotating = MaxRotationErrorDeg(scene, TrackSceneFromGt(scene, thin, o));
+  std::cout << "[ measured ] demo box, mesh 25 % thin, 120-frame orbit: max rotation error "
+            << worst << " deg (" << worst_rotating
+            << " deg with the silhouette rotating in the last iteration)\n";
+  // Measured: 1.4° (4.6° when the silhouette rotates in the last iteration).
+  EXPECT_LT(worst, 2.5);
 }
 
 TEST(TrackRefiner, BadInputIsAStatusOrAnError) {
@@ -184,10 +224,12 @@ TEST(TrackTracker, RecoversAfterTenOccludedFrames) {
     const TrackResult t = tracker.Track(f, &mask);
     if (occluded && t.status == TrackStatus::kLost) lost_seen = true;
     const double adds = err.Adds(t.cam_from_obj, scene.gt().at(k)[0].cam_from_model);
-    if (k >= 40 && recovered_at < 0 && adds < 0.01 && t.status == TrackStatus::kTracking) recovered_at = k;
+    if (k >= 40 && recovered_at < 0 && adds < 0.01 && t.status == TrackStatus::kTracking)
+      recovered_at = k;
     if (k < 30) EXPECT_LT(adds, 0.01) << "frame " << k;
   }
-  std::cout << "[ measured ] lost during the occlusion: " << lost_seen << ", recovered at frame " << recovered_at << "\n";
+  std::cout << "[ measured ] lost during the occlusion: " << lost_seen << ", recovered at frame "
+            << recovered_at << "\n";
   EXPECT_TRUE(lost_seen);
   EXPECT_GE(recovered_at, 40);
   EXPECT_LE(recovered_at, 42);
@@ -209,7 +251,8 @@ double MaxRotationErrorOnCan(bool color, const std::filesystem::path& dir) {
   const SequenceResult r = TrackSceneFromGt(scene, model, o);
   double worst = 0;
   for (const PoseResult& p : r.poses) {
-    const Eigen::Matrix3d d = p.cam_from_model.linear() * scene.gt().at(p.im_id)[0].cam_from_model.linear().transpose();
+    const Eigen::Matrix3d d =
+        p.cam_from_model.linear() * scene.gt().at(p.im_id)[0].cam_from_model.linear().transpose();
     worst = std::max(worst, Eigen::AngleAxisd(d).angle() * 180 / M_PI);
   }
   return worst;
@@ -218,7 +261,8 @@ double MaxRotationErrorOnCan(bool color, const std::filesystem::path& dir) {
 // Depth alone cannot see a can spin about its axis; the colour term must
 // hold the rotation error below 5° in every frame.
 TEST(TrackTracker, ColourHoldsTheSpinOfACan) {
-  const std::filesystem::path mesh = "ycb_textured/005_tomato_soup_can/005_tomato_soup_can_textured.obj";
+  const std::filesystem::path mesh =
+      "ycb_textured/005_tomato_soup_can/005_tomato_soup_can_textured.obj";
   HIPPO_REQUIRE_SHARED(mesh);
   const auto dir = test::TempDir("track_can") / "scene";
   SynthOptions so;

@@ -17,21 +17,33 @@ void PipelineOptions::Check() const {
 
 nlohmann::json PipelineOptions::ToJson() const {
   const RefineOptions& r = tracker.refine;
-  return {{"dreamer", dreamer.ToJson()},
-          {"tracker", {{"iterations", r.iterations}, {"crop", r.crop.size}, {"coarse_to_fine", r.coarse_to_fine},
-                       {"use_color", r.use_color}, {"silhouette_weight", r.silhouette_weight},
-                       {"lost_score", tracker.lost_score}, {"recover_score", tracker.recover_score},
-                       {"bad_frames_to_lose", tracker.bad_frames_to_lose},
-                       {"reregister_when_lost", tracker.reregister_when_lost}}},
-          {"viewpoints", {{"count", viewpoints.count}, {"tolerance_deg", viewpoints.tolerance_deg}}},
-          {"update", {{"enabled", updates}, {"mode", ToString(update.mode)}, {"max_points", update.max_points},
-                      {"stride", update.stride}, {"replace_radius_m", update.replace_radius_m},
-                      {"free_space_tol_m", update.free_space_tol_m},
-                      {"mesh_resolution", update.meshing.resolution},
-                      {"swap_after_frames", swap_after_frames}}}};
+  return {
+      {"dreamer", dreamer.ToJson()},
+      {"tracker",
+       {{"iterations", r.iterations},
+        {"crop", r.crop.size},
+        {"coarse_to_fine", r.coarse_to_fine},
+        {"use_color", r.use_color},
+        {"silhouette_weight", r.silhouette_weight},
+        {"silhouette_rotation_last", r.silhouette_rotation_last},
+        {"lost_score", tracker.lost_score},
+        {"recover_score", tracker.recover_score},
+        {"bad_frames_to_lose", tracker.bad_frames_to_lose},
+        {"reregister_when_lost", tracker.reregister_when_lost}}},
+      {"viewpoints", {{"count", viewpoints.count}, {"tolerance_deg", viewpoints.tolerance_deg}}},
+      {"update",
+       {{"enabled", updates},
+        {"mode", ToString(update.mode)},
+        {"max_points", update.max_points},
+        {"stride", update.stride},
+        {"replace_radius_m", update.replace_radius_m},
+        {"free_space_tol_m", update.free_space_tol_m},
+        {"mesh_resolution", update.meshing.resolution},
+        {"swap_after_frames", swap_after_frames}}}};
 }
 
-Pipeline::Pipeline(const PipelineOptions& options) : options_(options), sphere_(options.viewpoints) {
+Pipeline::Pipeline(const PipelineOptions& options)
+    : options_(options), sphere_(options.viewpoints) {
   options_.Check();
 }
 
@@ -76,8 +88,10 @@ void Pipeline::StartJob() {
   const RefineOptions ro = options_.tracker.refine;
   job_->done = std::async(std::launch::async, [job, raw, done, mesh, prior, uo, ro] {
     for (const RawKeyframe& k : *raw) {
-      const MaskImage mask = k.mask.empty() ? MaskFromRender(k.frame, *mesh, k.cam_from_obj) : k.mask;
-      done->push_back(std::make_shared<const Keyframe>(MakeKeyframe(k.frame, mask, k.cam_from_obj, k.frame_index, uo)));
+      const MaskImage mask =
+          k.mask.empty() ? MaskFromRender(k.frame, *mesh, k.cam_from_obj) : k.mask;
+      done->push_back(std::make_shared<const Keyframe>(
+          MakeKeyframe(k.frame, mask, k.cam_from_obj, k.frame_index, uo)));
     }
     job->keyframes = *done;
     job->result = UpdateMesh(*prior, job->keyframes, uo);
@@ -125,9 +139,10 @@ FrameResult Pipeline::Track(const RgbdFrame& frame, const MaskImage* mask) {
   // A finished update goes in before this frame is tracked.
   double wait_ms = 0;
   if (job_) {
-    const bool due = options_.swap_after_frames >= 0
-                         ? next_frame_ >= job_->started_frame + options_.swap_after_frames
-                         : job_->done.wait_for(std::chrono::seconds(0)) == std::future_status::ready;
+    const bool due =
+        options_.swap_after_frames >= 0
+            ? next_frame_ >= job_->started_frame + options_.swap_after_frames
+            : job_->done.wait_for(std::chrono::seconds(0)) == std::future_status::ready;
     if (due) SwapIn(&wait_ms);
   }
   if (!job_ && !pending_.empty() && pending_.size() + keyframes_.size() > 1) StartJob();

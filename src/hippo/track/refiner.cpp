@@ -373,6 +373,7 @@ RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& in
         sil = SignedDistancePx(obs.mask);
         sil_size = S;
       }
+      const bool sil_rotates = !last || o.silhouette_rotation_last;
       NormalEquations sil_ne[kCropBlocks];
       ParallelBlocks(S - 2, kCropBlocks, [&](int b, int r0, int r1) {
         NormalEquations ne;
@@ -393,7 +394,8 @@ RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& in
             const Eigen::Vector3d gp =
                 o.silhouette_weight * m_per_px * (ProjectionJacobian(K, p).transpose() * grad);
             const double ws = std::abs(e) <= o.huber_m ? 1.0 : o.huber_m / std::abs(e);
-            ne.Add((p - c).cross(gp), gp, ws, e);
+            const Eigen::Vector3d rot = sil_rotates ? (p - c).cross(gp) : Eigen::Vector3d::Zero();
+            ne.Add(rot, gp, ws, e);
           }
         sil_ne[b] = ne;
       });

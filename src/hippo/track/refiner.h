@@ -17,37 +17,45 @@
 namespace hippo {
 
 struct RefineOptions {
-  int iterations = 2;              // 2 when tracking, 5 when registering
+  int iterations = 2;  // 2 when tracking, 5 when registering
   CropOptions crop;
-  bool coarse_to_fine = true;      // the first half of the iterations at half the crop size
+  bool coarse_to_fine = true;  // the first half of the iterations at half the crop size
   double max_rotation_step_deg = 20;
   double gate_m = 0.03;            // points further apart are not associated [m]
   int search_px = 2;               // association window half size [crop px]
   double normal_cos = 0.7;         // rendered and observed normals must agree (cos ≥ this)
   double huber_m = 0.005;          // Huber threshold of the depth residual [m]
   bool use_color = true;           // photometric term in the last iteration (holds a can's spin)
-  double color_weight = 0.0005;      // metres of depth residual per unit of normalised intensity
+  double color_weight = 0.0005;    // metres of depth residual per unit of normalised intensity
   double inlier_m = 0.01;          // score: a pixel within this depth difference is an inlier [m]
   double silhouette_weight = 1.0;  // contour-to-mask-boundary term, used when a mask is given
-  int coarse_crop_max = 96;        // crops up to this size render a decimated mesh [px]
-  int coarse_triangles = 2000;     // triangle budget of that mesh
-  int texture_max_px = 512;        // textures are box-filtered down to this side (a crop minifies them)
+  // In the last iteration the silhouette term slides the object only (no
+  // rotation) unless this is set. The outline's pull on rotation depends on
+  // the mesh's extent in directions no camera has seen yet (a prior's guessed
+  // box depth): with it, tracking the dreamer's sugar box turned the pose by
+  // 35° in 30 frames once the box's narrow side came into view, and the track
+  // was lost and re-registered flipped. Earlier iterations keep the full term,
+  // which is what brings a 10° perturbation in.
+  bool silhouette_rotation_last = false;
+  int coarse_crop_max = 96;     // crops up to this size render a decimated mesh [px]
+  int coarse_triangles = 2000;  // triangle budget of that mesh
+  int texture_max_px = 512;  // textures are box-filtered down to this side (a crop minifies them)
   void Check() const;
 };
 
 struct FitScore {
-  int rendered_px = 0;        // crop pixels covered by the render
-  double depth_inlier = 0;    // fraction of rendered pixels with observed depth within inlier_m
-  double color_ncc = 0;       // normalised cross-correlation of intensities on the inliers
-  double mask_iou = -1;       // rendered silhouette vs the given mask (-1: no mask)
-  double score = 0;           // depth_inlier · (0.5 + 0.5 ncc⁺) · (iou if a mask is given)
+  int rendered_px = 0;      // crop pixels covered by the render
+  double depth_inlier = 0;  // fraction of rendered pixels with observed depth within inlier_m
+  double color_ncc = 0;     // normalised cross-correlation of intensities on the inliers
+  double mask_iou = -1;     // rendered silhouette vs the given mask (-1: no mask)
+  double score = 0;         // depth_inlier · (0.5 + 0.5 ncc⁺) · (iou if a mask is given)
 };
 
 struct RefineResult {
-  bool valid = false;         // false: the object is not in view (status says why)
+  bool valid = false;  // false: the object is not in view (status says why)
   std::string status = "ok";
   Eigen::Isometry3d cam_from_obj = Eigen::Isometry3d::Identity();
-  FitScore fit;               // at the pose of the last render
+  FitScore fit;  // at the pose of the last render
   int iterations = 0;
 };
 
