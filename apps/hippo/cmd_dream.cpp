@@ -22,7 +22,7 @@ namespace {
 
 struct DreamArgs {
   std::string scene, mask = "gt", prior = "builtin", prior_cmd, variant = "hull";
-  std::string mesher = "sdf", out, model, prompt, axis = "best";
+  std::string mesher = "sdf", out, model, prompt, axis = "best", hull_back = "auto";
   int im_id = 0, obj_id = 1;
   bool no_sor = false, eval = false, sor_mean = false;
   DreamerOptions o;
@@ -85,6 +85,8 @@ void AddDream(CLI::App& app) {
   cmd->add_option("--resolution", a->o.meshing.resolution, "sdf grid cells")->capture_default_str();
   cmd->add_option("--axis", a->axis, "symmetry axis: best | contour | fit")
       ->check(CLI::IsMember({"best", "contour", "fit"}));
+  cmd->add_option("--hull-back", a->hull_back, "hull's unseen back: auto | half-turn | columns")
+      ->check(CLI::IsMember({"auto", "half-turn", "columns"}));
   cmd->add_flag("--no-sor", a->no_sor, "skip the SOR filter (Eq. 2)");
   cmd->add_option("--sor-k", a->o.sor.k, "SOR threshold k (Eq. 2)")->capture_default_str();
   cmd->add_flag("--sor-robust-sigma", a->o.sor.robust_sigma, "SOR with a MAD-based sigma");
@@ -102,6 +104,9 @@ void AddDream(CLI::App& app) {
     o.prior.axis = a->axis == "fit"       ? AxisMethod::kFit
                    : a->axis == "contour" ? AxisMethod::kContour
                                           : AxisMethod::kBest;
+    o.prior.hull_back = a->hull_back == "half-turn" ? HullBack::kHalfTurn
+                        : a->hull_back == "columns" ? HullBack::kColumns
+                                                    : HullBack::kAuto;
     o.meshing.method = a->mesher == "poisson" ? MeshMethod::kPoisson : MeshMethod::kSdf;
     o.external.command = SplitWords(a->prior_cmd);
     o.Check();
@@ -115,6 +120,7 @@ void AddDream(CLI::App& app) {
                         {"timings_ms", r.timings_ms},
                         {"measured_points", r.partial.points_.size()},
                         {"prior_points", r.prior.points_.size()},
+                        {"hull_back", r.hull_back},
                         {"scale_s", r.scale}};
     if (!r.ok()) {
       std::cout << j.dump(1) << "\n";

@@ -33,8 +33,8 @@ double PartialCloudChamfer(const PointCloud& partial, const SceneFrame& s) {
   const Eigen::Isometry3d model_from_cam = s.cam_from_model.inverse();
   for (const auto& p : partial.points_) pred.push_back(model_from_cam * p);
   const MeshMetricsOptions mo;
-  return ComparePointSamples(pred, SampleSurfaceUniform(s.model, mo.n_samples, mo.seed), GtBoundingSphere(s.model),
-                             mo.fscore_threshold_m)
+  return ComparePointSamples(pred, SampleSurfaceUniform(s.model, mo.n_samples, mo.seed),
+                             GtBoundingSphere(s.model), mo.fscore_threshold_m)
       .chamfer_x1e3;
 }
 
@@ -57,8 +57,9 @@ TEST(DreamerBuiltin, DemoBoxHullBeatsRaw) {
   const double cd_raw = ChamferX1e3(rr.mesh, rr.cam_from_obj, s);
   const double cd_partial = PartialCloudChamfer(r.partial, s);
   std::cout << "[ measured ] demo box frame 0: CD x1e3 hull " << cd << ", raw (meshed) " << cd_raw
-            << ", raw partial cloud " << cd_partial << "; " << r.partial.points_.size() << " measured points, "
-            << r.mesh.triangles_.size() << " triangles, " << r.timings_ms.at("total") << " ms\n";
+            << ", raw partial cloud " << cd_partial << "; " << r.partial.points_.size()
+            << " measured points, " << r.mesh.triangles_.size() << " triangles, "
+            << r.timings_ms.at("total") << " ms\n";
   EXPECT_LT(cd, 10.0);
   EXPECT_LT(cd, cd_raw);
   EXPECT_LT(cd, cd_partial);
@@ -70,6 +71,43 @@ TEST(DreamerBuiltin, DemoBoxHullBeatsRaw) {
   EXPECT_NEAR(r.mesh.GetMinBound().z(), 0.0, 0.01);
   EXPECT_NEAR(r.mesh.GetMaxBound().z(), 0.14, 0.01);  // the demo box is 14 cm tall
   EXPECT_GT(r.timings_ms.count("total"), 0u);
+  EXPECT_EQ(r.hull_back, "half_turn");  // an upright box: the half turn holds
+}
+
+// An L-shaped slab (14 × 12 cm, 2.5 cm thick) lying on the table, seen from
+// above: a half turn about any vertical axis maps the L onto another L, and
+// the hull of both is a wedge. The columns under the seen top are the slab.
+TEST(DreamerBuiltin, FlatAsymmetricObjectTakesTheColumnsBack) {
+  static const SceneFrame s = [] {
+    const auto dir = test::TempDir("dreamer_flat_l") / "scene";
+    Mesh model = *Mesh::CreateBox(0.14, 0.03, 0.025);
+    Mesh arm = *Mesh::CreateBox(0.03, 0.09, 0.025);
+    arm.Translate(Eigen::Vector3d(0, 0.03, 0));
+    model += arm;
+    model.Translate(Eigen::Vector3d(-0.07, -0.06, 0));
+    model.vertex_colors_.clear();
+    for (const auto& v : model.vertices_)
+      model.vertex_colors_.push_back(
+          Eigen::Vector3d(0.3 + 3 * std::abs(v.x()), 0.6, 0.2 + 5 * v.z()));
+    model.ComputeVertexNormals();
+    SynthOptions o;
+    o.trajectory.kind = "loop16";
+    SynthesizeScene(model, o, dir);
+    return test::LoadSceneFrame(dir, model);
+  }();
+  const DreamerResult r = Dream(s.frame, s.mask, DreamerOptions());
+  ASSERT_EQ(r.status, DreamStatus::kOk) << r.message;
+  DreamerOptions half;
+  half.prior.hull_back = HullBack::kHalfTurn;
+  const DreamerResult rh = Dream(s.frame, s.mask, half);
+  ASSERT_EQ(rh.status, DreamStatus::kOk) << rh.message;
+  const double cd = ChamferX1e3(r.mesh, r.cam_from_obj, s),
+               cd_half = ChamferX1e3(rh.mesh, rh.cam_from_obj, s);
+  std::cout << "[ measured ] flat L slab frame 0: CD x1e3 " << cd << " (" << r.hull_back << "), "
+            << cd_half << " with the half turn\n";
+  EXPECT_EQ(r.hull_back, "columns");
+  EXPECT_TRUE(Closed(r.mesh));
+  EXPECT_LT(cd, 0.5 * cd_half);
 }
 
 TEST(DreamerBuiltinYcb, SugarBoxBeatsRawAndBundleSdf) {
@@ -84,8 +122,9 @@ TEST(DreamerBuiltinYcb, SugarBoxBeatsRawAndBundleSdf) {
   const DreamerResult rr = Dream(s.frame, s.mask, raw);
   ASSERT_EQ(rr.status, DreamStatus::kOk) << rr.message;
   const double cd_raw = ChamferX1e3(rr.mesh, rr.cam_from_obj, s);
-  std::cout << "[ measured ] sugar box frame 0: CD x1e3 builtin hull " << cd << ", raw partial cloud "
-            << cd_partial << ", raw (meshed) " << cd_raw << " (BundleSDF single frame: 4.48)\n";
+  std::cout << "[ measured ] sugar box frame 0: CD x1e3 builtin hull " << cd
+            << ", raw partial cloud " << cd_partial << ", raw (meshed) " << cd_raw
+            << " (BundleSDF single frame: 4.48)\n";
   EXPECT_TRUE(Closed(r.mesh));
   EXPECT_LT(cd, cd_partial);
   EXPECT_LT(cd, cd_raw);
@@ -96,7 +135,8 @@ TEST(DreamerBuiltinYcb, SugarBoxBeatsRawAndBundleSdf) {
 
 TEST(DreamerInput, EmptyMaskIsStatus) {
   const SceneFrame& s = test::DemoLoop16();
-  const DreamerResult r = Dream(s.frame, MaskImage(s.mask.width, s.mask.height, 1, 0), DreamerOptions());
+  const DreamerResult r =
+      Dream(s.frame, MaskImage(s.mask.width, s.mask.height, 1, 0), DreamerOptions());
   EXPECT_EQ(r.status, DreamStatus::kEmptyMask);
   EXPECT_FALSE(r.ok());
   EXPECT_FALSE(r.message.empty());
@@ -192,8 +232,8 @@ TEST(DreamerCli, EmptyMaskExits3WithStatusAndNoOutput) {
   const SceneFrame& s = test::DemoLoop16();
   const fs::path dir = test::TempDir("dreamer_cli_empty");
   WritePng(dir / "empty.png", MaskImage(s.mask.width, s.mask.height, 1, 0));
-  const CliRun r = Hippo("dream --scene " + s.dir.string() + " --im-id 0 --mask " + (dir / "empty.png").string() +
-                         " --out " + (dir / "out").string());
+  const CliRun r = Hippo("dream --scene " + s.dir.string() + " --im-id 0 --mask " +
+                         (dir / "empty.png").string() + " --out " + (dir / "out").string());
   EXPECT_EQ(r.code, 3) << r.out;
   const auto j = ParseJson(r.out);
   ASSERT_TRUE(j.is_object()) << r.out;
@@ -204,7 +244,8 @@ TEST(DreamerCli, EmptyMaskExits3WithStatusAndNoOutput) {
 TEST(DreamerCli, DreamWithEvalWritesOutputs) {
   const SceneFrame& s = test::DemoLoop16();
   const fs::path out = test::TempDir("dreamer_cli_ok") / "out";
-  const CliRun r = Hippo("dream --scene " + s.dir.string() + " --im-id 0 --obj-id 1 --out " + out.string() + " --eval");
+  const CliRun r = Hippo("dream --scene " + s.dir.string() + " --im-id 0 --obj-id 1 --out " +
+                         out.string() + " --eval");
   ASSERT_EQ(r.code, 0) << r.out;
   const auto j = ParseJson(r.out);
   ASSERT_TRUE(j.is_object()) << r.out;

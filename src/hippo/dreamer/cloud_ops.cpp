@@ -1,9 +1,9 @@
 #include "hippo/dreamer/cloud_ops.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <Eigen/Eigenvalues>
 
 #include "hippo/util/error.h"
 #include "hippo/util/kdtree.h"
@@ -13,6 +13,19 @@ namespace hippo {
 void SorOptions::Check() const {
   Require(neighbours >= 2 && neighbours <= 200, "SOR", "neighbours must be in [2, 200]");
   Require(std::isfinite(k) && k > 0, "SOR", "k must be > 0");
+}
+
+PointCloud VertexCloud(const Mesh& mesh) {
+  PointCloud cloud;
+  cloud.points_ = mesh.vertices_;
+  if (mesh.HasVertexNormals()) {
+    cloud.normals_ = mesh.vertex_normals_;
+  } else {
+    Mesh m = mesh;
+    m.ComputeVertexNormals();
+    cloud.normals_ = m.vertex_normals_;
+  }
+  return cloud;
 }
 
 PointCloud BackprojectMasked(const RgbdFrame& f, const MaskImage& mask, int stride) {
@@ -29,7 +42,6 @@ PointCloud BackprojectMasked(const RgbdFrame& f, const MaskImage& mask, int stri
     }
   return c;
 }
-
 
 std::vector<size_t> SorInliers(const PointCloud& cloud, const SorOptions& o) {
   o.Check();
@@ -128,7 +140,8 @@ Rect2 MinAreaRect(const std::vector<Eigen::Vector2d>& points) {
   if (hull.size() < 3) {
     const Eigen::Vector2d a = hull.front(), b = hull.back();
     best.center = 0.5 * (a + b);
-    best.dir = (b - a).norm() > 0 ? Eigen::Vector2d((b - a).normalized()) : Eigen::Vector2d::UnitX();
+    best.dir =
+        (b - a).norm() > 0 ? Eigen::Vector2d((b - a).normalized()) : Eigen::Vector2d::UnitX();
     best.size = Eigen::Vector2d((b - a).norm(), 0);
     return best;
   }

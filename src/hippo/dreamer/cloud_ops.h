@@ -13,8 +13,12 @@ namespace hippo {
 // Camera-frame points of the masked pixels with valid depth, with colour.
 PointCloud BackprojectMasked(const RgbdFrame& frame, const MaskImage& mask, int stride = 1);
 
+// The mesh's vertices with their normals (computed when the mesh has none):
+// the model cloud of the Open3D baselines.
+PointCloud VertexCloud(const Mesh& mesh);
+
 enum class SorMode {
-  kEq2,           // the paper's Eq. 2: ‖p − μ_N(p)‖ > k σ (distance to the neighbours' centroid)
+  kEq2,  // the paper's Eq. 2: ‖p − μ_N(p)‖ > k σ (distance to the neighbours' centroid)
   kMeanDistance,  // classic SOR (PCL, Open3D): mean distance to the N neighbours > mean + k std
 };
 
@@ -41,7 +45,7 @@ PointCloud SorFilter(const PointCloud& cloud, const SorOptions& options);
 struct Obb {
   Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();  // columns, right-handed
   Eigen::Vector3d center = Eigen::Vector3d::Zero();
-  Eigen::Vector3d extent = Eigen::Vector3d::Zero();    // full side lengths [m]
+  Eigen::Vector3d extent = Eigen::Vector3d::Zero();  // full side lengths [m]
   double MaxSide() const { return extent.maxCoeff(); }
 };
 
@@ -52,7 +56,8 @@ enum class ObbMethod {
 };
 
 // Throws InputError on fewer than 4 points.
-Obb ComputeObb(const std::vector<Eigen::Vector3d>& points, ObbMethod method = ObbMethod::kMinVolume);
+Obb ComputeObb(const std::vector<Eigen::Vector3d>& points,
+               ObbMethod method = ObbMethod::kMinVolume);
 
 // Minimum-area enclosing rectangle of 2-D points (rotating calipers over the
 // convex hull): returns centre, unit direction of the first side, and sizes.

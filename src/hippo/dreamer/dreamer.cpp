@@ -8,12 +8,18 @@ namespace hippo {
 
 const char* ToString(DreamStatus s) {
   switch (s) {
-    case DreamStatus::kOk: return "ok";
-    case DreamStatus::kEmptyMask: return "empty_mask";
-    case DreamStatus::kNoDepth: return "no_valid_depth_in_mask";
-    case DreamStatus::kTooFewPoints: return "too_few_points";
-    case DreamStatus::kPriorFailed: return "prior_failed";
-    case DreamStatus::kMeshingFailed: return "meshing_failed";
+    case DreamStatus::kOk:
+      return "ok";
+    case DreamStatus::kEmptyMask:
+      return "empty_mask";
+    case DreamStatus::kNoDepth:
+      return "no_valid_depth_in_mask";
+    case DreamStatus::kTooFewPoints:
+      return "too_few_points";
+    case DreamStatus::kPriorFailed:
+      return "prior_failed";
+    case DreamStatus::kMeshingFailed:
+      return "meshing_failed";
   }
   return "?";
 }
@@ -21,7 +27,8 @@ const char* ToString(DreamStatus s) {
 void DreamerOptions::Check() const {
   Require(backend == "builtin" || backend == "external" || backend == "callback", "dreamer",
           "backend must be builtin, external or callback, got '" + backend + "'");
-  Require(backend != "callback" || bool(prior_callback), "dreamer", "backend callback needs a prior_callback");
+  Require(backend != "callback" || bool(prior_callback), "dreamer",
+          "backend callback needs a prior_callback");
   cleanup.Check();
   sor.Check();
   prior.Check();
@@ -33,19 +40,32 @@ void DreamerOptions::Check() const {
 
 nlohmann::json DreamerOptions::ToJson() const {
   return {{"backend", backend},
-          {"cleanup", {{"erode_px", cleanup.erode_px}, {"outlier_mad", cleanup.outlier_mad},
-                       {"outlier_min_m", cleanup.outlier_min_m}}},
-          {"sor", {{"enabled", sor.enabled}, {"neighbours", sor.neighbours}, {"k", sor.k},
-                   {"robust_sigma", sor.robust_sigma}}},
-          {"prior", {{"variant", ToString(prior.variant)}, {"axis", prior.axis == AxisMethod::kContour ? "contour" : prior.axis == AxisMethod::kFit ? "fit" : "best"}, {"min_depth_ratio", prior.min_depth_ratio},
-                     {"free_space_tol_m", prior.free_space_tol_m},
-                     {"bottom_spacing_m", prior.bottom_spacing_m}}},
+          {"cleanup",
+           {{"erode_px", cleanup.erode_px},
+            {"outlier_mad", cleanup.outlier_mad},
+            {"outlier_min_m", cleanup.outlier_min_m}}},
+          {"sor",
+           {{"enabled", sor.enabled},
+            {"neighbours", sor.neighbours},
+            {"k", sor.k},
+            {"robust_sigma", sor.robust_sigma}}},
+          {"prior",
+           {{"variant", ToString(prior.variant)},
+            {"axis", prior.axis == AxisMethod::kContour ? "contour"
+                     : prior.axis == AxisMethod::kFit   ? "fit"
+                                                        : "best"},
+            {"min_depth_ratio", prior.min_depth_ratio},
+            {"free_space_tol_m", prior.free_space_tol_m},
+            {"bottom_spacing_m", prior.bottom_spacing_m}}},
           {"external", {{"command", external.command}, {"timeout_s", external.timeout_s}}},
-          {"scale", {{"method", scale.method == AlignMethod::kObbIcp ? "obb-icp" : "similarity"},
-                     {"obb", scale.obb == ObbMethod::kPca ? "pca" : "min-volume"},
-                     {"icp_max_dist_m", scale.icp_max_dist_m}}},
-          {"meshing", {{"method", meshing.method == MeshMethod::kSdf ? "sdf" : "poisson"},
-                       {"resolution", meshing.resolution}, {"poisson_depth", meshing.poisson_depth}}},
+          {"scale",
+           {{"method", scale.method == AlignMethod::kObbIcp ? "obb-icp" : "similarity"},
+            {"obb", scale.obb == ObbMethod::kPca ? "pca" : "min-volume"},
+            {"icp_max_dist_m", scale.icp_max_dist_m}}},
+          {"meshing",
+           {{"method", meshing.method == MeshMethod::kSdf ? "sdf" : "poisson"},
+            {"resolution", meshing.resolution},
+            {"poisson_depth", meshing.poisson_depth}}},
           {"min_points", min_points}};
 }
 
@@ -77,13 +97,16 @@ DreamerResult Dream(const RgbdFrame& frame, const MaskImage& mask, const Dreamer
   frame.Check();
   Require(mask.SameSize(frame.camera.width, frame.camera.height), "mask",
           "mask is " + std::to_string(mask.width) + "x" + std::to_string(mask.height) +
-              ", frame is " + std::to_string(frame.camera.width) + "x" + std::to_string(frame.camera.height));
+              ", frame is " + std::to_string(frame.camera.width) + "x" +
+              std::to_string(frame.camera.height));
   DreamerResult r;
   Timer timer(&r.timings_ms);
   const auto t0 = std::chrono::steady_clock::now();
   if (CountMask(mask) == 0) return Fail(r, DreamStatus::kEmptyMask, "the mask is empty");
   if (MaskTouchesBorder(mask))
-    r.warnings.push_back("the mask touches the image border: the object may be cut off, so its size may be underestimated");
+    r.warnings.push_back(
+        "the mask touches the image border: the object may be cut off, so its size may be "
+        "underestimated");
 
   const MaskImage clean = CleanMask(frame, mask, o.cleanup);
   if (CountMask(clean) == 0)
@@ -107,12 +130,14 @@ DreamerResult Dream(const RgbdFrame& frame, const MaskImage& mask, const Dreamer
     r.prior = std::move(sp.cloud);
     prior_mesh = std::move(sp.mesh);
     r.cam_from_obj = sp.cam_from_obj;
+    r.hull_back = sp.hull_back;
     if (!sp.used_plane) r.warnings.push_back("no support plane found: up is taken as image up");
     timer.Lap("shape_prior");
   } else {
     ExternalPrior ext;
     try {
-      ext = o.backend == "callback" ? o.prior_callback(frame, mask) : RunExternalPrior(frame, mask, o.external);
+      ext = o.backend == "callback" ? o.prior_callback(frame, mask)
+                                    : RunExternalPrior(frame, mask, o.external);
     } catch (const std::exception& e) {  // InputError, or an error raised in a callback
       return Fail(r, DreamStatus::kPriorFailed, e.what());
     }
@@ -126,7 +151,8 @@ DreamerResult Dream(const RgbdFrame& frame, const MaskImage& mask, const Dreamer
     // the paper does.
     MaskCleanupOptions keep_edges = o.cleanup;
     keep_edges.erode_px = 0;
-    const PointCloud measured = SorFilter(BackprojectMasked(frame, CleanMask(frame, mask, keep_edges)), o.sor);
+    const PointCloud measured =
+        SorFilter(BackprojectMasked(frame, CleanMask(frame, mask, keep_edges)), o.sor);
     const ScaleResult sr = RecoverScale(first, measured, frame.camera, o.scale);
     r.scale = sr.s;
     r.prior = ApplyScale(prior, sr);
@@ -137,11 +163,14 @@ DreamerResult Dream(const RgbdFrame& frame, const MaskImage& mask, const Dreamer
   }
 
   // The hull prior is a closed mesh already; point priors are meshed here.
-  r.mesh = prior_mesh.triangles_.empty() ? MeshFromPoints(r.prior, o.meshing) : std::move(prior_mesh);
-  if (r.mesh.triangles_.empty()) return Fail(r, DreamStatus::kMeshingFailed, "meshing produced no triangles");
+  r.mesh =
+      prior_mesh.triangles_.empty() ? MeshFromPoints(r.prior, o.meshing) : std::move(prior_mesh);
+  if (r.mesh.triangles_.empty())
+    return Fail(r, DreamStatus::kMeshingFailed, "meshing produced no triangles");
   r.mesh.Transform(r.cam_from_obj.inverse().matrix());
   timer.Lap("meshing");
-  r.timings_ms["total"] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  r.timings_ms["total"] =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }
 

@@ -26,12 +26,12 @@ struct DreamerOptions {
   std::string backend = "builtin";  // builtin | external | callback
   MaskCleanupOptions cleanup;
   SorOptions sor;
-  ShapePriorOptions prior;          // builtin backend
-  ExternalPriorOptions external;    // external backend
-  PriorCallback prior_callback;     // callback backend
-  ScaleOptions scale;               // external backend
+  ShapePriorOptions prior;        // builtin backend
+  ExternalPriorOptions external;  // external backend
+  PriorCallback prior_callback;   // callback backend
+  ScaleOptions scale;             // external backend
   MeshingOptions meshing;
-  int min_points = 100;             // fewer measured points: status kTooFewPoints
+  int min_points = 100;  // fewer measured points: status kTooFewPoints
   void Check() const;
   nlohmann::json ToJson() const;
 };
@@ -41,14 +41,15 @@ const char* ToString(DreamStatus s);
 
 struct DreamerResult {
   DreamStatus status = DreamStatus::kOk;
-  std::string message;                 // why, when status != kOk
-  std::vector<std::string> warnings;   // e.g. the mask touches the image border
-  Mesh mesh;                           // object frame, metres (empty unless kOk)
+  std::string message;                // why, when status != kOk
+  std::vector<std::string> warnings;  // e.g. the mask touches the image border
+  Mesh mesh;                          // object frame, metres (empty unless kOk)
   Eigen::Isometry3d cam_from_obj = Eigen::Isometry3d::Identity();
-  PointCloud partial;                  // measured, SOR-filtered, camera frame
-  PointCloud prior;                    // complete cloud, camera frame
+  PointCloud partial;  // measured, SOR-filtered, camera frame
+  PointCloud prior;    // complete cloud, camera frame
   Obb partial_obb;
-  double scale = 1.0;                  // external: s of Eq. 1 (g_max / r_max)
+  double scale = 1.0;     // external: s of Eq. 1 (g_max / r_max)
+  std::string hull_back;  // builtin hull: "half_turn" or "columns" (hull_prior.h)
   std::map<std::string, double> timings_ms;
   bool ok() const { return status == DreamStatus::kOk; }
 };

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "hippo/dreamer/mesher.h"
 #include "hippo/util/error.h"
 #include "hippo/util/parallel.h"
 
@@ -17,6 +18,8 @@ void HullOptions::Check() const {
           "hull prior", "bad tolerances");
   Require(min_component_fraction >= 0 && min_component_fraction <= 1, "hull prior",
           "min_component_fraction must be in [0, 1]");
+  Require(min_columns_kept >= 0 && min_columns_kept <= 1, "hull prior",
+          "min_columns_kept must be in [0, 1]");
 }
 
 namespace {
@@ -88,18 +91,53 @@ Image<float> SquaredDistanceTo(const MaskImage& m, bool target) {
   return out;
 }
 
-}  // namespace
+// (c') The observed surface as a height map over the support plane, one
+// cell per voxel: a point is under the surface when it is no higher than the
+// highest observed point of its cell.
+class SeenTop {
+ public:
+  SeenTop(const RgbdFrame& f, const MaskImage& depth_mask, const HullGeometry& g, double cell)
+      : e1_(g.up.unitOrthogonal()), e2_(g.up.cross(e1_)), up_(g.up), d_(g.d), cell_(cell) {
+    const Intrinsics& K = f.camera;
+    std::vector<Eigen::Vector3d> seen;
+    for (int v = 0; v < K.height; ++v)
+      for (int u = 0; u < K.width; ++u)
+        if (depth_mask.at(u, v) && f.depth.at(u, v) > 0)
+          seen.push_back(K.Backproject(u, v, f.depth.at(u, v)));
+    if (seen.empty()) return;
+    Eigen::Vector2d hi = Plane(seen[0]);
+    lo_ = hi;
+    for (const auto& p : seen) lo_ = lo_.cwiseMin(Plane(p)), hi = hi.cwiseMax(Plane(p));
+    w_ = int((hi.x() - lo_.x()) / cell_) + 1, h_ = int((hi.y() - lo_.y()) / cell_) + 1;
+    top_.assign(size_t(w_) * h_, kNone);
+    for (const auto& p : seen) {
+      const long i = Index(p);
+      if (i >= 0) top_[i] = std::max(top_[i], up_.dot(p) + d_);
+    }
+  }
+  // Height of X above the seen top of its column [m] (<= 0: under it);
+  // `outside` where nothing was seen.
+  double Above(const Eigen::Vector3d& X, double outside) const {
+    const long i = Index(X);
+    return i >= 0 && top_[i] != kNone ? up_.dot(X) + d_ - top_[i] : outside;
+  }
 
-void RemoveSmallComponents(Mesh* mesh, double min_fraction) {
-  if (min_fraction <= 0 || mesh->triangles_.empty()) return;
-  const auto [cluster, count, area] = mesh->ClusterConnectedTriangles();
-  (void)area;
-  const size_t largest = *std::max_element(count.begin(), count.end());
-  std::vector<bool> drop(cluster.size());
-  for (size_t i = 0; i < cluster.size(); ++i) drop[i] = count[cluster[i]] < min_fraction * largest;
-  mesh->RemoveTrianglesByMask(drop);
-  mesh->RemoveUnreferencedVertices();
-}
+ private:
+  static constexpr double kNone = -1e300;
+  Eigen::Vector2d Plane(const Eigen::Vector3d& p) const { return {p.dot(e1_), p.dot(e2_)}; }
+  long Index(const Eigen::Vector3d& X) const {  // -1 outside the map
+    const Eigen::Vector2d q = (Plane(X) - lo_) / cell_;
+    const int a = int(std::floor(q.x())), b = int(std::floor(q.y()));
+    return a < 0 || b < 0 || a >= w_ || b >= h_ ? -1 : long(b) * w_ + a;
+  }
+  Eigen::Vector3d e1_, e2_, up_;
+  double d_, cell_;
+  Eigen::Vector2d lo_ = Eigen::Vector2d::Zero();
+  int w_ = 0, h_ = 0;
+  std::vector<double> top_;
+};
+
+}  // namespace
 
 Image<float> SignedDistancePx(const MaskImage& mask) {
   Image<float> to_in, to_out;  // independent: one per thread
@@ -111,7 +149,7 @@ Image<float> SignedDistancePx(const MaskImage& mask) {
 }
 
 Mesh SymmetricHullMesh(const RgbdFrame& f, const MaskImage& silhouette, const MaskImage& depth_mask,
-                       const HullGeometry& g, const HullOptions& o, double* volume_m3) {
+                       const HullGeometry& g, const HullOptions& o, HullStats* stats) {
   o.Check();
   const Intrinsics& K = f.camera;
   const Image<float> sd = SignedDistancePx(silhouette);
@@ -175,30 +213,56 @@ Mesh SymmetricHullMesh(const RgbdFrame& f, const MaskImage& silhouette, const Ma
     return std::max(s, -(g.up.dot(X) + g.d));
   };
 
-  open3d::pipelines::integration::UniformTSDFVolume vol(
-      res * voxel, res, trunc, open3d::pipelines::integration::TSDFVolumeColorType::RGB8, origin);
-  int inside = 0;
+  const SeenTop seen_top(f, depth_mask, g, voxel);
+  auto columns = [&](const Eigen::Vector3d& X) { return seen_top.Above(X, big); };
+
+  // Both backs on the grid; the TSDF gets the chosen one.
+  const size_t n = size_t(res) * res * res;
+  std::vector<float> s_half(n), s_cols(n);
+  std::vector<Eigen::Vector3d> c_half(n), c_cols(n);
+  int in_half = 0, in_cols = 0, in_both = 0;
   for (int x = 0; x < res; ++x)
     for (int y = 0; y < res; ++y)
       for (int z = 0; z < res; ++z) {
+        const size_t i = (size_t(x) * res + y) * res + z;
         const Eigen::Vector3d X = origin + voxel * Eigen::Vector3d(x + 0.5, y + 0.5, z + 0.5);
         const Eigen::Vector3d Xm = R * (X - g.axis_point) + g.axis_point;
         Eigen::Vector3d c1(128, 128, 128), c2 = c1;
         double gap1, gap2;
-        double s = std::max(view_hull(X, o.depth_tol_m, &c1, &gap1),
-                            view_hull(Xm, o.mirror_tol_m, &c2, &gap2));
+        const double seen_hull = view_hull(X, o.depth_tol_m, &c1, &gap1);
+        double sh = std::max(seen_hull, view_hull(Xm, o.mirror_tol_m, &c2, &gap2));
+        double sc = std::max(seen_hull, columns(X));
         // The outermost layer is outside, so the surface always closes.
         if (x == 0 || y == 0 || z == 0 || x == res - 1 || y == res - 1 || z == res - 1)
-          s = std::max(s, trunc);
-        auto& vx = vol.voxels_[(size_t(x) * res + y) * res + z];
-        vx.tsdf_ = float(std::clamp(s / trunc, -1.0, 1.0));
-        vx.weight_ = 1.f;
+          sh = std::max(sh, trunc), sc = std::max(sc, trunc);
+        s_half[i] = float(sh), s_cols[i] = float(sc);
         // Texture from the view where the point is nearest the measured
         // surface: the front itself, or its mirror image for the back.
-        vx.color_ = gap1 <= gap2 ? c1 : c2;
-        inside += s < 0;
+        c_half[i] = gap1 <= gap2 ? c1 : c2;
+        c_cols[i] = c1;
+        in_half += sh < 0, in_cols += sc < 0, in_both += sh < 0 && sc < 0;
       }
-  if (volume_m3) *volume_m3 = inside * voxel * voxel * voxel;
+  // The columns lie under what was seen, so an object without overhangs
+  // holds them; a half-turn hull that leaves many of them out contradicts
+  // the view, and its symmetry is the wrong guess.
+  const bool use_columns =
+      o.back == HullBack::kColumns ||
+      (o.back == HullBack::kAuto && in_cols > 0 && in_both < o.min_columns_kept * in_cols);
+  const int inside = use_columns ? in_cols : in_half;
+  const double v3 = voxel * voxel * voxel;
+  if (stats)
+    *stats = {inside * v3, in_half * v3, in_cols * v3, double(in_both) / std::max(1, in_cols),
+              use_columns};
+  open3d::pipelines::integration::UniformTSDFVolume vol(
+      res * voxel, res, trunc, open3d::pipelines::integration::TSDFVolumeColorType::RGB8, origin);
+  const std::vector<float>& sdf = use_columns ? s_cols : s_half;
+  const std::vector<Eigen::Vector3d>& color = use_columns ? c_cols : c_half;
+  for (size_t i = 0; i < n; ++i) {
+    auto& vx = vol.voxels_[i];
+    vx.tsdf_ = float(std::clamp(sdf[i] / trunc, -1.0, 1.0));
+    vx.weight_ = 1.f;
+    vx.color_ = color[i];
+  }
   if (inside == 0) return Mesh();
   Mesh mesh = *vol.ExtractTriangleMesh();
   RemoveSmallComponents(&mesh, o.min_component_fraction);

@@ -1,11 +1,12 @@
 #pragma once
-// The symmetric silhouette hull (default builtin prior): the solid that is
-// (a) behind the measured surface and inside the silhouette (the one-view
-// visual hull, i.e. not in observed free space), (b) above the support
-// plane, and (c) the same after a half turn about the vertical axis through
-// the footprint centre. Expressed as a signed-distance-like field on a grid
-// (max of the constraints' signed distances = their intersection) and meshed
-// by marching cubes, so it is closed by construction.
+// The silhouette hull (default builtin prior): the solid that is (a) behind
+// the measured surface and inside the silhouette (the one-view visual hull,
+// i.e. not in observed free space), (b) above the support plane, and (c) the
+// same after a half turn about the vertical axis through the footprint
+// centre, or (c') under the observed surface (HullBack). Expressed as a
+// signed-distance-like field on a grid (max of the constraints' signed
+// distances = their intersection) and meshed by marching cubes, so it is
+// closed by construction.
 #include <Eigen/Geometry>
 
 #include "hippo/types/frame.h"
@@ -18,6 +19,21 @@ struct HullGeometry {
   double d = 0;                // plane: up·x + d = 0
   Eigen::Vector3d axis_point;  // a point on the symmetry axis (on the plane)
   Eigen::Vector3d lo, hi;      // grid bounds in the camera frame [m]
+};
+
+// What the hull takes the unseen back to be.
+enum class HullBack {
+  // (c) as above: the half-turn image of a point must pass (a) and (b) too.
+  // Builds the back of what stands upright: boxes, cans, bottles.
+  kHalfTurn,
+  // (c') the point lies under the observed surface: the solid between what
+  // was seen and the support plane. Right for an object seen from above
+  // (a banana or scissors lying flat, any box whose top is in view), where
+  // a half turn cuts a curved or asymmetric outline down to a wedge.
+  kColumns,
+  // kHalfTurn when its hull keeps at least min_columns_kept of the kColumns
+  // hull (the symmetry agrees with what was seen), else kColumns.
+  kAuto,
 };
 
 struct HullOptions {
@@ -40,25 +56,37 @@ struct HullOptions {
   // box (CD 22 -> 10) but grew flaps on free-standing objects (can 5 -> 60).
   bool occlusion_aware = false;
   double occluder_gap_m = 0.02;  // a measurement this much nearer than X occludes it [m]
-  // Pieces of the hull mesh with fewer triangles than this fraction of the
-  // largest piece are dropped (0: keep all).
+  // Pieces of the hull mesh with less area than this fraction of the largest
+  // piece's are dropped (0: keep all). An object is one piece; a voxel island
+  // that passed every one-view test is an artefact of the single view (seen
+  // on the real chef can: a 2 cm blob above the lid made the height 14 % too
+  // large).
   double min_component_fraction = 0.01;
+  HullBack back = HullBack::kAuto;
+  // Measured share of the columns inside the half-turn hull (frame 0 of the
+  // synthetic orbits; real YCB-V frames): where the half turn gave the lower
+  // CD 0.96-1.00 (sugar, cracker, can, gelatin; real gelatin, brick, chef
+  // can, pitcher 0.91, occluded sugar box 0.74), where the columns did
+  // 0.38-0.67 (banana, scissors, drill, meat can; real mug, meat can).
+  double min_columns_kept = 0.7;
   void Check() const;
+};
+
+struct HullStats {
+  double volume_m3 = 0;  // of the chosen hull (all inside voxels, small pieces included)
+  double half_turn_volume_m3 = 0;
+  double columns_volume_m3 = 0;
+  double columns_kept = 0;  // share of the columns hull inside the half-turn hull
+  bool columns = false;     // the columns back was chosen
 };
 
 // `silhouette`: the object mask; `depth_mask`: pixels whose depth is trusted
 // (cleaned mask). Returns a coloured mesh in the camera frame (empty when
 // the hull is empty).
-// `volume_m3`, if given, receives the hull's volume (all inside voxels, small pieces included).
+// `stats`, if given, receives the volumes and the choice of back.
 Mesh SymmetricHullMesh(const RgbdFrame& frame, const MaskImage& silhouette,
                        const MaskImage& depth_mask, const HullGeometry& geometry,
-                       const HullOptions& options, double* volume_m3 = nullptr);
-
-// Drops the connected pieces with fewer triangles than min_fraction of the
-// largest one's. An object is one piece; a voxel island that passed every
-// one-view test is an artefact of the single view (seen on the real chef
-// can: a 2 cm blob above the lid made the height 14 % too large).
-void RemoveSmallComponents(Mesh* mesh, double min_fraction);
+                       const HullOptions& options, HullStats* stats = nullptr);
 
 // Exact Euclidean distance transform (Felzenszwalb & Huttenlocher) of a mask:
 // signed distance in pixels to the mask boundary, negative inside.

@@ -25,7 +25,8 @@ void MeshingOptions::Check() const {
 }
 
 void EstimateNormals(PointCloud* cloud, const Eigen::Vector3d& viewpoint, bool toward, int k) {
-  cloud->EstimateNormals(open3d::geometry::KDTreeSearchParamKNN(k), /*fast_normal_computation=*/true);
+  cloud->EstimateNormals(open3d::geometry::KDTreeSearchParamKNN(k),
+                         /*fast_normal_computation=*/true);
   for (size_t i = 0; i < cloud->points_.size(); ++i) {
     Eigen::Vector3d& n = cloud->normals_[i];
     const double s = n.dot(viewpoint - cloud->points_[i]);
@@ -49,7 +50,8 @@ class VolumeLease {
       list.pop_back();
     }
     if (!vol_)
-      vol_ = std::make_unique<Volume>(1.0, res, 0.1, open3d::pipelines::integration::TSDFVolumeColorType::RGB8);
+      vol_ = std::make_unique<Volume>(1.0, res, 0.1,
+                                      open3d::pipelines::integration::TSDFVolumeColorType::RGB8);
   }
   ~VolumeLease() {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -100,12 +102,14 @@ Mesh SdfMesh(const PointCloud& cloud, const MeshingOptions& o, size_t weak_from)
     const Eigen::Vector3d& p = cloud.points_[i];
     const Eigen::Vector3d& nrm = cloud.normals_[i];
     const Eigen::Vector3d c = (p - origin) / voxel - Eigen::Vector3d::Constant(0.5);
-    const int cx = int(std::lround(c.x())), cy = int(std::lround(c.y())), cz = int(std::lround(c.z()));
+    const int cx = int(std::lround(c.x())), cy = int(std::lround(c.y())),
+              cz = int(std::lround(c.z()));
     const int z0 = std::max(0, cz - band), z1 = std::min(res - 1, cz + band);
     for (int x = std::max(0, cx - band); x <= std::min(res - 1, cx + band); ++x)
       for (int y = std::max(0, cy - band); y <= std::min(res - 1, cy + band); ++y) {
         // Open3D's layout: index x·res² + y·res + z, voxel centres at +0.5.
-        const double dx = origin.x() + voxel * (x + 0.5) - p.x(), dy = origin.y() + voxel * (y + 0.5) - p.y();
+        const double dx = origin.x() + voxel * (x + 0.5) - p.x(),
+                     dy = origin.y() + voxel * (y + 0.5) - p.y();
         const double dxy2 = dx * dx + dy * dy, nxy = dx * nrm.x() + dy * nrm.y();
         const size_t row = (size_t(x) * res + y) * res;
         for (int z = z0; z <= z1; ++z) {
@@ -138,15 +142,26 @@ Mesh SdfMesh(const PointCloud& cloud, const MeshingOptions& o, size_t weak_from)
 }
 
 Mesh PoissonMesh(const PointCloud& cloud, const MeshingOptions& o) {
-  auto [mesh, density] = Mesh::CreateFromPointCloudPoisson(cloud, size_t(o.poisson_depth), 0, 1.1, false, 1);
+  auto [mesh, density] =
+      Mesh::CreateFromPointCloudPoisson(cloud, size_t(o.poisson_depth), 0, 1.1, false, 1);
   return *mesh;
 }
 
-// Keeps the connected piece (triangles sharing vertices) of largest area.
+}  // namespace
+
+Mesh MeshFromPoints(const PointCloud& cloud, const MeshingOptions& o, size_t weak_from) {
+  o.Check();
+  if (cloud.points_.size() < 10 || !cloud.HasNormals()) return Mesh();
+  Mesh mesh = o.method == MeshMethod::kSdf ? SdfMesh(cloud, o, weak_from) : PoissonMesh(cloud, o);
+  if (o.largest_component) RemoveSmallComponents(&mesh, 1.0);
+  mesh.ComputeVertexNormals();
+  return mesh;
+}
+
 // Union-find over vertices: ≈ 25× faster than Open3D 0.16's
 // ClusterConnectedTriangles on a 45k-triangle marching-cubes mesh here.
-void KeepLargestComponent(Mesh* mesh) {
-  if (mesh->triangles_.empty()) return;
+void RemoveSmallComponents(Mesh* mesh, double min_fraction) {
+  if (min_fraction <= 0 || mesh->triangles_.empty()) return;
   std::vector<int> parent(mesh->vertices_.size());
   std::iota(parent.begin(), parent.end(), 0);
   auto find = [&](int v) {
@@ -163,22 +178,11 @@ void KeepLargestComponent(Mesh* mesh) {
     const auto& v = mesh->vertices_;
     area[find(t[0])] += 0.5 * (v[t[1]] - v[t[0]]).cross(v[t[2]] - v[t[0]]).norm();
   }
-  const int best = int(std::max_element(area.begin(), area.end()) - area.begin());
+  const double keep_from = min_fraction * *std::max_element(area.begin(), area.end());
   std::vector<bool> drop(mesh->triangles_.size());
-  for (size_t i = 0; i < drop.size(); ++i) drop[i] = find(mesh->triangles_[i][0]) != best;
+  for (size_t i = 0; i < drop.size(); ++i) drop[i] = area[find(mesh->triangles_[i][0])] < keep_from;
   mesh->RemoveTrianglesByMask(drop);
   mesh->RemoveUnreferencedVertices();
-}
-
-}  // namespace
-
-Mesh MeshFromPoints(const PointCloud& cloud, const MeshingOptions& o, size_t weak_from) {
-  o.Check();
-  if (cloud.points_.size() < 10 || !cloud.HasNormals()) return Mesh();
-  Mesh mesh = o.method == MeshMethod::kSdf ? SdfMesh(cloud, o, weak_from) : PoissonMesh(cloud, o);
-  if (o.largest_component) KeepLargestComponent(&mesh);
-  mesh.ComputeVertexNormals();
-  return mesh;
 }
 
 }  // namespace hippo

@@ -16,11 +16,11 @@ enum class MeshMethod { kSdf, kPoisson };
 
 struct MeshingOptions {
   MeshMethod method = MeshMethod::kSdf;
-  int resolution = 64;        // kSdf: grid cells along the longest side
-  int poisson_depth = 7;      // kPoisson: octree depth
+  int resolution = 64;            // kSdf: grid cells along the longest side
+  int poisson_depth = 7;          // kPoisson: octree depth
   bool largest_component = true;  // drop floating pieces
-  int weak_band = 4;          // kSdf: reach of weak points [cells] (strong points: 2)
-  double weak_weight = 0.2;   // kSdf: their weight relative to strong points
+  int weak_band = 4;              // kSdf: reach of weak points [cells] (strong points: 2)
+  double weak_weight = 0.2;       // kSdf: their weight relative to strong points
   void Check() const;
 };
 
@@ -34,5 +34,10 @@ Mesh MeshFromPoints(const PointCloud& cloud, const MeshingOptions& options = {},
 // (a camera position) when `toward_viewpoint`, else away from it (an inside point).
 void EstimateNormals(PointCloud* cloud, const Eigen::Vector3d& viewpoint, bool toward_viewpoint,
                      int k = 20);
+
+// Drops the connected pieces (triangles sharing vertices) whose area is
+// below min_fraction of the largest piece's: 1 keeps only the largest, 0
+// keeps all.
+void RemoveSmallComponents(Mesh* mesh, double min_fraction);
 
 }  // namespace hippo

@@ -12,10 +12,14 @@ namespace hippo {
 
 const char* ToString(PriorVariant v) {
   switch (v) {
-    case PriorVariant::kRaw: return "raw";
-    case PriorVariant::kMirrorRect: return "mirror-rect";
-    case PriorVariant::kMirrorAuto: return "mirror-auto";
-    case PriorVariant::kHull: return "hull";
+    case PriorVariant::kRaw:
+      return "raw";
+    case PriorVariant::kMirrorRect:
+      return "mirror-rect";
+    case PriorVariant::kMirrorAuto:
+      return "mirror-auto";
+    case PriorVariant::kHull:
+      return "hull";
   }
   return "?";
 }
@@ -25,11 +29,13 @@ PriorVariant PriorVariantFromString(const std::string& s) {
   if (s == "mirror-rect") return PriorVariant::kMirrorRect;
   if (s == "mirror-auto") return PriorVariant::kMirrorAuto;
   if (s == "hull") return PriorVariant::kHull;
-  throw InputError("shape prior: unknown variant '" + s + "' (hull, mirror-auto, mirror-rect, raw)");
+  throw InputError("shape prior: unknown variant '" + s +
+                   "' (hull, mirror-auto, mirror-rect, raw)");
 }
 
 void ShapePriorOptions::Check() const {
-  Require(min_depth_ratio >= 0 && min_depth_ratio <= 2, "shape prior", "min_depth_ratio must be in [0, 2]");
+  Require(min_depth_ratio >= 0 && min_depth_ratio <= 2, "shape prior",
+          "min_depth_ratio must be in [0, 2]");
   Require(free_space_tol_m >= 0 && bottom_spacing_m > 0, "shape prior", "bad tolerances");
   Require(normal_neighbours >= 3, "shape prior", "normal_neighbours must be >= 3");
 }
@@ -64,7 +70,8 @@ double RectResidual(const std::vector<Eigen::Vector2d>& q, const Rect2& rect) {
   double sum = 0;
   for (const auto& p : q) {
     const Eigen::Vector2d d = p - rect.center;
-    const double du = 0.5 * rect.size.x() - std::abs(d.dot(u)), dv = 0.5 * rect.size.y() - std::abs(d.dot(v));
+    const double du = 0.5 * rect.size.x() - std::abs(d.dot(u)),
+                 dv = 0.5 * rect.size.y() - std::abs(d.dot(v));
     sum += std::abs(std::min(du, dv));  // distance to the nearest side
   }
   return q.empty() ? 1e9 : sum / q.size();
@@ -75,8 +82,7 @@ double RectResidual(const std::vector<Eigen::Vector2d>& q, const Rect2& rect) {
 namespace {
 ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
                           const MaskImage& silhouette, const MaskImage& depth_mask,
-                          const std::optional<Eigen::Vector4d>& plane, const ShapePriorOptions& o,
-                          double* hull_volume) {
+                          const std::optional<Eigen::Vector4d>& plane, const ShapePriorOptions& o) {
   Require(partial.points_.size() >= 20, "shape prior", "needs at least 20 points");
   ShapePriorResult res;
   PointCloud obs = partial;
@@ -123,7 +129,8 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
   Eigen::Vector2d centre = rect.center;
   res.footprint = "rect";
   double front = 1e300, e2_lo = 1e300, e2_hi = -1e300;
-  for (const auto& q : foot) front = std::min(front, q.x()), e2_lo = std::min(e2_lo, q.y()), e2_hi = std::max(e2_hi, q.y());
+  for (const auto& q : foot)
+    front = std::min(front, q.x()), e2_lo = std::min(e2_lo, q.y()), e2_hi = std::max(e2_hi, q.y());
   if (o.axis == AxisMethod::kContour && o.variant != PriorVariant::kMirrorRect) {
     // The silhouette's left and right rims graze a convex object where it is
     // widest: for a solid of revolution on its axis plane, for a box at two
@@ -154,7 +161,8 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
   if (res.footprint != "circle" && o.variant != PriorVariant::kRaw) {
     // Depth behind a face seen head-on is unobserved: assume at least
     // min_depth_ratio × width, pushing the centre away from the camera.
-    const double width = res.footprint == "rect" ? std::max(rect.size.x(), rect.size.y()) : e2_hi - e2_lo;
+    const double width =
+        res.footprint == "rect" ? std::max(rect.size.x(), rect.size.y()) : e2_hi - e2_lo;
     const double want = o.min_depth_ratio * width;
     centre.x() = std::max(centre.x(), front + 0.5 * want);
   }
@@ -179,11 +187,15 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
     for (const auto& p : obs.points_) {
       const Eigen::Vector3d m = R * (p - base_centre) + base_centre;
       const Eigen::Vector3d b = p - (up.dot(p) + d) * up;  // foot on the plane
-      g.lo = g.lo.cwiseMin(p).cwiseMin(m).cwiseMin(b), g.hi = g.hi.cwiseMax(p).cwiseMax(m).cwiseMax(b);
+      g.lo = g.lo.cwiseMin(p).cwiseMin(m).cwiseMin(b),
+      g.hi = g.hi.cwiseMax(p).cwiseMax(m).cwiseMax(b);
     }
     HullOptions ho;
     ho.resolution = o.hull_resolution;
-    res.mesh = SymmetricHullMesh(frame, silhouette, depth_mask, g, ho, hull_volume);
+    ho.back = o.hull_back;
+    HullStats stats;
+    res.mesh = SymmetricHullMesh(frame, silhouette, depth_mask, g, ho, &stats);
+    res.hull_back = stats.columns ? "columns" : "half_turn";
     res.cloud.points_ = res.mesh.vertices_;
     res.cloud.colors_ = res.mesh.vertex_colors_;
     if (!res.mesh.vertices_.empty()) {
@@ -252,14 +264,16 @@ ShapePriorResult BuildShapePrior(const PointCloud& partial, const RgbdFrame& fra
                                  const std::optional<Eigen::Vector4d>& plane,
                                  const ShapePriorOptions& o) {
   o.Check();
-  if (o.axis != AxisMethod::kBest) return BuildOne(partial, frame, silhouette, depth_mask, plane, o, nullptr);
+  if (o.axis != AxisMethod::kBest)
+    return BuildOne(partial, frame, silhouette, depth_mask, plane, o);
   ShapePriorOptions a = o, b = o;
   a.axis = AxisMethod::kFit;
   b.axis = AxisMethod::kContour;
-  if (o.variant != PriorVariant::kHull) return BuildOne(partial, frame, silhouette, depth_mask, plane, a, nullptr);
-  ShapePriorResult ra = BuildOne(partial, frame, silhouette, depth_mask, plane, a, nullptr);
+  if (o.variant != PriorVariant::kHull)
+    return BuildOne(partial, frame, silhouette, depth_mask, plane, a);
+  ShapePriorResult ra = BuildOne(partial, frame, silhouette, depth_mask, plane, a);
   if (!ra.mesh.triangles_.empty()) return ra;
-  return BuildOne(partial, frame, silhouette, depth_mask, plane, b, nullptr);
+  return BuildOne(partial, frame, silhouette, depth_mask, plane, b);
 }
 
 }  // namespace hippo

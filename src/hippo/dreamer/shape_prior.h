@@ -14,6 +14,7 @@
 #include <optional>
 #include <string>
 
+#include "hippo/dreamer/hull_prior.h"
 #include "hippo/types/frame.h"
 #include "hippo/types/mesh.h"
 
@@ -41,12 +42,13 @@ enum class AxisMethod {
 struct ShapePriorOptions {
   AxisMethod axis = AxisMethod::kBest;
   PriorVariant variant = PriorVariant::kHull;
-  int hull_resolution = 64;        // kHull: grid cells along the longest side
+  int hull_resolution = 64;              // kHull: grid cells along the longest side
+  HullBack hull_back = HullBack::kAuto;  // kHull: the unseen back (hull_prior.h)
   // The unseen depth of the footprint is at least this fraction of its width
   // (a face seen head-on says nothing about the depth behind it).
   double min_depth_ratio = 0.5;
-  double free_space_tol_m = 0.01;  // carve rotated points this far in front of the depth [m]
-  double bottom_spacing_m = 0.003; // grid spacing of the closing bottom [m]
+  double free_space_tol_m = 0.01;   // carve rotated points this far in front of the depth [m]
+  double bottom_spacing_m = 0.003;  // grid spacing of the closing bottom [m]
   int normal_neighbours = 20;
   // Lowest observed point higher than this above the plane: the object does
   // not stand on the plane, its base is taken at that point [m].
@@ -59,10 +61,11 @@ struct ShapePriorResult {
   Mesh mesh;         // kHull: the closed mesh itself (camera frame), else empty
   Eigen::Isometry3d cam_from_obj = Eigen::Isometry3d::Identity();  // z up, origin on the base
   Eigen::Vector3d up_cam = Eigen::Vector3d::UnitZ();
-  bool used_plane = false;      // false: up = image up, base at the lowest point
-  bool raised_base = false;     // the object rests above the plane (see base_gap_m)
-  std::string footprint;        // how the axis was placed: "contour", "rect" or "circle"
-  int carved = 0;               // rotated points removed by the free-space test
+  bool used_plane = false;   // false: up = image up, base at the lowest point
+  bool raised_base = false;  // the object rests above the plane (see base_gap_m)
+  std::string footprint;     // how the axis was placed: "contour", "rect" or "circle"
+  std::string hull_back;     // kHull: "half_turn" or "columns" (HullBack)
+  int carved = 0;            // rotated points removed by the free-space test
 };
 
 // `partial`: the measured object points (camera frame, SOR-filtered, with

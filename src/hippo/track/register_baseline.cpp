@@ -16,12 +16,7 @@ FpfhRegisterResult RegisterFpfhRansac(const Mesh& mesh, const RgbdFrame& frame,
   namespace reg = open3d::pipelines::registration;
   using open3d::geometry::KDTreeSearchParamHybrid;
   FpfhRegisterResult res;
-  Mesh m = mesh;
-  if (!m.HasVertexNormals()) m.ComputeVertexNormals();
-  PointCloud model;
-  model.points_ = m.vertices_;
-  model.normals_ = m.vertex_normals_;
-  const auto source = model.VoxelDownSample(voxel_m);
+  const auto source = VertexCloud(mesh).VoxelDownSample(voxel_m);
   const auto target = BackprojectMasked(frame, mask).VoxelDownSample(voxel_m);
   if (source->points_.size() < 10 || target->points_.size() < 10) return res;
   // The recipe of Open3D's global registration tutorial: normals at 2 voxels,

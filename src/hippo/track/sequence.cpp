@@ -24,7 +24,8 @@ std::vector<std::pair<int, int>> FramesWithObject(const BopScene& scene, int obj
   std::vector<std::pair<int, int>> out;
   for (int im : scene.ImageIds())
     if (auto k = scene.GtIndex(im, obj_id)) out.emplace_back(im, *k);
-  Require(!out.empty(), scene.dir().string(), "object " + std::to_string(obj_id) + " is in no GT frame");
+  Require(!out.empty(), scene.dir().string(),
+          "object " + std::to_string(obj_id) + " is in no GT frame");
   return out;
 }
 
@@ -36,7 +37,8 @@ SequenceResult TrackSceneFromGt(const BopScene& scene, const Mesh& mesh, const S
   Tracker tracker(mesh, o.tracker);
   if (o.init_register) {
     const RgbdFrame f0 = scene.LoadFrame(frames[0].first);
-    const RegisterResult r = tracker.Start(f0, scene.LoadMask(frames[0].first, frames[0].second, true));
+    const RegisterResult r =
+        tracker.Start(f0, scene.LoadMask(frames[0].first, frames[0].second, true));
     Require(r.valid, scene.dir().string(), "registration on the first frame failed: " + r.status);
   } else {
     tracker.Reset(scene.gt().at(frames[0].first)[frames[0].second].cam_from_model);
@@ -56,15 +58,11 @@ SequenceResult TrackSceneFromGt(const BopScene& scene, const Mesh& mesh, const S
   return res;
 }
 
-SequenceResult TrackSceneIcpBaseline(const BopScene& scene, const Mesh& mesh, int obj_id, IcpTarget which,
-                                     double voxel_m, double max_dist_m) {
+SequenceResult TrackSceneIcpBaseline(const BopScene& scene, const Mesh& mesh, int obj_id,
+                                     IcpTarget which, double voxel_m, double max_dist_m) {
   namespace reg = open3d::pipelines::registration;
   const auto frames = FramesWithObject(scene, obj_id);
-  Mesh m = mesh;
-  if (!m.HasVertexNormals()) m.ComputeVertexNormals();
-  PointCloud model;
-  model.points_ = m.vertices_;
-  model.normals_ = m.vertex_normals_;
+  const PointCloud model = VertexCloud(mesh);
   Eigen::Isometry3d pose = scene.gt().at(frames[0].first)[frames[0].second].cam_from_model;
   SequenceResult res;
   for (const auto& [im, k] : frames) {
@@ -78,8 +76,9 @@ SequenceResult TrackSceneIcpBaseline(const BopScene& scene, const Mesh& mesh, in
     if (observed->points_.size() >= 10 && which == IcpTarget::kModel) {
       // ICP moves the observation onto the model at the current estimate,
       // T · observed ≈ model(pose), so the object is at T⁻¹ · pose.
-      const auto icp = reg::RegistrationICP(*observed, placed, max_dist_m, Eigen::Matrix4d::Identity(),
-                                            reg::TransformationEstimationPointToPlane(), stop);
+      const auto icp =
+          reg::RegistrationICP(*observed, placed, max_dist_m, Eigen::Matrix4d::Identity(),
+                               reg::TransformationEstimationPointToPlane(), stop);
       Eigen::Isometry3d T;
       T.matrix() = icp.transformation_;
       pose = T.inverse() * pose;
@@ -87,8 +86,9 @@ SequenceResult TrackSceneIcpBaseline(const BopScene& scene, const Mesh& mesh, in
       // The model moves onto the observation: T · model(pose) ≈ observed.
       observed->EstimateNormals(open3d::geometry::KDTreeSearchParamHybrid(3 * voxel_m, 30));
       observed->OrientNormalsTowardsCameraLocation(Eigen::Vector3d::Zero());
-      const auto icp = reg::RegistrationICP(placed, *observed, max_dist_m, Eigen::Matrix4d::Identity(),
-                                            reg::TransformationEstimationPointToPlane(), stop);
+      const auto icp =
+          reg::RegistrationICP(placed, *observed, max_dist_m, Eigen::Matrix4d::Identity(),
+                               reg::TransformationEstimationPointToPlane(), stop);
       Eigen::Isometry3d T;
       T.matrix() = icp.transformation_;
       pose = T * pose;
