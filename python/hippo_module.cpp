@@ -389,7 +389,8 @@ PYBIND11_MODULE(hippo, m) {
       .def_readwrite("coarse_crop", &RegisterOptions::coarse_crop)
       .def_readwrite("coarse_iterations", &RegisterOptions::coarse_iterations)
       .def_readwrite("keep", &RegisterOptions::keep)
-      .def_readwrite("fine_iterations", &RegisterOptions::fine_iterations);
+      .def_readwrite("fine_iterations", &RegisterOptions::fine_iterations)
+      .def_readwrite("silhouette_rotation_last", &RegisterOptions::silhouette_rotation_last);
   py::class_<TrackerOptions>(m, "TrackerOptions")
       .def(py::init<>())
       .def_readwrite("refine", &TrackerOptions::refine)

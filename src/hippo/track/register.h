@@ -16,8 +16,14 @@ struct RegisterOptions {
   int inplane = 6;                 // in-plane rotations per viewpoint
   int coarse_crop = 48;            // crop side of the coarse pass [px]
   int coarse_iterations = 2;
-  int keep = 12;                   // hypotheses refined at full resolution
+  int keep = 12;  // hypotheses refined at full resolution
   int fine_iterations = 5;
+  // The silhouette also turns the pose in the last iteration (see
+  // RefineOptions::silhouette_rotation_last). A hypothesis starts up to 30°
+  // off, where the outline is the strongest cue to rotation: without it the
+  // occluded real sugar box (YCB-V im 2) registered at ADD-S 9.99 mm, with it
+  // at 0.66 mm.
+  bool silhouette_rotation_last = true;
   void Check() const;
 };
 
