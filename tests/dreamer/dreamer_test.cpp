@@ -131,6 +131,49 @@ TEST(DreamerBuiltinYcb, SugarBoxBeatsRawAndBundleSdf) {
   EXPECT_LT(cd, 4.48);
 }
 
+// A can seen from one side: its prior must be round (a solid of
+// revolution), not just symmetric under a half turn. A section a few
+// millimetres out of round is what the tracker's depth term then holds fixed
+// to the camera, so that a spin of the can goes unseen.
+TEST(DreamerBuiltin, CanPriorIsRound) {
+  static const SceneFrame s = [] {
+    const auto dir = test::TempDir("dreamer_can") / "scene";
+    Mesh model = *Mesh::CreateCylinder(0.035, 0.1, 96, 8);
+    model.Translate(Eigen::Vector3d(0, 0, 0.05));
+    model.vertex_colors_.clear();
+    for (const auto& v : model.vertices_) {
+      const double a = std::atan2(v.y(), v.x());
+      model.vertex_colors_.push_back(
+          Eigen::Vector3d(0.5 + 0.4 * std::sin(3 * a), 0.3, 0.5 + 0.4 * std::cos(a)));
+    }
+    model.ComputeVertexNormals();
+    SynthOptions o;
+    o.trajectory.kind = "loop16";
+    SynthesizeScene(model, o, dir);
+    return test::LoadSceneFrame(dir, model);
+  }();
+  const DreamerResult r = Dream(s.frame, s.mask, DreamerOptions());
+  ASSERT_EQ(r.status, DreamStatus::kOk) << r.message;
+  // Radii of the mesh's side vertices about their common axis, mid height.
+  const Eigen::Vector3d top = r.mesh.GetMaxBound(), bottom = r.mesh.GetMinBound();
+  std::vector<Eigen::Vector2d> ring;
+  for (const auto& v : r.mesh.vertices_)
+    if (std::abs(v.z() - 0.5 * (top.z() + bottom.z())) < 0.01) ring.push_back(v.head<2>());
+  ASSERT_GT(ring.size(), 50u);
+  Eigen::Vector2d c = Eigen::Vector2d::Zero();
+  for (const auto& q : ring) c += q / double(ring.size());
+  double r_lo = 1e9, r_hi = 0;
+  for (const auto& q : ring)
+    r_lo = std::min(r_lo, (q - c).norm()), r_hi = std::max(r_hi, (q - c).norm());
+  const double cd = ChamferX1e3(r.mesh, r.cam_from_obj, s);
+  std::cout << "[ measured ] can frame 0: radius " << r_lo * 1e3 << "-" << r_hi * 1e3
+            << " mm (true 35), CD x1e3 " << cd << "\n";
+  EXPECT_EQ(r.hull_back, "revolution");
+  EXPECT_LT(r_hi - r_lo, 0.0025);
+  EXPECT_NEAR(0.5 * (r_lo + r_hi), 0.035, 0.003);
+  EXPECT_LT(cd, 5.0);
+}
+
 // ---- bad input ----
 
 TEST(DreamerInput, EmptyMaskIsStatus) {

@@ -49,7 +49,7 @@ struct DreamerResult {
   PointCloud prior;    // complete cloud, camera frame
   Obb partial_obb;
   double scale = 1.0;     // external: s of Eq. 1 (g_max / r_max)
-  std::string hull_back;  // builtin hull: "half_turn" or "columns" (hull_prior.h)
+  std::string hull_back;  // builtin hull: "half_turn", "revolution" or "columns" (hull_prior.h)
   std::map<std::string, double> timings_ms;
   bool ok() const { return status == DreamStatus::kOk; }
 };

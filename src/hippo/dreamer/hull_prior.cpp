@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "hippo/dreamer/mesher.h"
 #include "hippo/util/error.h"
@@ -137,6 +138,78 @@ class SeenTop {
   std::vector<double> top_;
 };
 
+// (c) for a round footprint: the seen radius about the axis per height
+// slice (95th percentile of the seen points' distances: the rim points of
+// the slice, robust to a stray pixel). A half-turn hull of a can is only
+// symmetric under 180°, its section a few millimetres out of round, and the
+// tracker's depth term then holds that section fixed to the camera: a spin
+// of the can goes unseen (measured: the tracked orbit can turned with the
+// camera, 1.2° per frame).
+class SeenRadius {
+ public:
+  SeenRadius(const RgbdFrame& f, const MaskImage& depth_mask, const HullGeometry& g, double slice)
+      : g_(g), slice_(slice) {
+    const Intrinsics& K = f.camera;
+    std::vector<std::vector<double>> dist;
+    for (int v = 0; v < K.height; ++v)
+      for (int u = 0; u < K.width; ++u) {
+        if (!depth_mask.at(u, v) || f.depth.at(u, v) <= 0) continue;
+        const Eigen::Vector3d p = K.Backproject(u, v, f.depth.at(u, v));
+        const int i = Slice(p);
+        if (i < 0) continue;
+        if (i >= int(dist.size())) dist.resize(i + 1);
+        dist[i].push_back(Radius(p));
+      }
+    std::vector<double> r(dist.size(), -1), spread;
+    auto quantile = [](std::vector<double>& v, int percent) {
+      auto k = v.begin() + (v.size() * percent) / 100;
+      std::nth_element(v.begin(), k, v.end());
+      return *k;
+    };
+    for (size_t i = 0; i < dist.size(); ++i) {
+      if (dist[i].empty()) continue;
+      r[i] = quantile(dist[i], 95);
+      if (dist[i].size() >= 10 && r[i] > 0) spread.push_back(1 - quantile(dist[i], 10) / r[i]);
+    }
+    if (!spread.empty()) out_of_round_ = quantile(spread, 50);
+    // A slice nothing was seen in takes the largest radius within two
+    // slices (a stripe of missing depth must not cut the solid in two).
+    radius_.assign(r.size(), -1);
+    for (int i = 0; i < int(r.size()); ++i) {
+      if (r[i] >= 0) {
+        radius_[i] = r[i];
+        continue;
+      }
+      for (int j = std::max(0, i - 2); j <= std::min(int(r.size()) - 1, i + 2); ++j)
+        radius_[i] = std::max(radius_[i], r[j]);
+    }
+  }
+  // Median over slices of 1 - p10 / p95 of the seen points' distances to
+  // the axis: near 0 when every seen point of a slice is on one circle.
+  double OutOfRound() const { return out_of_round_; }
+  // Distance of X beyond the seen radius at its height [m] (<= 0: within);
+  // `outside` above the highest slice.
+  double Beyond(const Eigen::Vector3d& X, double outside) const {
+    const int i = Slice(X);
+    if (i < 0 || i >= int(radius_.size()) || radius_[i] < 0) return outside;
+    return Radius(X) - radius_[i];
+  }
+
+ private:
+  int Slice(const Eigen::Vector3d& p) const {
+    const double h = g_.up.dot(p) + g_.d;
+    return h < 0 ? -1 : int(h / slice_);
+  }
+  double Radius(const Eigen::Vector3d& p) const {
+    const Eigen::Vector3d q = p - g_.axis_point;
+    return (q - g_.up.dot(q) * g_.up).norm();
+  }
+  const HullGeometry& g_;
+  double slice_;
+  std::vector<double> radius_;
+  double out_of_round_ = 1;
+};
+
 }  // namespace
 
 Image<float> SignedDistancePx(const MaskImage& mask) {
@@ -215,6 +288,11 @@ Mesh SymmetricHullMesh(const RgbdFrame& f, const MaskImage& silhouette, const Ma
 
   const SeenTop seen_top(f, depth_mask, g, voxel);
   auto columns = [&](const Eigen::Vector3d& X) { return seen_top.Above(X, big); };
+  std::optional<SeenRadius> seen_radius;
+  if (g.revolution) {
+    seen_radius.emplace(f, depth_mask, g, voxel);
+    if (seen_radius->OutOfRound() > o.max_out_of_round) seen_radius.reset();
+  }
 
   // Both backs on the grid; the TSDF gets the chosen one.
   const size_t n = size_t(res) * res * res;
@@ -230,7 +308,8 @@ Mesh SymmetricHullMesh(const RgbdFrame& f, const MaskImage& silhouette, const Ma
         Eigen::Vector3d c1(128, 128, 128), c2 = c1;
         double gap1, gap2;
         const double seen_hull = view_hull(X, o.depth_tol_m, &c1, &gap1);
-        double sh = std::max(seen_hull, view_hull(Xm, o.mirror_tol_m, &c2, &gap2));
+        const double mirror = view_hull(Xm, o.mirror_tol_m, &c2, &gap2);  // also its colour
+        double sh = std::max(seen_hull, seen_radius ? seen_radius->Beyond(X, big) : mirror);
         double sc = std::max(seen_hull, columns(X));
         // The outermost layer is outside, so the surface always closes.
         if (x == 0 || y == 0 || z == 0 || x == res - 1 || y == res - 1 || z == res - 1)
@@ -251,8 +330,9 @@ Mesh SymmetricHullMesh(const RgbdFrame& f, const MaskImage& silhouette, const Ma
   const int inside = use_columns ? in_cols : in_half;
   const double v3 = voxel * voxel * voxel;
   if (stats)
-    *stats = {inside * v3, in_half * v3, in_cols * v3, double(in_both) / std::max(1, in_cols),
-              use_columns};
+    *stats = {inside * v3,  in_half * v3,
+              in_cols * v3, double(in_both) / std::max(1, in_cols),
+              use_columns,  seen_radius.has_value()};
   open3d::pipelines::integration::UniformTSDFVolume vol(
       res * voxel, res, trunc, open3d::pipelines::integration::TSDFVolumeColorType::RGB8, origin);
   const std::vector<float>& sdf = use_columns ? s_cols : s_half;

@@ -19,12 +19,18 @@ struct HullGeometry {
   double d = 0;                // plane: up·x + d = 0
   Eigen::Vector3d axis_point;  // a point on the symmetry axis (on the plane)
   Eigen::Vector3d lo, hi;      // grid bounds in the camera frame [m]
+  // The footprint is a circle (a can, a jar): the symmetric back is the
+  // solid of revolution about the axis, its radius at each height taken
+  // from the seen points, instead of the half turn.
+  bool revolution = false;
 };
 
 // What the hull takes the unseen back to be.
 enum class HullBack {
-  // (c) as above: the half-turn image of a point must pass (a) and (b) too.
-  // Builds the back of what stands upright: boxes, cans, bottles.
+  // (c) as above: the half-turn image of a point must pass (a) and (b) too
+  // (or, with HullGeometry::revolution, the point lies within the seen
+  // radius of the axis at its height). Builds the back of what stands
+  // upright: boxes, cans, bottles.
   kHalfTurn,
   // (c') the point lies under the observed surface: the solid between what
   // was seen and the support plane. Right for an object seen from above
@@ -62,6 +68,10 @@ struct HullOptions {
   // on the real chef can: a 2 cm blob above the lid made the height 14 % too
   // large).
   double min_component_fraction = 0.01;
+  // HullGeometry::revolution is taken only when the seen points of a
+  // height slice lie on one circle about the axis: the median over slices
+  // of 1 - p10/p95 of their distances to it is at most this.
+  double max_out_of_round = 0.11;
   HullBack back = HullBack::kAuto;
   // Measured share of the columns inside the half-turn hull (frame 0 of the
   // synthetic orbits; real YCB-V frames): where the half turn gave the lower
@@ -78,6 +88,7 @@ struct HullStats {
   double columns_volume_m3 = 0;
   double columns_kept = 0;  // share of the columns hull inside the half-turn hull
   bool columns = false;     // the columns back was chosen
+  bool revolution = false;  // the symmetric back was the solid of revolution
 };
 
 // `silhouette`: the object mask; `depth_mask`: pixels whose depth is trusted

@@ -183,6 +183,7 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
     g.up = up;
     g.d = d;
     g.axis_point = base_centre;
+    g.revolution = res.footprint == "circle";
     g.lo = Eigen::Vector3d::Constant(1e300), g.hi = -g.lo;
     for (const auto& p : obs.points_) {
       const Eigen::Vector3d m = R * (p - base_centre) + base_centre;
@@ -195,7 +196,7 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
     ho.back = o.hull_back;
     HullStats stats;
     res.mesh = SymmetricHullMesh(frame, silhouette, depth_mask, g, ho, &stats);
-    res.hull_back = stats.columns ? "columns" : "half_turn";
+    res.hull_back = stats.columns ? "columns" : stats.revolution ? "revolution" : "half_turn";
     res.cloud.points_ = res.mesh.vertices_;
     res.cloud.colors_ = res.mesh.vertex_colors_;
     if (!res.mesh.vertices_.empty()) {

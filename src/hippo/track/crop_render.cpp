@@ -110,12 +110,7 @@ void CropRenderer::Render(const Intrinsics& K, const Eigen::Isometry3d& cam_from
   out->depth.resize(npx);
   out->normal.resize(npx);
   out->gray.resize(npx);
-  // Two z-buffers when two threads can fill them; one inside an outer
-  // parallel loop (register's hypotheses), where the second buffer and the
-  // merge would be pure overhead.
-  const int parts = omp_in_parallel() || omp_get_max_threads() == 1 ? 1 : 2;
-  for (int p = 0; p < parts; ++p) {
-    ZBuffer& z = s.part[p];
+  for (ZBuffer& z : s.part) {
     z.depth.assign(npx, 0.f);
     z.tri.assign(npx, -1);
     z.l1.resize(npx);
@@ -143,10 +138,10 @@ void CropRenderer::Render(const Intrinsics& K, const Eigen::Isometry3d& cam_from
   // pass over all triangles in order, on any number of threads.
   const int nf = int(tri_.size());
   constexpr int kRun = 256;
-  ParallelFor(parts, [&](int part) {
+  ParallelFor(2, [&](int part) {
     ZBuffer& zb = s.part[part];
     float* depth = zb.depth.data();
-    for (int run = part * kRun; run < nf; run += parts * kRun)
+    for (int run = part * kRun; run < nf; run += 2 * kRun)
       for (int f = run; f < std::min(nf, run + kRun); ++f) {
         const int a = tri_[f][0], b = tri_[f][1], c = tri_[f][2];
         if (s.iz[a] == 0.f || s.iz[b] == 0.f || s.iz[c] == 0.f) continue;
@@ -196,9 +191,8 @@ void CropRenderer::Render(const Intrinsics& K, const Eigen::Isometry3d& cam_from
     for (int i = i0; i < i1; ++i) {
       const ZBuffer& z0 = s.part[0];
       const ZBuffer& z1 = s.part[1];
-      const bool second = parts == 2 && z1.tri[i] >= 0 &&
-                          (z0.tri[i] < 0 || z1.depth[i] < z0.depth[i] ||
-                           (z1.depth[i] == z0.depth[i] && z1.tri[i] < z0.tri[i]));
+      const bool second = z1.tri[i] >= 0 && (z0.tri[i] < 0 || z1.depth[i] < z0.depth[i] ||
+                                             (z1.depth[i] == z0.depth[i] && z1.tri[i] < z0.tri[i]));
       const ZBuffer& zb = second ? z1 : z0;
       const int f = zb.tri[i];
       out->depth[i] = 0.f, out->normal[i].setZero(), out->gray[i] = 0.f;
