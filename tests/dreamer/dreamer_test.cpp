@@ -79,7 +79,6 @@ TEST(DreamerBuiltin, DemoBoxHullBeatsRaw) {
 // the hull of both is a wedge. The columns under the seen top are the slab.
 TEST(DreamerBuiltin, FlatAsymmetricObjectTakesTheColumnsBack) {
   static const SceneFrame s = [] {
-    const auto dir = test::TempDir("dreamer_flat_l") / "scene";
     Mesh model = *Mesh::CreateBox(0.14, 0.03, 0.025);
     Mesh arm = *Mesh::CreateBox(0.03, 0.09, 0.025);
     arm.Translate(Eigen::Vector3d(0, 0.03, 0));
@@ -90,10 +89,7 @@ TEST(DreamerBuiltin, FlatAsymmetricObjectTakesTheColumnsBack) {
       model.vertex_colors_.push_back(
           Eigen::Vector3d(0.3 + 3 * std::abs(v.x()), 0.6, 0.2 + 5 * v.z()));
     model.ComputeVertexNormals();
-    SynthOptions o;
-    o.trajectory.kind = "loop16";
-    SynthesizeScene(model, o, dir);
-    return test::LoadSceneFrame(dir, model);
+    return test::RenderLoop16(model, "dreamer_flat_l");
   }();
   const DreamerResult r = Dream(s.frame, s.mask, DreamerOptions());
   ASSERT_EQ(r.status, DreamStatus::kOk) << r.message;
@@ -137,7 +133,6 @@ TEST(DreamerBuiltinYcb, SugarBoxBeatsRawAndBundleSdf) {
 // to the camera, so that a spin of the can goes unseen.
 TEST(DreamerBuiltin, CanPriorIsRound) {
   static const SceneFrame s = [] {
-    const auto dir = test::TempDir("dreamer_can") / "scene";
     Mesh model = *Mesh::CreateCylinder(0.035, 0.1, 96, 8);
     model.Translate(Eigen::Vector3d(0, 0, 0.05));
     model.vertex_colors_.clear();
@@ -147,10 +142,7 @@ TEST(DreamerBuiltin, CanPriorIsRound) {
           Eigen::Vector3d(0.5 + 0.4 * std::sin(3 * a), 0.3, 0.5 + 0.4 * std::cos(a)));
     }
     model.ComputeVertexNormals();
-    SynthOptions o;
-    o.trajectory.kind = "loop16";
-    SynthesizeScene(model, o, dir);
-    return test::LoadSceneFrame(dir, model);
+    return test::RenderLoop16(model, "dreamer_can");
   }();
   const DreamerResult r = Dream(s.frame, s.mask, DreamerOptions());
   ASSERT_EQ(r.status, DreamStatus::kOk) << r.message;

@@ -21,12 +21,13 @@ namespace hippo::test {
 struct SceneFrame {
   std::filesystem::path dir;
   RgbdFrame frame;
-  MaskImage mask;                  // mask_visib of GT instance 0
+  MaskImage mask;  // mask_visib of GT instance 0
   Eigen::Isometry3d cam_from_model = Eigen::Isometry3d::Identity();
-  Mesh model;                      // the GT model, metres (the mesh rendered)
+  Mesh model;  // the GT model, metres (the mesh rendered)
 };
 
-inline SceneFrame LoadSceneFrame(const std::filesystem::path& dir, const Mesh& model, int im_id = 0) {
+inline SceneFrame LoadSceneFrame(const std::filesystem::path& dir, const Mesh& model,
+                                 int im_id = 0) {
   SceneFrame s;
   s.dir = dir;
   const BopScene scene = BopScene::Open(dir);
@@ -37,16 +38,19 @@ inline SceneFrame LoadSceneFrame(const std::filesystem::path& dir, const Mesh& m
   return s;
 }
 
-// loop16 (512×512, 16 views) of the procedural demo box, no noise.
+// loop16 (512×512, 16 views, no noise) of `model`, rendered into the
+// TempDir `name`; frame 0.
+inline SceneFrame RenderLoop16(const Mesh& model, const std::string& name) {
+  const auto dir = TempDir(name) / "scene";
+  SynthOptions o;
+  o.trajectory.kind = "loop16";
+  SynthesizeScene(model, o, dir);
+  return LoadSceneFrame(dir, model);
+}
+
+// loop16 of the procedural demo box.
 inline const SceneFrame& DemoLoop16() {
-  static const SceneFrame s = [] {
-    const auto dir = TempDir("dreamer_demo_loop16") / "scene";
-    SynthOptions o;
-    o.trajectory.kind = "loop16";
-    const Mesh model = MakeDemoObject();
-    SynthesizeScene(model, o, dir);
-    return LoadSceneFrame(dir, model);
-  }();
+  static const SceneFrame s = RenderLoop16(MakeDemoObject(), "dreamer_demo_loop16");
   return s;
 }
 
@@ -56,20 +60,15 @@ inline std::filesystem::path SugarBoxObj() {
 
 // loop16 of the YCB sugar box (needs the shared data; call after HIPPO_REQUIRE_SHARED).
 inline const SceneFrame& SugarLoop16() {
-  static const SceneFrame s = [] {
-    const auto dir = TempDir("dreamer_sugar_loop16") / "scene";
-    SynthOptions o;
-    o.trajectory.kind = "loop16";
-    const Mesh model = ReadMesh(SugarBoxObj());
-    SynthesizeScene(model, o, dir);
-    return LoadSceneFrame(dir, model);
-  }();
+  static const SceneFrame s = RenderLoop16(ReadMesh(SugarBoxObj()), "dreamer_sugar_loop16");
   return s;
 }
 
 // Chamfer ×10³ of a dreamer mesh (object frame given by pred_cam_from_obj) against the GT model.
-inline double ChamferX1e3(const Mesh& mesh, const Eigen::Isometry3d& pred_cam_from_obj, const SceneFrame& s) {
-  return CompareMeshes(TransformedCopy(mesh, GtFromPred(s.cam_from_model, pred_cam_from_obj)), s.model)
+inline double ChamferX1e3(const Mesh& mesh, const Eigen::Isometry3d& pred_cam_from_obj,
+                          const SceneFrame& s) {
+  return CompareMeshes(TransformedCopy(mesh, GtFromPred(s.cam_from_model, pred_cam_from_obj)),
+                       s.model)
       .chamfer_x1e3;
 }
 
