@@ -7,6 +7,7 @@
 #include <limits>
 #include <optional>
 
+#include "hippo/dreamer/cloud_ops.h"
 #include "hippo/dreamer/mesher.h"
 #include "hippo/util/error.h"
 #include "hippo/util/parallel.h"
@@ -97,14 +98,9 @@ Image<float> SquaredDistanceTo(const MaskImage& m, bool target) {
 // highest observed point of its cell.
 class SeenTop {
  public:
-  SeenTop(const RgbdFrame& f, const MaskImage& depth_mask, const HullGeometry& g, double cell)
+  // `seen`: the trusted measured points (camera frame).
+  SeenTop(const std::vector<Eigen::Vector3d>& seen, const HullGeometry& g, double cell)
       : e1_(g.up.unitOrthogonal()), e2_(g.up.cross(e1_)), up_(g.up), d_(g.d), cell_(cell) {
-    const Intrinsics& K = f.camera;
-    std::vector<Eigen::Vector3d> seen;
-    for (int v = 0; v < K.height; ++v)
-      for (int u = 0; u < K.width; ++u)
-        if (depth_mask.at(u, v) && f.depth.at(u, v) > 0)
-          seen.push_back(K.Backproject(u, v, f.depth.at(u, v)));
     if (seen.empty()) return;
     Eigen::Vector2d hi = Plane(seen[0]);
     lo_ = hi;
@@ -147,19 +143,16 @@ class SeenTop {
 // camera, 1.2° per frame).
 class SeenRadius {
  public:
-  SeenRadius(const RgbdFrame& f, const MaskImage& depth_mask, const HullGeometry& g, double slice)
+  // `seen`: the trusted measured points (camera frame).
+  SeenRadius(const std::vector<Eigen::Vector3d>& seen, const HullGeometry& g, double slice)
       : g_(g), slice_(slice) {
-    const Intrinsics& K = f.camera;
     std::vector<std::vector<double>> dist;
-    for (int v = 0; v < K.height; ++v)
-      for (int u = 0; u < K.width; ++u) {
-        if (!depth_mask.at(u, v) || f.depth.at(u, v) <= 0) continue;
-        const Eigen::Vector3d p = K.Backproject(u, v, f.depth.at(u, v));
-        const int i = Slice(p);
-        if (i < 0) continue;
-        if (i >= int(dist.size())) dist.resize(i + 1);
-        dist[i].push_back(Radius(p));
-      }
+    for (const Eigen::Vector3d& p : seen) {
+      const int i = Slice(p);
+      if (i < 0) continue;
+      if (i >= int(dist.size())) dist.resize(i + 1);
+      dist[i].push_back(Radius(p));
+    }
     std::vector<double> r(dist.size(), -1), spread;
     auto quantile = [](std::vector<double>& v, int percent) {
       auto k = v.begin() + (v.size() * percent) / 100;
@@ -286,11 +279,12 @@ Mesh SymmetricHullMesh(const RgbdFrame& f, const MaskImage& silhouette, const Ma
     return std::max(s, -(g.up.dot(X) + g.d));
   };
 
-  const SeenTop seen_top(f, depth_mask, g, voxel);
+  const std::vector<Eigen::Vector3d> seen = BackprojectMasked(f, depth_mask).points_;
+  const SeenTop seen_top(seen, g, voxel);
   auto columns = [&](const Eigen::Vector3d& X) { return seen_top.Above(X, big); };
   std::optional<SeenRadius> seen_radius;
   if (g.revolution) {
-    seen_radius.emplace(f, depth_mask, g, voxel);
+    seen_radius.emplace(seen, g, voxel);
     if (seen_radius->OutOfRound() > o.max_out_of_round) seen_radius.reset();
   }
 
