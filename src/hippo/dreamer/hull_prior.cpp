@@ -322,11 +322,7 @@ Mesh SymmetricHullMesh(const RgbdFrame& f, const MaskImage& silhouette, const Ma
       o.back == HullBack::kColumns ||
       (o.back == HullBack::kAuto && in_cols > 0 && in_both < o.min_columns_kept * in_cols);
   const int inside = use_columns ? in_cols : in_half;
-  const double v3 = voxel * voxel * voxel;
-  if (stats)
-    *stats = {inside * v3,  in_half * v3,
-              in_cols * v3, double(in_both) / std::max(1, in_cols),
-              use_columns,  seen_radius.has_value()};
+  if (stats) *stats = {use_columns, seen_radius.has_value()};
   open3d::pipelines::integration::UniformTSDFVolume vol(
       res * voxel, res, trunc, open3d::pipelines::integration::TSDFVolumeColorType::RGB8, origin);
   const std::vector<float>& sdf = use_columns ? s_cols : s_half;

@@ -83,10 +83,6 @@ struct HullOptions {
 };
 
 struct HullStats {
-  double volume_m3 = 0;  // of the chosen hull (all inside voxels, small pieces included)
-  double half_turn_volume_m3 = 0;
-  double columns_volume_m3 = 0;
-  double columns_kept = 0;  // share of the columns hull inside the half-turn hull
   bool columns = false;     // the columns back was chosen
   bool revolution = false;  // the symmetric back was the solid of revolution
 };
@@ -94,7 +90,7 @@ struct HullStats {
 // `silhouette`: the object mask; `depth_mask`: pixels whose depth is trusted
 // (cleaned mask). Returns a coloured mesh in the camera frame (empty when
 // the hull is empty).
-// `stats`, if given, receives the volumes and the choice of back.
+// `stats`, if given, receives the choice of back.
 Mesh SymmetricHullMesh(const RgbdFrame& frame, const MaskImage& silhouette,
                        const MaskImage& depth_mask, const HullGeometry& geometry,
                        const HullOptions& options, HullStats* stats = nullptr);
