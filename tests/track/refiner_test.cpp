@@ -235,6 +235,65 @@ TEST(TrackTracker, RecoversAfterTenOccludedFrames) {
   EXPECT_LE(recovered_at, 42);
 }
 
+// Mean ADD [mm] of the demo object tracked from the first GT pose through a
+// noisy scene of `frames` frames on `trajectory`, and the largest departure of
+// a tracked rotation from orthonormality.
+double MeanAddOfDemoTrack(const std::string& trajectory, int frames, bool constant_velocity,
+                          double* worst_orthonormality) {
+  static std::map<std::pair<std::string, int>, std::filesystem::path> scenes;
+  std::filesystem::path& dir = scenes[{trajectory, frames}];
+  const Mesh model = MakeDemoObject();
+  if (dir.empty()) {
+    dir = test::TempDir("track_demo_" + trajectory + "_" + std::to_string(frames)) / "scene";
+    SynthOptions so;
+    so.trajectory.kind = trajectory;
+    so.trajectory.num_frames = frames;
+    so.trajectory.seed = 3;
+    so.depth_noise.enabled = so.color_noise.enabled = true;
+    SynthesizeScene(model, so, dir);
+  }
+  const BopScene scene = BopScene::Open(dir);
+  SequenceOptions o;
+  o.use_gt_mask = true;
+  o.tracker.constant_velocity = constant_velocity;
+  const SequenceResult r = TrackSceneFromGt(scene, model, o);
+  const PoseErrorModel err(ModelPointsForMetrics(model));
+  double sum = 0;
+  *worst_orthonormality = 0;
+  for (const PoseResult& p : r.poses) {
+    sum += err.Add(p.cam_from_model, scene.gt().at(p.im_id)[0].cam_from_model) * 1e3;
+    const Eigen::Matrix3d R = p.cam_from_model.linear();
+    *worst_orthonormality =
+        std::max(*worst_orthonormality, (R.transpose() * R - Eigen::Matrix3d::Identity()).norm());
+  }
+  return sum / r.poses.size();
+}
+
+// A whole turn in 30 frames (12° a frame): starting each frame from the last
+// frame's motion lands far nearer than the previous pose does, and the
+// composed rotations stay rotations (before they were re-projected, their
+// error doubled every frame and the track turned away after 35 frames).
+TEST(TrackTracker, ConstantVelocityFollowsAFastOrbit) {
+  double ortho_with, ortho_without;
+  const double with = MeanAddOfDemoTrack("orbit", 30, true, &ortho_with);
+  const double without = MeanAddOfDemoTrack("orbit", 30, false, &ortho_without);
+  std::cout << "[ measured ] demo object, 12 deg a frame: mean ADD " << with
+            << " mm from the moved pose, " << without << " mm from the previous pose\n";
+  EXPECT_LT(with, 0.6 * without);
+  EXPECT_LT(ortho_with, 1e-9);
+}
+
+// A shaking hand: the frame-to-frame motion is new every frame, so the
+// tracker must notice that the moved pose guesses worse and not use it.
+TEST(TrackTracker, ConstantVelocityCostsNothingOnAShakingHand) {
+  double ortho;
+  const double with = MeanAddOfDemoTrack("handheld", 60, true, &ortho);
+  const double without = MeanAddOfDemoTrack("handheld", 60, false, &ortho);
+  std::cout << "[ measured ] demo object, hand shake: mean ADD " << with << " mm with, " << without
+            << " mm without the constant-velocity guess\n";
+  EXPECT_LT(with, 1.1 * without);
+}
+
 }  // namespace
 }  // namespace hippo
 

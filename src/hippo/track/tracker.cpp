@@ -5,12 +5,36 @@
 
 namespace hippo {
 
+namespace {
+
+// Rounding leaves a composed rotation slightly off orthonormal, and
+// Isometry3d::inverse() transposes; composing velocity · pose every frame
+// then doubled that error per frame (1e-16 to 1e-2 in 35 frames, and the
+// sheared render turned the track away). Project back onto SO(3).
+Eigen::Isometry3d Orthonormalized(const Eigen::Isometry3d& T) {
+  Eigen::Isometry3d out = T;
+  out.linear() = Eigen::Quaterniond(T.linear()).normalized().toRotationMatrix();
+  return out;
+}
+
+}  // namespace
+
+double Tracker::PoseDistance(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) const {
+  // Displacement of the object's bounding sphere: centre shift plus the
+  // arc its rim travels under the relative rotation [m].
+  const Eigen::Vector3d c = refiner_->center();
+  const double angle = Eigen::AngleAxisd(a.linear() * b.linear().transpose()).angle();
+  return (a * c - b * c).norm() + refiner_->radius() * angle;
+}
 
 const char* ToString(TrackStatus s) {
   switch (s) {
-    case TrackStatus::kTracking: return "tracking";
-    case TrackStatus::kUncertain: return "uncertain";
-    case TrackStatus::kLost: return "lost";
+    case TrackStatus::kTracking:
+      return "tracking";
+    case TrackStatus::kUncertain:
+      return "uncertain";
+    case TrackStatus::kLost:
+      return "lost";
   }
   return "?";
 }
@@ -31,6 +55,7 @@ Tracker::Tracker(const Mesh& mesh, const TrackerOptions& options)
 void Tracker::Reset(const Eigen::Isometry3d& cam_from_obj) {
   Require(cam_from_obj.matrix().allFinite(), "tracker", "initial pose is not finite");
   pose_ = cam_from_obj;
+  ForgetMotion();
   status_ = TrackStatus::kTracking;
   bad_ = 0;
 }
@@ -39,13 +64,22 @@ RegisterResult Tracker::Start(const RgbdFrame& frame, const MaskImage& mask) {
   const RegisterResult r = Register(*refiner_, frame, mask, options_.reg);
   if (r.valid) {
     pose_ = r.cam_from_obj;
-    status_ = r.fit.score >= options_.recover_score ? TrackStatus::kTracking : TrackStatus::kUncertain;
+    ForgetMotion();
+    status_ =
+        r.fit.score >= options_.recover_score ? TrackStatus::kTracking : TrackStatus::kUncertain;
     bad_ = 0;
   }
   return r;
 }
 
-void Tracker::SwapMesh(const Mesh& mesh) { SwapRefiner(std::make_shared<Refiner>(mesh, options_.refine)); }
+void Tracker::ForgetMotion() {
+  velocity_.setIdentity();
+  has_velocity_ = false;
+}
+
+void Tracker::SwapMesh(const Mesh& mesh) {
+  SwapRefiner(std::make_shared<Refiner>(mesh, options_.refine));
+}
 
 void Tracker::SwapRefiner(std::shared_ptr<const Refiner> refiner) {
   std::lock_guard<std::mutex> lock(swap_mutex_);
@@ -58,11 +92,13 @@ TrackResult Tracker::Track(const RgbdFrame& frame, const MaskImage* mask) {
     if (pending_) refiner_ = std::move(pending_);
   }
   TrackResult out;
-  if (status_ == TrackStatus::kLost && options_.reregister_when_lost && mask && CountMask(*mask) > 30) {
+  if (status_ == TrackStatus::kLost && options_.reregister_when_lost && mask &&
+      CountMask(*mask) > 30) {
     // Lost: start again from the segmenter's mask.
     const RegisterResult g = Register(*refiner_, frame, *mask, options_.reg);
     if (g.valid && g.fit.score >= options_.recover_score) {
       pose_ = g.cam_from_obj;
+      ForgetMotion();
       status_ = TrackStatus::kTracking;
       bad_ = 0;
       out.cam_from_obj = pose_;
@@ -72,18 +108,34 @@ TrackResult Tracker::Track(const RgbdFrame& frame, const MaskImage* mask) {
       return out;
     }
   }
-  const RefineResult r = refiner_->Refine(frame, pose_, mask);
+  const Eigen::Isometry3d previous = pose_;
+  const Eigen::Isometry3d moved = velocity_ * pose_;
+  const bool predict = options_.constant_velocity && moving_error_ < 0.5 * still_error_;
+  const RefineResult r = refiner_->Refine(frame, predict ? moved : previous, mask);
   out.fit = r.fit;
   out.score = r.valid ? r.fit.score : 0.0;
   // Keep the old pose when the refinement had nothing to work with.
-  if (r.valid && r.cam_from_obj.matrix().allFinite()) pose_ = r.cam_from_obj;
+  if (r.valid && r.cam_from_obj.matrix().allFinite()) pose_ = Orthonormalized(r.cam_from_obj);
   out.cam_from_obj = pose_;
+  // The motion is trusted only between two well-fitting frames.
+  const bool good = out.score >= options_.recover_score && r.valid;
+  if (good && status_ == TrackStatus::kTracking && has_velocity_) {
+    // How far each guess was from where the object turned out to be.
+    const double a = kPredictionErrorDecay;
+    moving_error_ = a * moving_error_ + (1 - a) * PoseDistance(pose_, moved);
+    still_error_ = a * still_error_ + (1 - a) * PoseDistance(pose_, previous);
+  }
+  has_velocity_ = good && status_ == TrackStatus::kTracking;
+  velocity_ =
+      has_velocity_ ? Orthonormalized(pose_ * previous.inverse()) : Eigen::Isometry3d::Identity();
   if (out.score >= options_.recover_score) {
     bad_ = 0;
     status_ = TrackStatus::kTracking;
   } else if (out.score < options_.lost_score) {
-    if (++bad_ >= options_.bad_frames_to_lose) status_ = TrackStatus::kLost;
-    else if (status_ == TrackStatus::kTracking) status_ = TrackStatus::kUncertain;
+    if (++bad_ >= options_.bad_frames_to_lose)
+      status_ = TrackStatus::kLost;
+    else if (status_ == TrackStatus::kTracking)
+      status_ = TrackStatus::kUncertain;
   } else if (status_ == TrackStatus::kTracking) {
     status_ = TrackStatus::kUncertain;  // between the thresholds: hold, flag
   }

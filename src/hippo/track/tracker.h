@@ -15,11 +15,23 @@ enum class TrackStatus { kTracking, kUncertain, kLost };
 const char* ToString(TrackStatus s);
 
 struct TrackerOptions {
-  RefineOptions refine;           // iterations = 2 when tracking
-  double lost_score = 0.25;       // below: a bad frame
-  double recover_score = 0.45;    // at or above: tracking again
-  int bad_frames_to_lose = 3;     // consecutive bad frames before kLost
+  RefineOptions refine;              // iterations = 2 when tracking
+  double lost_score = 0.25;          // below: a bad frame
+  double recover_score = 0.45;       // at or above: tracking again
+  int bad_frames_to_lose = 3;        // consecutive bad frames before kLost
   bool reregister_when_lost = true;  // lost + a mask given: global registration
+  // Start each refinement from the previous pose moved once more by the last
+  // frame-to-frame motion (camera frame; KISS-ICP's constant-velocity model)
+  // while that guess has been the better one: the tracker keeps a decaying
+  // mean of how far the moved and the unmoved previous pose each were from
+  // the refined pose, and moves while that is less than half the other. On
+  // the smooth orbits the moved pose is 0.07 mm off against 2.4 mm; on the
+  // synthetic hand shake, whose frame-to-frame motion is new every frame,
+  // 15 mm against 13 mm, and starting there cost accuracy, so it keeps the
+  // previous pose. The motion is known
+  // only after two tracked frames in a row; lost, uncertain and
+  // re-registered frames forget it.
+  bool constant_velocity = true;
   RegisterOptions reg;
   void Check() const;
 };
@@ -56,6 +68,13 @@ class Tracker {
   std::shared_ptr<const Refiner> pending_;
   std::mutex swap_mutex_;
   Eigen::Isometry3d pose_ = Eigen::Isometry3d::Identity();
+  // Weight of the past in the mean prediction errors (about 5 frames).
+  static constexpr double kPredictionErrorDecay = 0.8;
+  double PoseDistance(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) const;
+  void ForgetMotion();
+  Eigen::Isometry3d velocity_ = Eigen::Isometry3d::Identity();  // pose_t · pose_{t-1}⁻¹
+  bool has_velocity_ = false;
+  double moving_error_ = 0, still_error_ = 0;  // decaying means [m]
   TrackStatus status_ = TrackStatus::kLost;
   int bad_ = 0;
 };
