@@ -398,6 +398,7 @@ PYBIND11_MODULE(hippo, m) {
       .def_readwrite("recover_score", &TrackerOptions::recover_score)
       .def_readwrite("bad_frames_to_lose", &TrackerOptions::bad_frames_to_lose)
       .def_readwrite("reregister_when_lost", &TrackerOptions::reregister_when_lost)
+      .def_readwrite("velocity_gain", &TrackerOptions::velocity_gain)
       .def_readwrite("reg", &TrackerOptions::reg);
   py::class_<ViewpointOptions>(m, "ViewpointOptions")
       .def(py::init<>())

@@ -94,6 +94,9 @@ void AddTrack(CLI::App& app) {
   cmd->add_option("--update-mode", a->mode, "nearest (paper) | carve")
       ->check(CLI::IsMember({"nearest", "carve"}));
   cmd->add_flag("--no-update", a->no_update, "keep the dreamer's mesh");
+  cmd->add_option("--velocity-gain", a->o.pipeline.tracker.velocity_gain,
+                  "share of the last frame-to-frame motion each frame starts from (0: off)")
+      ->capture_default_str();
   cmd->add_option("--swap-after", a->o.pipeline.swap_after_frames,
                   "frames until an update is swapped in (-1: as soon as done)")
       ->capture_default_str();

@@ -36,8 +36,9 @@ void AddTrackOnly(CLI::App& app) {
   cmd->add_option("--crop", a->o.tracker.refine.crop.size, "crop side [px]")->capture_default_str();
   cmd->add_flag("--color,!--no-color", a->o.tracker.refine.use_color,
                 "photometric term (default on)");
-  cmd->add_flag("--constant-velocity,!--no-constant-velocity", a->o.tracker.constant_velocity,
-                "start each frame from the last frame-to-frame motion (default on)");
+  cmd->add_option("--velocity-gain", a->o.tracker.velocity_gain,
+                  "share of the last frame-to-frame motion each frame starts from (0: off)")
+      ->capture_default_str();
   cmd->add_flag("--gt-mask", a->o.use_gt_mask, "give the dataset mask to the score");
   cmd->add_option("--out", a->out, "output folder")->required();
   cmd->callback([a] {
@@ -64,7 +65,7 @@ void AddTrackOnly(CLI::App& app) {
                                                 {"iterations", a->o.tracker.refine.iterations},
                                                 {"crop", a->o.tracker.refine.crop.size},
                                                 {"use_color", a->o.tracker.refine.use_color},
-                                                {"constant_velocity", a->o.tracker.constant_velocity},
+                                                {"velocity_gain", a->o.tracker.velocity_gain},
                                                 {"gt_mask", a->o.use_gt_mask},
                                                 {"model", model->string()}});
     out.Commit();

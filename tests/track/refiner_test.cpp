@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 #include <random>
 #include <tuple>
@@ -255,7 +256,7 @@ double MeanAddOfDemoTrack(const std::string& trajectory, int frames, bool consta
   const BopScene scene = BopScene::Open(dir);
   SequenceOptions o;
   o.use_gt_mask = true;
-  o.tracker.constant_velocity = constant_velocity;
+  o.tracker.velocity_gain = constant_velocity ? TrackerOptions().velocity_gain : 0.0;
   const SequenceResult r = TrackSceneFromGt(scene, model, o);
   const PoseErrorModel err(ModelPointsForMetrics(model));
   double sum = 0;
@@ -269,8 +270,8 @@ double MeanAddOfDemoTrack(const std::string& trajectory, int frames, bool consta
   return sum / r.poses.size();
 }
 
-// A whole turn in 30 frames (12° a frame): starting each frame from the last
-// frame's motion lands far nearer than the previous pose does, and the
+// A whole turn in 30 frames (12° a frame): starting each frame from half the
+// last frame's motion lands far nearer than the previous pose does, and the
 // composed rotations stay rotations (before they were re-projected, their
 // error doubled every frame and the track turned away after 35 frames).
 TEST(TrackTracker, ConstantVelocityFollowsAFastOrbit) {
@@ -318,19 +319,49 @@ double MaxRotationErrorOnCan(bool color, const std::filesystem::path& dir) {
 }
 
 // Depth alone cannot see a can spin about its axis; the colour term must
-// hold the rotation error below 5° in every frame.
+// hold the rotation error below 5° in every frame of a 300-frame noisy orbit
+// (the protocol). Returns {with colour, depth only} [deg].
+std::pair<double, double> SpinErrorsOnCan(const Mesh& can, const std::string& name) {
+  const auto dir = test::TempDir("track_" + name) / "scene";
+  SynthOptions so;
+  so.trajectory.num_frames = 300;
+  so.depth_noise.enabled = so.color_noise.enabled = true;
+  SynthesizeScene(can, so, dir);
+  return {MaxRotationErrorOnCan(true, dir), MaxRotationErrorOnCan(false, dir)};
+}
+
 TEST(TrackTracker, ColourHoldsTheSpinOfACan) {
   const std::filesystem::path mesh =
       "ycb_textured/005_tomato_soup_can/005_tomato_soup_can_textured.obj";
   HIPPO_REQUIRE_SHARED(mesh);
-  const auto dir = test::TempDir("track_can") / "scene";
-  SynthOptions so;
-  so.trajectory.num_frames = 300;  // the protocol
-  so.depth_noise.enabled = so.color_noise.enabled = true;
-  SynthesizeScene(ReadMesh(test::SharedData() / mesh), so, dir);
-  const double with = MaxRotationErrorOnCan(true, dir), without = MaxRotationErrorOnCan(false, dir);
+  const auto [with, without] = SpinErrorsOnCan(ReadMesh(test::SharedData() / mesh), "can");
   std::cout << "[ measured ] tomato soup can, 300 noisy frames: max rotation error " << with
             << " deg with colour, " << without << " deg depth only\n";
+  EXPECT_LT(with, 5.0);
+}
+
+// The second can, 002 master chef can: ../shared holds its geometry
+// but not its texture image, so its label is painted here, with a brightness
+// that changes with the angle about the can's axis and repeats nowhere in a
+// turn.
+TEST(TrackTracker, ColourHoldsTheSpinOfAPaintedChefCan) {
+  const std::filesystem::path mesh = "ycbv_models/obj_000001.ply";
+  HIPPO_REQUIRE_SHARED(mesh);
+  Mesh can = ReadMesh(test::SharedData() / mesh);
+  can.textures_.clear();
+  can.triangle_uvs_.clear();
+  can.vertex_colors_.resize(can.vertices_.size());
+  for (size_t i = 0; i < can.vertices_.size(); ++i) {
+    const Eigen::Vector3d& p = can.vertices_[i];  // BOP frame: the axis is z
+    const double az = std::atan2(p.y(), p.x());
+    // Brightness is what the photometric term compares.
+    const double l = std::clamp(
+        0.5 + 0.25 * std::sin(4 * az) + 0.2 * std::sin(9 * az + 2 + 40 * p.z()), 0.05, 0.95);
+    can.vertex_colors_[i] = {l, 0.9 * l, 0.7 * l};
+  }
+  const auto [with, without] = SpinErrorsOnCan(can, "chef_can");
+  std::cout << "[ measured ] master chef can (painted), 300 noisy frames: max rotation error "
+            << with << " deg with colour, " << without << " deg depth only\n";
   EXPECT_LT(with, 5.0);
 }
 

@@ -17,6 +17,16 @@ Eigen::Isometry3d Orthonormalized(const Eigen::Isometry3d& T) {
   return out;
 }
 
+// The motion `g` times over (first order in the motion: angle and
+// translation scaled alike).
+Eigen::Isometry3d Scaled(const Eigen::Isometry3d& motion, double g) {
+  const Eigen::AngleAxisd aa(motion.linear());
+  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
+  out.linear() = Eigen::AngleAxisd(g * aa.angle(), aa.axis()).toRotationMatrix();
+  out.translation() = g * motion.translation();
+  return out;
+}
+
 }  // namespace
 
 double Tracker::PoseDistance(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) const {
@@ -45,6 +55,7 @@ void TrackerOptions::Check() const {
   Require(lost_score >= 0 && recover_score >= lost_score && recover_score <= 1, "tracker",
           "need 0 <= lost_score <= recover_score <= 1");
   Require(bad_frames_to_lose >= 1, "tracker", "bad_frames_to_lose must be >= 1");
+  Require(velocity_gain >= 0 && velocity_gain <= 1, "tracker", "velocity_gain must be in [0, 1]");
 }
 
 Tracker::Tracker(const Mesh& mesh, const TrackerOptions& options)
@@ -109,9 +120,12 @@ TrackResult Tracker::Track(const RgbdFrame& frame, const MaskImage* mask) {
     }
   }
   const Eigen::Isometry3d previous = pose_;
+  // The model is judged by the whole motion; the start takes a share of it.
   const Eigen::Isometry3d moved = velocity_ * pose_;
-  const bool predict = options_.constant_velocity && moving_error_ < 0.5 * still_error_;
-  const RefineResult r = refiner_->Refine(frame, predict ? moved : previous, mask);
+  const bool predict = options_.velocity_gain > 0 && moving_error_ < 0.5 * still_error_;
+  const Eigen::Isometry3d start =
+      predict ? Scaled(velocity_, options_.velocity_gain) * pose_ : previous;
+  const RefineResult r = refiner_->Refine(frame, start, mask);
   out.fit = r.fit;
   out.score = r.valid ? r.fit.score : 0.0;
   // Keep the old pose when the refinement had nothing to work with.

@@ -20,18 +20,20 @@ struct TrackerOptions {
   double recover_score = 0.45;       // at or above: tracking again
   int bad_frames_to_lose = 3;        // consecutive bad frames before kLost
   bool reregister_when_lost = true;  // lost + a mask given: global registration
-  // Start each refinement from the previous pose moved once more by the last
-  // frame-to-frame motion (camera frame; KISS-ICP's constant-velocity model)
-  // while that guess has been the better one: the tracker keeps a decaying
-  // mean of how far the moved and the unmoved previous pose each were from
-  // the refined pose, and moves while that is less than half the other. On
-  // the smooth orbits the moved pose is 0.07 mm off against 2.4 mm; on the
-  // synthetic hand shake, whose frame-to-frame motion is new every frame,
-  // 15 mm against 13 mm, and starting there cost accuracy, so it keeps the
-  // previous pose. The motion is known
-  // only after two tracked frames in a row; lost, uncertain and
-  // re-registered frames forget it.
-  bool constant_velocity = true;
+  // Start each refinement from the previous pose moved on by this share of
+  // the last frame-to-frame motion (camera frame; KISS-ICP's constant-velocity
+  // model, damped), while that guess has been the better one: the tracker
+  // keeps a decaying mean of how far the moved and the unmoved previous pose
+  // each were from the refined pose, and moves while that is less than half
+  // the other. On the smooth orbits the moved pose is 0.07 mm off against
+  // 2.4 mm; on the synthetic hand shake, whose frame-to-frame motion is new
+  // every frame, 15 mm against 13 mm, and it keeps the previous pose. Half,
+  // not all of it: in a direction the mesh pins poorly (the dreamer's
+  // mustard bottle) a full velocity carries any drift on undamped, and 2 of
+  // 3 end-to-end runs lost the track (ADD AUC 61 against 89-91). The motion
+  // is known after two tracked frames in a row; lost, uncertain and
+  // re-registered frames forget it. 0 turns the guess off.
+  double velocity_gain = 0.5;
   RegisterOptions reg;
   void Check() const;
 };
