@@ -17,13 +17,16 @@ Eigen::Isometry3d Orthonormalized(const Eigen::Isometry3d& T) {
   return out;
 }
 
-// The motion `g` times over (first order in the motion: angle and
-// translation scaled alike).
-Eigen::Isometry3d Scaled(const Eigen::Isometry3d& motion, double g) {
+// `g` times the motion of the object whose centre is at `c` (camera frame):
+// the same axis turned g times the angle about c, and c moved g times its
+// displacement (scaling the camera-frame translation instead would move the
+// centre off the path when the object turns).
+Eigen::Isometry3d Scaled(const Eigen::Isometry3d& motion, double g, const Eigen::Vector3d& c) {
   const Eigen::AngleAxisd aa(motion.linear());
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(g * aa.angle(), aa.axis()).toRotationMatrix();
   Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
-  out.linear() = Eigen::AngleAxisd(g * aa.angle(), aa.axis()).toRotationMatrix();
-  out.translation() = g * motion.translation();
+  out.linear() = R;
+  out.translation() = c + g * (motion * c - c) - R * c;
   return out;
 }
 
@@ -67,6 +70,7 @@ void Tracker::Reset(const Eigen::Isometry3d& cam_from_obj) {
   Require(cam_from_obj.matrix().allFinite(), "tracker", "initial pose is not finite");
   pose_ = cam_from_obj;
   ForgetMotion();
+  ForgetPredictionErrors();
   status_ = TrackStatus::kTracking;
   bad_ = 0;
 }
@@ -76,6 +80,7 @@ RegisterResult Tracker::Start(const RgbdFrame& frame, const MaskImage& mask) {
   if (r.valid) {
     pose_ = r.cam_from_obj;
     ForgetMotion();
+    ForgetPredictionErrors();
     status_ =
         r.fit.score >= options_.recover_score ? TrackStatus::kTracking : TrackStatus::kUncertain;
     bad_ = 0;
@@ -88,6 +93,8 @@ void Tracker::ForgetMotion() {
   has_velocity_ = false;
 }
 
+void Tracker::ForgetPredictionErrors() { moving_error_ = still_error_ = 0; }
+
 void Tracker::SwapMesh(const Mesh& mesh) {
   SwapRefiner(std::make_shared<Refiner>(mesh, options_.refine));
 }
@@ -98,9 +105,10 @@ void Tracker::SwapRefiner(std::shared_ptr<const Refiner> refiner) {
 }
 
 TrackResult Tracker::Track(const RgbdFrame& frame, const MaskImage* mask) {
+  bool swapped = false;
   {
     std::lock_guard<std::mutex> lock(swap_mutex_);
-    if (pending_) refiner_ = std::move(pending_);
+    if (pending_) refiner_ = std::move(pending_), swapped = true;
   }
   TrackResult out;
   if (status_ == TrackStatus::kLost && options_.reregister_when_lost && mask &&
@@ -124,15 +132,18 @@ TrackResult Tracker::Track(const RgbdFrame& frame, const MaskImage* mask) {
   const Eigen::Isometry3d moved = velocity_ * pose_;
   const bool predict = options_.velocity_gain > 0 && moving_error_ < 0.5 * still_error_;
   const Eigen::Isometry3d start =
-      predict ? Scaled(velocity_, options_.velocity_gain) * pose_ : previous;
+      predict ? Scaled(velocity_, options_.velocity_gain, pose_ * refiner_->center()) * pose_
+              : previous;
   const RefineResult r = refiner_->Refine(frame, start, mask);
   out.fit = r.fit;
   out.score = r.valid ? r.fit.score : 0.0;
   // Keep the old pose when the refinement had nothing to work with.
-  if (r.valid && r.cam_from_obj.matrix().allFinite()) pose_ = Orthonormalized(r.cam_from_obj);
+  const bool updated = r.valid && r.cam_from_obj.matrix().allFinite();
+  if (updated) pose_ = Orthonormalized(r.cam_from_obj);
   out.cam_from_obj = pose_;
-  // The motion is trusted only between two well-fitting frames.
-  const bool good = out.score >= options_.recover_score && r.valid;
+  // The motion is trusted only between two well-fitting frames on the same
+  // mesh (a new mesh moves the refined pose by its own difference).
+  const bool good = updated && out.score >= options_.recover_score && !swapped;
   if (good && status_ == TrackStatus::kTracking && has_velocity_) {
     // How far each guess was from where the object turned out to be.
     const double a = kPredictionErrorDecay;

@@ -31,8 +31,8 @@ struct TrackerOptions {
   // not all of it: in a direction the mesh pins poorly (the dreamer's
   // mustard bottle) a full velocity carries any drift on undamped, and 2 of
   // 3 end-to-end runs lost the track (ADD AUC 61 against 89-91). The motion
-  // is known after two tracked frames in a row; lost, uncertain and
-  // re-registered frames forget it. 0 turns the guess off.
+  // is known after two tracked frames in a row on the same mesh; lost,
+  // uncertain and re-registered frames forget it. 0 turns the guess off.
   double velocity_gain = 0.5;
   RegisterOptions reg;
   void Check() const;
@@ -74,6 +74,7 @@ class Tracker {
   static constexpr double kPredictionErrorDecay = 0.8;
   double PoseDistance(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) const;
   void ForgetMotion();
+  void ForgetPredictionErrors();  // a new track (Reset, Start), not a re-registration
   Eigen::Isometry3d velocity_ = Eigen::Isometry3d::Identity();  // pose_t · pose_{t-1}⁻¹
   bool has_velocity_ = false;
   double moving_error_ = 0, still_error_ = 0;  // decaying means [m]
