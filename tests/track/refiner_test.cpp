@@ -308,14 +308,7 @@ double MaxRotationErrorOnCan(bool color, const std::filesystem::path& dir) {
   o.use_gt_mask = true;
   o.tracker.refine.use_color = color;
   const Mesh model = ReadMesh(*scene.FindModel(1));
-  const SequenceResult r = TrackSceneFromGt(scene, model, o);
-  double worst = 0;
-  for (const PoseResult& p : r.poses) {
-    const Eigen::Matrix3d d =
-        p.cam_from_model.linear() * scene.gt().at(p.im_id)[0].cam_from_model.linear().transpose();
-    worst = std::max(worst, Eigen::AngleAxisd(d).angle() * 180 / M_PI);
-  }
-  return worst;
+  return MaxRotationErrorDeg(scene, TrackSceneFromGt(scene, model, o));
 }
 
 // Depth alone cannot see a can spin about its axis; the colour term must
