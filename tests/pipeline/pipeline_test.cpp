@@ -29,6 +29,10 @@ const std::filesystem::path& Orbit() {
 TEST(Pipeline, TracksAndUpdatesAnOrbit) {
   const BopScene scene = BopScene::Open(Orbit());
   RunSceneOptions o;
+  // At a live camera's rate. Replayed as fast as tracking runs (90 frames in
+  // about half a second), the asynchronous updates had not landed by the last
+  // frame in one loaded ctest -j2 run (mesh_version 0 there).
+  o.camera_fps = 30;
   const RunSceneResult r = RunScene(scene, o);
   EXPECT_EQ(r.status, "ok") << r.message;
   ASSERT_EQ(r.poses.size(), 90u);
