@@ -316,6 +316,7 @@ PYBIND11_MODULE(hippo, m) {
       .def_readwrite("variant", &ShapePriorOptions::variant)
       .def_readwrite("hull_resolution", &ShapePriorOptions::hull_resolution)
       .def_readwrite("min_depth_ratio", &ShapePriorOptions::min_depth_ratio)
+      .def_readwrite("axis_push_ratio", &ShapePriorOptions::axis_push_ratio)
       .def_readwrite("free_space_tol_m", &ShapePriorOptions::free_space_tol_m)
       .def_readwrite("bottom_spacing_m", &ShapePriorOptions::bottom_spacing_m)
       .def_readwrite("normal_neighbours", &ShapePriorOptions::normal_neighbours)
@@ -466,6 +467,8 @@ PYBIND11_MODULE(hippo, m) {
       .def_readonly("message", &DreamerResult::message)
       .def_readonly("warnings", &DreamerResult::warnings)
       .def_readonly("scale", &DreamerResult::scale)
+      .def_readonly("hull_back", &DreamerResult::hull_back)
+      .def_readonly("axis_push_m", &DreamerResult::axis_push_m)
       .def_readonly("timings_ms", &DreamerResult::timings_ms)
       .def_property_readonly("ok", &DreamerResult::ok)
       .def_property_readonly("cam_from_obj",

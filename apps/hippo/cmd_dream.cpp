@@ -87,6 +87,9 @@ void AddDream(CLI::App& app) {
       ->check(CLI::IsMember({"best", "contour", "fit"}));
   cmd->add_option("--hull-back", a->hull_back, "hull's unseen back: auto | half-turn | columns")
       ->check(CLI::IsMember({"auto", "half-turn", "columns"}));
+  cmd->add_option("--axis-push-ratio", a->o.prior.axis_push_ratio,
+                  "hull: push the axis back up to this x footprint width (0: off)")
+      ->capture_default_str();
   cmd->add_flag("--no-sor", a->no_sor, "skip the SOR filter (Eq. 2)");
   cmd->add_option("--sor-k", a->o.sor.k, "SOR threshold k (Eq. 2)")->capture_default_str();
   cmd->add_flag("--sor-robust-sigma", a->o.sor.robust_sigma, "SOR with a MAD-based sigma");
@@ -121,6 +124,7 @@ void AddDream(CLI::App& app) {
                         {"measured_points", r.partial.points_.size()},
                         {"prior_points", r.prior.points_.size()},
                         {"hull_back", r.hull_back},
+                        {"axis_push_mm", r.axis_push_m * 1e3},
                         {"scale_s", r.scale}};
     if (!r.ok()) {
       std::cout << j.dump(1) << "\n";

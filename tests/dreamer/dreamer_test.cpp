@@ -127,6 +127,35 @@ TEST(DreamerBuiltinYcb, SugarBoxBeatsRawAndBundleSdf) {
   EXPECT_LT(cd, 4.48);
 }
 
+// The mustard bottle of loop16 frame 0 is seen side-on: its 9.5 cm depth is
+// unseen, and the axis placed from the seen front came out 2 cm too near, so
+// that the cap's half-turn image landed in front of the cap and the cap was
+// carved off (CD 41). Pushing the axis back (PushAxisBack) keeps the cap.
+TEST(DreamerBuiltinYcb, SideOnMustardBottleBeatsBundleSdf) {
+  HIPPO_REQUIRE_SHARED("ycb_textured/006_mustard_bottle");
+  static const SceneFrame s =
+      test::RenderLoop16(ReadMesh(test::SharedData() / "ycb_textured" / "006_mustard_bottle" /
+                                  "006_mustard_bottle_textured.obj"),
+                         "dreamer_mustard_loop16");
+  const DreamerResult r = Dream(s.frame, s.mask, DreamerOptions());
+  ASSERT_EQ(r.status, DreamStatus::kOk) << r.message;
+  DreamerOptions unpushed;
+  unpushed.prior.axis_push_ratio = 0;
+  const DreamerResult ru = Dream(s.frame, s.mask, unpushed);
+  ASSERT_EQ(ru.status, DreamStatus::kOk) << ru.message;
+  const double cd = ChamferX1e3(r.mesh, r.cam_from_obj, s),
+               cd_unpushed = ChamferX1e3(ru.mesh, ru.cam_from_obj, s);
+  const double height = r.mesh.GetMaxBound().z() - r.mesh.GetMinBound().z();
+  std::cout << "[ measured ] mustard bottle frame 0: CD x1e3 " << cd << " (axis pushed "
+            << r.axis_push_m * 1e3 << " mm), " << cd_unpushed << " unpushed; height "
+            << height * 1e3 << " mm (true 191; BundleSDF CD 5.62)\n";
+  EXPECT_TRUE(Closed(r.mesh));
+  EXPECT_GT(r.axis_push_m, 0.005);
+  EXPECT_LT(cd, 5.62);
+  EXPECT_LT(cd, 0.5 * cd_unpushed);
+  EXPECT_NEAR(height, 0.191, 0.01);  // the cap is kept
+}
+
 // A can seen from one side: its prior must be round (a solid of
 // revolution), not just symmetric under a half turn. A section a few
 // millimetres out of round is what the tracker's depth term then holds fixed

@@ -131,6 +131,7 @@ DreamerResult Dream(const RgbdFrame& frame, const MaskImage& mask, const Dreamer
     prior_mesh = std::move(sp.mesh);
     r.cam_from_obj = sp.cam_from_obj;
     r.hull_back = sp.hull_back;
+    r.axis_push_m = sp.axis_push_m;
     if (!sp.used_plane) r.warnings.push_back("no support plane found: up is taken as image up");
     timer.Lap("shape_prior");
   } else {

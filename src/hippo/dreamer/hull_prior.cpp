@@ -22,6 +22,10 @@ void HullOptions::Check() const {
           "min_component_fraction must be in [0, 1]");
   Require(min_columns_kept >= 0 && min_columns_kept <= 1, "hull prior",
           "min_columns_kept must be in [0, 1]");
+  Require(axis_push_step_m > 0 && axis_push_trigger >= 0 && axis_push_trigger <= 1 &&
+              axis_push_target >= 0 && axis_push_target <= 1 && axis_push_max_outside >= 0 &&
+              axis_push_max_outside <= 1,
+          "hull prior", "bad axis push options (step > 0, shares in [0, 1])");
 }
 
 namespace {
@@ -214,21 +218,21 @@ Image<float> SignedDistancePx(const MaskImage& mask) {
   return sd;
 }
 
-Mesh SymmetricHullMesh(const RgbdFrame& f, const MaskImage& silhouette, const MaskImage& depth_mask,
-                       const HullGeometry& g, const HullOptions& o, HullStats* stats) {
+ViewHull::ViewHull(const RgbdFrame& f, const MaskImage& silhouette, const MaskImage& depth_mask,
+                   const HullGeometry& g, const HullOptions& o)
+    : frame_(f), up_(g.up), d_(g.d), o_(o), sd_(SignedDistancePx(silhouette)) {
   o.Check();
   const Intrinsics& K = f.camera;
-  const Image<float> sd = SignedDistancePx(silhouette);
   // Depth bound per silhouette pixel: the trusted depth, or at the eroded rim
   // and in holes the nearest trusted depth within a few pixels. Without it
   // the rim's cone would be unbounded towards the camera.
-  DepthImage front(K.width, K.height, 1, 0.f);
+  front_ = DepthImage(K.width, K.height, 1, 0.f);
   const int reach = 6;
   for (int v = 0; v < K.height; ++v)
     for (int u = 0; u < K.width; ++u) {
-      if (sd.at(u, v) > o.silhouette_dilate_px) continue;
+      if (sd_.at(u, v) > o.silhouette_dilate_px) continue;
       if (depth_mask.at(u, v) && f.depth.at(u, v) > 0) {
-        front.at(u, v) = f.depth.at(u, v);
+        front_.at(u, v) = f.depth.at(u, v);
         continue;
       }
       float best = 0, best_r2 = 1e9f;
@@ -239,8 +243,87 @@ Mesh SymmetricHullMesh(const RgbdFrame& f, const MaskImage& silhouette, const Ma
           const float z = f.depth.at(uu, vv), r2 = float(du * du + dv * dv);
           if (depth_mask.at(uu, vv) && z > 0 && r2 < best_r2) best = z, best_r2 = r2;
         }
-      front.at(u, v) = best;
+      front_.at(u, v) = best;
     }
+  seen_ = BackprojectMasked(f, depth_mask).points_;
+}
+
+double ViewHull::Distance(const Eigen::Vector3d& X, double depth_tol, Eigen::Vector3d* color,
+                          double* front_gap) const {
+  const Intrinsics& K = frame_.camera;
+  const double outside = 1.0;  // [m]: beyond any truncation
+  *front_gap = 1e9;
+  if (X.z() <= 1e-3) return outside;
+  const Eigen::Vector2d uv = K.Project(X);
+  const int u = int(std::lround(uv.x())), v = int(std::lround(uv.y()));
+  if (u < 0 || v < 0 || u >= K.width || v >= K.height) return outside;
+  double s = (sd_.at(u, v) - o_.silhouette_dilate_px) * X.z() / K.fx;
+  if (o_.occlusion_aware && s > 0) {
+    // Outside the silhouette, X is only known to be empty when the ray
+    // shows something at or behind it; a nearer measurement (another
+    // object in front) occludes X, which then stays possible.
+    const double z_obs = frame_.depth.at(u, v);
+    // Only objects occlude: the support plane itself never hides the object.
+    if (z_obs > 0 && z_obs < X.z() - o_.occluder_gap_m &&
+        up_.dot(K.Backproject(u, v, z_obs)) + d_ > o_.occluder_gap_m)
+      s = -1e-4;
+  }
+  const double z = front_.at(u, v);
+  if (z > 0) {
+    s = std::max(s, z - depth_tol - X.z());
+    *front_gap = std::abs(z - X.z());
+  }
+  if (!frame_.color.empty())
+    *color = Eigen::Vector3d(frame_.color.at(u, v, 0), frame_.color.at(u, v, 1),
+                             frame_.color.at(u, v, 2));
+  return std::max(s, -(up_.dot(X) + d_));
+}
+
+HalfTurnCheck CheckHalfTurn(const ViewHull& view, const Eigen::Vector3d& up,
+                            const Eigen::Vector3d& axis_point, const HullOptions& o) {
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(M_PI, up).toRotationMatrix();
+  const auto& seen = view.seen();
+  const size_t stride = std::max<size_t>(1, seen.size() / 4000);  // enough for a share
+  int n = 0, in_front = 0, outside = 0;
+  for (size_t i = 0; i < seen.size(); i += stride, ++n) {
+    const Eigen::Vector3d m = R * (seen[i] - axis_point) + axis_point;
+    Eigen::Vector3d c;
+    double gap;
+    if (view.Distance(m, o.mirror_tol_m, &c, &gap) <= 0) continue;
+    // Without the depth test: fails the silhouette or the plane as well?
+    if (view.Distance(m, std::numeric_limits<double>::infinity(), &c, &gap) <= 0)
+      ++in_front;
+    else
+      ++outside;
+  }
+  if (n == 0) return {};
+  return {double(in_front) / n, double(outside) / n};
+}
+
+AxisPush PushAxisBack(const ViewHull& view, const HullGeometry& g, const Eigen::Vector3d& away,
+                      double max_push_m, const HullOptions& o) {
+  o.Check();
+  AxisPush r;
+  r.axis_point = g.axis_point;
+  r.start = r.check = CheckHalfTurn(view, g.up, g.axis_point, o);
+  if (r.start.in_front <= o.axis_push_trigger) return r;
+  // Every image moves back twice the push, so the share in front falls as
+  // the push grows; the first push that clears it is the tightest axis.
+  for (double push = o.axis_push_step_m; push <= max_push_m + 1e-9; push += o.axis_push_step_m) {
+    const Eigen::Vector3d a = g.axis_point + push * away;
+    const HalfTurnCheck c = CheckHalfTurn(view, g.up, a, o);
+    if (c.in_front > o.axis_push_target) continue;
+    // Images off the silhouette are not the depth's fault: many of them
+    // mean the half turn does not hold for this object at all.
+    if (c.outside <= o.axis_push_max_outside) r.axis_point = a, r.push_m = push, r.check = c;
+    break;
+  }
+  return r;
+}
+
+Mesh SymmetricHullMesh(const ViewHull& view, const HullGeometry& g, const HullOptions& o,
+                       HullStats* stats) {
+  o.Check();
   const double side = (g.hi - g.lo).maxCoeff();
   const int res = o.resolution;
   const double voxel = side / (res - 4);
@@ -248,38 +331,7 @@ Mesh SymmetricHullMesh(const RgbdFrame& f, const MaskImage& silhouette, const Ma
   const double trunc = 2 * voxel;
   const Eigen::Matrix3d R = Eigen::AngleAxisd(M_PI, g.up).toRotationMatrix();
   const double big = 10 * voxel;
-
-  // Signed distance [m] of the one-view hull at X: max of "behind the
-  // measured depth", "inside the silhouette" and "above the plane".
-  auto view_hull = [&](const Eigen::Vector3d& X, double depth_tol, Eigen::Vector3d* color,
-                       double* front_gap) {
-    *front_gap = 1e9;
-    if (X.z() <= 1e-3) return big;
-    const Eigen::Vector2d uv = K.Project(X);
-    const int u = int(std::lround(uv.x())), v = int(std::lround(uv.y()));
-    if (u < 0 || v < 0 || u >= K.width || v >= K.height) return big;
-    double s = (sd.at(u, v) - o.silhouette_dilate_px) * X.z() / K.fx;
-    if (o.occlusion_aware && s > 0) {
-      // Outside the silhouette, X is only known to be empty when the ray
-      // shows something at or behind it; a nearer measurement (another
-      // object in front) occludes X, which then stays possible.
-      const double z_obs = f.depth.at(u, v);
-      // Only objects occlude: the support plane itself never hides the object.
-      if (z_obs > 0 && z_obs < X.z() - o.occluder_gap_m &&
-          g.up.dot(K.Backproject(u, v, z_obs)) + g.d > o.occluder_gap_m)
-        s = -0.5 * voxel;
-    }
-    const double z = front.at(u, v);
-    if (z > 0) {
-      s = std::max(s, z - depth_tol - X.z());
-      *front_gap = std::abs(z - X.z());
-    }
-    if (!f.color.empty())
-      *color = Eigen::Vector3d(f.color.at(u, v, 0), f.color.at(u, v, 1), f.color.at(u, v, 2));
-    return std::max(s, -(g.up.dot(X) + g.d));
-  };
-
-  const std::vector<Eigen::Vector3d> seen = BackprojectMasked(f, depth_mask).points_;
+  const std::vector<Eigen::Vector3d>& seen = view.seen();
   const SeenTop seen_top(seen, g, voxel);
   auto columns = [&](const Eigen::Vector3d& X) { return seen_top.Above(X, big); };
   std::optional<SeenRadius> seen_radius;
@@ -301,8 +353,8 @@ Mesh SymmetricHullMesh(const RgbdFrame& f, const MaskImage& silhouette, const Ma
         const Eigen::Vector3d Xm = R * (X - g.axis_point) + g.axis_point;
         Eigen::Vector3d c1(128, 128, 128), c2 = c1;
         double gap1, gap2;
-        const double seen_hull = view_hull(X, o.depth_tol_m, &c1, &gap1);
-        const double mirror = view_hull(Xm, o.mirror_tol_m, &c2, &gap2);  // also its colour
+        const double seen_hull = view.Distance(X, o.depth_tol_m, &c1, &gap1);
+        const double mirror = view.Distance(Xm, o.mirror_tol_m, &c2, &gap2);  // also its colour
         double sh = std::max(seen_hull, seen_radius ? seen_radius->Beyond(X, big) : mirror);
         double sc = std::max(seen_hull, columns(X));
         // The outermost layer is outside, so the surface always closes.

@@ -79,20 +79,87 @@ struct HullOptions {
   // can, pitcher 0.91, occluded sugar box 0.74), where the columns did
   // 0.38-0.67 (banana, scissors, drill, meat can; real mug, meat can).
   double min_columns_kept = 0.7;
+  // Depth of the symmetry axis (PushAxisBack). The seen front bounds the
+  // footprint's depth from below only, so an axis placed from it can be too
+  // near the camera, never too far. Then the half-turn images of some seen
+  // points land in front of the measured surface, in observed free space.
+  // When more than axis_push_trigger of them do, the axis is pushed back in
+  // steps of axis_push_step_m to the first depth where at most
+  // axis_push_target do, provided that at most axis_push_max_outside of the
+  // images fall off the silhouette there (else the half turn is the wrong
+  // symmetry and the axis stays). Measured (CD x1e3, frame 0): the mustard
+  // bottle seen side-on, loop16 41.4 -> 3.5 and orbit 34.1 -> 2.6 (pushed
+  // 15 mm: the cap's image had landed in front of the cap, and the cap was
+  // carved off); the orbit meat can 9.8 -> 3.9 (17.5 mm). The boxes, cans,
+  // the drill and the real YCB-V frames have under 2 % in front, or (the
+  // occluded pitcher, the mug) too many images off the silhouette, and stay.
+  double axis_push_step_m = 0.0025;
+  double axis_push_trigger = 0.02;
+  double axis_push_target = 0.005;
+  double axis_push_max_outside = 0.1;
   void Check() const;
 };
+
+// The one-view visual hull, constraints (a) and (b) above: a point is
+// inside when it is behind the measured depth, inside the silhouette and
+// above the support plane. Built once per frame, then asked per point.
+class ViewHull {
+ public:
+  // `silhouette`: the object mask; `depth_mask`: pixels whose depth is
+  // trusted (cleaned mask); the plane up·x + d = 0 of `geometry`. Keeps a
+  // reference to `frame`, which must outlive it.
+  ViewHull(const RgbdFrame& frame, const MaskImage& silhouette, const MaskImage& depth_mask,
+           const HullGeometry& geometry, const HullOptions& options);
+  // Signed distance [m] at X (camera frame), negative inside: the max of
+  // the constraints' distances. X may lie up to `depth_tol` [m] in front of
+  // the measured depth. `color` receives the colour of X's pixel (unchanged
+  // off the image), `front_gap` |measured depth - X.z| (1e9 where none).
+  double Distance(const Eigen::Vector3d& X, double depth_tol, Eigen::Vector3d* color,
+                  double* front_gap) const;
+  // The trusted measured points (camera frame).
+  const std::vector<Eigen::Vector3d>& seen() const { return seen_; }
+
+ private:
+  const RgbdFrame& frame_;
+  Eigen::Vector3d up_;
+  double d_;
+  HullOptions o_;
+  Image<float> sd_;   // signed distance to the silhouette [px]
+  DepthImage front_;  // depth bound per silhouette pixel
+  std::vector<Eigen::Vector3d> seen_;
+};
+
+// How the half turn about the vertical axis through `axis_point` meets the
+// view: the shares of the seen points whose images land in front of the
+// measured depth (more than mirror_tol_m) but inside the silhouette, and
+// off the silhouette or under the plane. Both 0: the symmetry explains all
+// that was seen.
+struct HalfTurnCheck {
+  double in_front = 0;
+  double outside = 0;
+};
+HalfTurnCheck CheckHalfTurn(const ViewHull& view, const Eigen::Vector3d& up,
+                            const Eigen::Vector3d& axis_point, const HullOptions& options);
+
+struct AxisPush {
+  Eigen::Vector3d axis_point;  // the axis point to use
+  double push_m = 0;           // how far it moved [m]
+  HalfTurnCheck start, check;  // before and after
+};
+
+// Moves the axis point of `geometry` along `away` (unit, horizontal, from
+// the camera) by up to `max_push_m` (HullOptions::axis_push_step_m).
+AxisPush PushAxisBack(const ViewHull& view, const HullGeometry& geometry,
+                      const Eigen::Vector3d& away, double max_push_m, const HullOptions& options);
 
 struct HullStats {
   bool columns = false;     // the columns back was chosen
   bool revolution = false;  // the symmetric back was the solid of revolution
 };
 
-// `silhouette`: the object mask; `depth_mask`: pixels whose depth is trusted
-// (cleaned mask). Returns a coloured mesh in the camera frame (empty when
-// the hull is empty).
-// `stats`, if given, receives the choice of back.
-Mesh SymmetricHullMesh(const RgbdFrame& frame, const MaskImage& silhouette,
-                       const MaskImage& depth_mask, const HullGeometry& geometry,
+// Returns a coloured mesh in the camera frame (empty when the hull is
+// empty). `stats`, if given, receives the choice of back.
+Mesh SymmetricHullMesh(const ViewHull& view, const HullGeometry& geometry,
                        const HullOptions& options, HullStats* stats = nullptr);
 
 // Exact Euclidean distance transform (Felzenszwalb & Huttenlocher) of a mask:

@@ -38,6 +38,8 @@ void ShapePriorOptions::Check() const {
           "min_depth_ratio must be in [0, 2]");
   Require(free_space_tol_m >= 0 && bottom_spacing_m > 0, "shape prior", "bad tolerances");
   Require(normal_neighbours >= 3, "shape prior", "normal_neighbours must be >= 3");
+  Require(axis_push_ratio >= 0 && axis_push_ratio <= 4, "shape prior",
+          "axis_push_ratio must be in [0, 4]");
 }
 
 namespace {
@@ -184,18 +186,28 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
     g.d = d;
     g.axis_point = base_centre;
     g.revolution = res.footprint == "circle";
+    HullOptions ho;
+    ho.resolution = o.hull_resolution;
+    ho.back = o.hull_back;
+    const ViewHull view(frame, silhouette, depth_mask, g, ho);
+    if (o.axis_push_ratio > 0) {
+      const double width = std::max({rect.size.x(), rect.size.y(), e2_hi - e2_lo});
+      const AxisPush push = PushAxisBack(view, g, e1, o.axis_push_ratio * width, ho);
+      g.axis_point = push.axis_point;
+      res.axis_push_m = push.push_m;
+      res.half_turn_in_front = push.check.in_front;
+      res.cam_from_obj.translation() = g.axis_point;
+    }
+    // The grid holds the seen points, their half-turn images and their feet.
     g.lo = Eigen::Vector3d::Constant(1e300), g.hi = -g.lo;
     for (const auto& p : obs.points_) {
-      const Eigen::Vector3d m = R * (p - base_centre) + base_centre;
+      const Eigen::Vector3d m = R * (p - g.axis_point) + g.axis_point;
       const Eigen::Vector3d b = p - (up.dot(p) + d) * up;  // foot on the plane
       g.lo = g.lo.cwiseMin(p).cwiseMin(m).cwiseMin(b),
       g.hi = g.hi.cwiseMax(p).cwiseMax(m).cwiseMax(b);
     }
-    HullOptions ho;
-    ho.resolution = o.hull_resolution;
-    ho.back = o.hull_back;
     HullStats stats;
-    res.mesh = SymmetricHullMesh(frame, silhouette, depth_mask, g, ho, &stats);
+    res.mesh = SymmetricHullMesh(view, g, ho, &stats);
     res.hull_back = stats.columns ? "columns" : stats.revolution ? "revolution" : "half_turn";
     res.cloud.points_ = res.mesh.vertices_;
     res.cloud.colors_ = res.mesh.vertex_colors_;
