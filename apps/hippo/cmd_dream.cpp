@@ -124,6 +124,7 @@ void AddDream(CLI::App& app) {
                         {"measured_points", r.partial.points_.size()},
                         {"prior_points", r.prior.points_.size()},
                         {"hull_back", r.hull_back},
+                        {"footprint", r.footprint},
                         {"axis_push_mm", r.axis_push_m * 1e3},
                         {"scale_s", r.scale}};
     if (!r.ok()) {

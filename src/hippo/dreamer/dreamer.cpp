@@ -132,6 +132,7 @@ DreamerResult Dream(const RgbdFrame& frame, const MaskImage& mask, const Dreamer
     r.cam_from_obj = sp.cam_from_obj;
     r.hull_back = sp.hull_back;
     r.axis_push_m = sp.axis_push_m;
+    r.footprint = sp.footprint;
     if (!sp.used_plane) r.warnings.push_back("no support plane found: up is taken as image up");
     timer.Lap("shape_prior");
   } else {

@@ -266,7 +266,7 @@ double ViewHull::Distance(const Eigen::Vector3d& X, double depth_tol, Eigen::Vec
     // Only objects occlude: the support plane itself never hides the object.
     if (z_obs > 0 && z_obs < X.z() - o_.occluder_gap_m &&
         up_.dot(K.Backproject(u, v, z_obs)) + d_ > o_.occluder_gap_m)
-      s = -1e-4;
+      s = -1e-4;  // inside, just: the other constraints place the surface
   }
   const double z = front_.at(u, v);
   if (z > 0) {

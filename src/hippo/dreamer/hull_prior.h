@@ -90,7 +90,7 @@ struct HullOptions {
   // symmetry and the axis stays). Measured (CD x1e3, frame 0): the mustard
   // bottle seen side-on, loop16 41.4 -> 3.5 and orbit 34.1 -> 2.6 (pushed
   // 15 mm: the cap's image had landed in front of the cap, and the cap was
-  // carved off); the orbit meat can 9.8 -> 3.9 (17.5 mm). The boxes, cans,
+  // carved off); the orbit meat can 9.8 -> 3.4 (17.5 mm). The boxes, cans,
   // the drill and the real YCB-V frames have under 2 % in front, or (the
   // occluded pitcher, the mug) too many images off the silhouette, and stay.
   double axis_push_step_m = 0.0025;

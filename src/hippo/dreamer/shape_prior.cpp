@@ -197,6 +197,9 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
       res.axis_push_m = push.push_m;
       res.half_turn_in_front = push.check.in_front;
       res.cam_from_obj.translation() = g.axis_point;
+      // A pushed axis is not the centre of the fitted circle: the footprint
+      // is not that circle, so no solid of revolution about it.
+      if (push.push_m > 0) g.revolution = false;
     }
     // The grid holds the seen points, their half-turn images and their feet.
     g.lo = Eigen::Vector3d::Constant(1e300), g.hi = -g.lo;
