@@ -195,7 +195,6 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
       const AxisPush push = PushAxisBack(view, g, e1, o.axis_push_ratio * width, ho);
       g.axis_point = push.axis_point;
       res.axis_push_m = push.push_m;
-      res.half_turn_in_front = push.check.in_front;
       res.cam_from_obj.translation() = g.axis_point;
       // A pushed axis is not the centre of the fitted circle: the footprint
       // is not that circle, so no solid of revolution about it.

@@ -48,8 +48,8 @@ struct ShapePriorOptions {
   // (a face seen head-on says nothing about the depth behind it).
   double min_depth_ratio = 0.5;
   // kHull: the axis may then be pushed further back, by up to this times
-  // the footprint width, to where the half turn best agrees with the view
-  // (PushAxisBack in hull_prior.h); 0 turns the push off.
+  // the footprint width, until the half turn no longer throws seen points in
+  // front of the view (PushAxisBack in hull_prior.h); 0 turns the push off.
   double axis_push_ratio = 1.0;
   double free_space_tol_m = 0.01;   // carve rotated points this far in front of the depth [m]
   double bottom_spacing_m = 0.003;  // grid spacing of the closing bottom [m]
@@ -65,13 +65,12 @@ struct ShapePriorResult {
   Mesh mesh;         // kHull: the closed mesh itself (camera frame), else empty
   Eigen::Isometry3d cam_from_obj = Eigen::Isometry3d::Identity();  // z up, origin on the base
   Eigen::Vector3d up_cam = Eigen::Vector3d::UnitZ();
-  bool used_plane = false;        // false: up = image up, base at the lowest point
-  bool raised_base = false;       // the object rests above the plane (see base_gap_m)
-  std::string footprint;          // how the axis was placed: "contour", "rect" or "circle"
-  std::string hull_back;          // kHull: "half_turn", "revolution" or "columns" (HullBack)
-  int carved = 0;                 // rotated points removed by the free-space test
-  double axis_push_m = 0;         // kHull: how far the axis was pushed back [m]
-  double half_turn_in_front = 0;  // kHull: HalfTurnCheck::in_front at the axis used
+  bool used_plane = false;   // false: up = image up, base at the lowest point
+  bool raised_base = false;  // the object rests above the plane (see base_gap_m)
+  std::string footprint;     // how the axis was placed: "contour", "rect" or "circle"
+  std::string hull_back;     // kHull: "half_turn", "revolution" or "columns" (HullBack)
+  int carved = 0;            // rotated points removed by the free-space test
+  double axis_push_m = 0;    // kHull: how far the axis was pushed back [m]
 };
 
 // `partial`: the measured object points (camera frame, SOR-filtered, with

@@ -151,8 +151,9 @@ TrackResult Tracker::Track(const RgbdFrame& frame, const MaskImage* mask) {
     still_error_ = a * still_error_ + (1 - a) * PoseDistance(pose_, previous);
   }
   has_velocity_ = good && status_ == TrackStatus::kTracking;
-  velocity_ =
-      has_velocity_ ? Orthonormalized(pose_ * previous.inverse()) : Eigen::Isometry3d::Identity();
+  // No projection needed: the motion is recomputed every frame from two
+  // projected poses, so its rounding never compounds.
+  velocity_ = has_velocity_ ? pose_ * previous.inverse() : Eigen::Isometry3d::Identity();
   if (out.score >= options_.recover_score) {
     bad_ = 0;
     status_ = TrackStatus::kTracking;
