@@ -85,8 +85,9 @@ void AddDream(CLI::App& app) {
   cmd->add_option("--resolution", a->o.meshing.resolution, "sdf grid cells")->capture_default_str();
   cmd->add_option("--axis", a->axis, "symmetry axis: best | contour | fit")
       ->check(CLI::IsMember({"best", "contour", "fit"}));
-  cmd->add_option("--hull-back", a->hull_back, "hull's unseen back: auto | half-turn | columns")
-      ->check(CLI::IsMember({"auto", "half-turn", "columns"}));
+  cmd->add_option("--hull-back", a->hull_back,
+                  "hull's unseen back: auto | half-turn | mirror | columns")
+      ->check(CLI::IsMember({"auto", "half-turn", "mirror", "columns"}));
   cmd->add_option("--axis-push-ratio", a->o.prior.axis_push_ratio,
                   "hull: push the axis back up to this x footprint width (0: off)")
       ->capture_default_str();
@@ -108,6 +109,7 @@ void AddDream(CLI::App& app) {
                    : a->axis == "contour" ? AxisMethod::kContour
                                           : AxisMethod::kBest;
     o.prior.hull_back = a->hull_back == "half-turn" ? HullBack::kHalfTurn
+                        : a->hull_back == "mirror"  ? HullBack::kMirror
                         : a->hull_back == "columns" ? HullBack::kColumns
                                                     : HullBack::kAuto;
     o.meshing.method = a->mesher == "poisson" ? MeshMethod::kPoisson : MeshMethod::kSdf;

@@ -1,7 +1,9 @@
-// The hull's symmetry axis against ground truth: on a rendered bottle (a box
+// The hull's symmetry against ground truth: on a rendered bottle (a box
 // body with a narrow cap, the shape that misled the fitted axis on the YCB
 // mustard bottle) the half turn about the true axis explains the view, and
-// an axis placed too near the camera is pushed back to the true depth.
+// an axis placed too near the camera is pushed back to the true depth. On a
+// jug seen side-on (handle at one side) only the mirror does, and the shape
+// prior takes it for the YCB-V pitcher.
 #include "hippo/dreamer/hull_prior.h"
 
 #include <gtest/gtest.h>
@@ -9,6 +11,8 @@
 #include <iostream>
 
 #include "dreamer_test_util.h"
+#include "hippo/dreamer/dreamer.h"
+#include "hippo/io/mesh_io.h"
 #include "hippo/util/error.h"
 
 namespace hippo {
@@ -35,6 +39,11 @@ const SceneFrame& Bottle() {
   return s;
 }
 
+// Horizontal, away from the camera (as the shape prior pushes).
+Eigen::Vector3d Away(const HullGeometry& g) {
+  return (Eigen::Vector3d::UnitZ() - g.up * g.up.z()).normalized();
+}
+
 // The support plane and the true symmetry axis (camera frame): the body is
 // centred on the model's z axis, its base at z = 0.
 HullGeometry TrueGeometry(const SceneFrame& s) {
@@ -42,12 +51,8 @@ HullGeometry TrueGeometry(const SceneFrame& s) {
   g.up = s.cam_from_model.linear() * Eigen::Vector3d::UnitZ();
   g.axis_point = s.cam_from_model * Eigen::Vector3d::Zero();
   g.d = -g.up.dot(g.axis_point);
+  g.away = Away(g);
   return g;
-}
-
-// Horizontal, away from the camera (as the shape prior pushes).
-Eigen::Vector3d Away(const HullGeometry& g) {
-  return (Eigen::Vector3d::UnitZ() - g.up * g.up.z()).normalized();
 }
 
 TEST(HullAxis, HalfTurnAboutTheTrueAxisExplainsTheView) {
@@ -56,8 +61,10 @@ TEST(HullAxis, HalfTurnAboutTheTrueAxisExplainsTheView) {
   const HullOptions o;
   const ViewHull view(s.frame, s.mask, s.mask, g, o);
   ASSERT_GT(view.seen().size(), 1000u);
-  const HalfTurnCheck at_truth = CheckHalfTurn(view, g.up, g.axis_point, o);
-  const HalfTurnCheck near = CheckHalfTurn(view, g.up, g.axis_point - 0.02 * Away(g), o);
+  const SymmetryCheck at_truth = CheckSymmetry(view, g, o);
+  HullGeometry nearer = g;
+  nearer.axis_point -= 0.02 * Away(g);
+  const SymmetryCheck near = CheckSymmetry(view, nearer, o);
   std::cout << "[ measured ] bottle: half-turn images in front of the view " << at_truth.in_front
             << " at the true axis, " << near.in_front << " with the axis 2 cm nearer; off the "
             << "silhouette " << at_truth.outside << ", " << near.outside << "\n";
@@ -75,7 +82,7 @@ TEST(HullAxis, PushesANearAxisBackToTheTrueDepth) {
   for (const double offset : {0.01, 0.02, 0.03}) {
     HullGeometry g = truth;
     g.axis_point -= offset * away;
-    const AxisPush p = PushAxisBack(view, g, away, 0.06, o);
+    const AxisPush p = PushAxisBack(view, g, 0.06, o);
     const double error = (p.axis_point - truth.axis_point).dot(away);
     std::cout << "[ measured ] bottle, axis " << offset * 1e3 << " mm too near: pushed "
               << p.push_m * 1e3 << " mm, left " << error * 1e3 << " mm off, in front "
@@ -84,7 +91,83 @@ TEST(HullAxis, PushesANearAxisBackToTheTrueDepth) {
     EXPECT_LE(p.check.in_front, o.axis_push_target);
   }
   // At the true axis nothing moves.
-  EXPECT_EQ(PushAxisBack(view, truth, away, 0.06, o).push_m, 0.0);
+  EXPECT_EQ(PushAxisBack(view, truth, 0.06, o).push_m, 0.0);
+}
+
+// A 14 cm tall can (10 cm across) with a C-shaped handle reaching 4 cm out
+// along +y, centred on the plane x = 0. loop16 frame 0 looks along -x, so the
+// handle is at the side: the mirror through x = 0 maps the jug onto itself,
+// the half turn throws the handle to the empty side.
+const SceneFrame& Jug() {
+  static const SceneFrame s = [] {
+    Mesh model = *Mesh::CreateCylinder(0.05, 0.14, 64, 6);
+    model.Translate(Eigen::Vector3d(0, 0, 0.07));
+    auto add_box = [&](double sx, double sy, double sz, const Eigen::Vector3d& lo) {
+      Mesh b = *Mesh::CreateBox(sx, sy, sz);
+      b.Translate(lo);
+      model += b;
+    };
+    add_box(0.015, 0.015, 0.09, Eigen::Vector3d(-0.0075, 0.075, 0.025));  // the grip
+    add_box(0.015, 0.03, 0.015, Eigen::Vector3d(-0.0075, 0.045, 0.1));    // upper arm
+    add_box(0.015, 0.03, 0.015, Eigen::Vector3d(-0.0075, 0.045, 0.025));  // lower arm
+    model.vertex_colors_.clear();
+    for (const auto& v : model.vertices_)
+      model.vertex_colors_.push_back(
+          Eigen::Vector3d(0.3 + 3 * std::abs(v.x()), 0.5 + 2 * v.y(), 0.3 + 2 * v.z()));
+    model.ComputeVertexNormals();
+    return test::RenderLoop16(model, "hull_jug");
+  }();
+  return s;
+}
+
+TEST(HullMirror, OnlyTheMirrorExplainsAJugSeenSideOn) {
+  const SceneFrame& s = Jug();
+  const HullGeometry half = TrueGeometry(s);
+  HullGeometry mirror = half;
+  mirror.mirror = true;
+  const HullOptions o;
+  const ViewHull view(s.frame, s.mask, s.mask, half, o);
+  const SymmetryCheck ch = CheckSymmetry(view, half, o), cm = CheckSymmetry(view, mirror, o);
+  std::cout << "[ measured ] jug: images in front / off the silhouette: half turn " << ch.in_front
+            << " / " << ch.outside << ", mirror " << cm.in_front << " / " << cm.outside << "\n";
+  EXPECT_LE(cm.in_front, o.axis_push_trigger);
+  EXPECT_LE(cm.outside, 0.02);
+  EXPECT_GT(ch.outside, o.axis_push_max_outside);  // the handle's image lands on empty table
+  // The symmetry matrices: a reflection (det -1) and a rotation (det +1),
+  // both involutions that keep `up`.
+  for (const HullGeometry* g : std::initializer_list<const HullGeometry*>{&half, &mirror}) {
+    const Eigen::Matrix3d S = g->Symmetry();
+    EXPECT_NEAR((S * S - Eigen::Matrix3d::Identity()).norm(), 0.0, 1e-12);
+    EXPECT_NEAR((S * g->up - g->up).norm(), 0.0, 1e-12);
+    EXPECT_NEAR(S.determinant(), g->mirror ? -1.0 : 1.0, 1e-12);
+  }
+}
+
+// The YCB-V pitcher (BOP model 11) in loop16 frame 0: the handle is at the
+// side. The half turn throws it to the other side and no axis depth makes
+// its images agree with the view; the mirror does, once pushed back.
+TEST(HullMirror, ShapePriorTakesTheMirrorForAPitcherSeenSideOn) {
+  HIPPO_REQUIRE_SHARED("ycbv_models/obj_000011.ply");
+  static const SceneFrame s = test::RenderLoop16(
+      ReadMesh(test::SharedData() / "ycbv_models" / "obj_000011.ply"), "hull_pitcher_loop16");
+  const DreamerResult r = Dream(s.frame, s.mask, DreamerOptions());
+  ASSERT_EQ(r.status, DreamStatus::kOk) << r.message;
+  DreamerOptions half, columns;
+  half.prior.hull_back = HullBack::kHalfTurn;
+  columns.prior.hull_back = HullBack::kColumns;
+  const DreamerResult rh = Dream(s.frame, s.mask, half), rc = Dream(s.frame, s.mask, columns);
+  ASSERT_EQ(rh.status, DreamStatus::kOk) << rh.message;
+  ASSERT_EQ(rc.status, DreamStatus::kOk) << rc.message;
+  const double cd = test::ChamferX1e3(r.mesh, r.cam_from_obj, s),
+               cd_half = test::ChamferX1e3(rh.mesh, rh.cam_from_obj, s),
+               cd_columns = test::ChamferX1e3(rc.mesh, rc.cam_from_obj, s);
+  std::cout << "[ measured ] pitcher frame 0: CD x1e3 " << cd << " (" << r.hull_back
+            << ", axis pushed " << r.axis_push_m * 1e3 << " mm), " << cd_half
+            << " with the half turn, " << cd_columns << " with the columns\n";
+  EXPECT_EQ(r.hull_back, "mirror");
+  EXPECT_LT(cd, 10.0);
+  EXPECT_LT(cd, 0.2 * cd_half);
+  EXPECT_LT(cd, cd_columns);
 }
 
 TEST(HullAxis, BadPushOptionsThrow) {
@@ -93,6 +176,9 @@ TEST(HullAxis, BadPushOptionsThrow) {
   EXPECT_THROW(o.Check(), InputError);
   o = HullOptions();
   o.axis_push_target = 1.5;
+  EXPECT_THROW(o.Check(), InputError);
+  o = HullOptions();
+  o.mirror_if_better = -0.1;
   EXPECT_THROW(o.Check(), InputError);
 }
 

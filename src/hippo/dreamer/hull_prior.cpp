@@ -24,8 +24,14 @@ void HullOptions::Check() const {
           "min_columns_kept must be in [0, 1]");
   Require(axis_push_step_m > 0 && axis_push_trigger >= 0 && axis_push_trigger <= 1 &&
               axis_push_target >= 0 && axis_push_target <= 1 && axis_push_max_outside >= 0 &&
-              axis_push_max_outside <= 1,
-          "hull prior", "bad axis push options (step > 0, shares in [0, 1])");
+              axis_push_max_outside <= 1 && mirror_if_better >= 0 && mirror_if_better <= 1,
+          "hull prior", "bad axis push options (step > 0, shares and mirror_if_better in [0, 1])");
+}
+
+Eigen::Matrix3d HullGeometry::Symmetry() const {
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  return mirror ? Eigen::Matrix3d(I - 2 * away * away.transpose())
+                : Eigen::Matrix3d(2 * up * up.transpose() - I);  // the half turn about `up`
 }
 
 namespace {
@@ -279,14 +285,13 @@ double ViewHull::Distance(const Eigen::Vector3d& X, double depth_tol, Eigen::Vec
   return std::max(s, -(up_.dot(X) + d_));
 }
 
-HalfTurnCheck CheckHalfTurn(const ViewHull& view, const Eigen::Vector3d& up,
-                            const Eigen::Vector3d& axis_point, const HullOptions& o) {
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(M_PI, up).toRotationMatrix();
+SymmetryCheck CheckSymmetry(const ViewHull& view, const HullGeometry& g, const HullOptions& o) {
+  const Eigen::Matrix3d S = g.Symmetry();
   const auto& seen = view.seen();
   const size_t stride = std::max<size_t>(1, seen.size() / 4000);  // enough for a share
   int n = 0, in_front = 0, outside = 0;
   for (size_t i = 0; i < seen.size(); i += stride, ++n) {
-    const Eigen::Vector3d m = R * (seen[i] - axis_point) + axis_point;
+    const Eigen::Vector3d m = S * (seen[i] - g.axis_point) + g.axis_point;
     Eigen::Vector3d c;
     double gap;
     if (view.Distance(m, o.mirror_tol_m, &c, &gap) <= 0) continue;
@@ -300,24 +305,38 @@ HalfTurnCheck CheckHalfTurn(const ViewHull& view, const Eigen::Vector3d& up,
   return {double(in_front) / n, double(outside) / n};
 }
 
-AxisPush PushAxisBack(const ViewHull& view, const HullGeometry& g, const Eigen::Vector3d& away,
-                      double max_push_m, const HullOptions& o) {
+AxisPush PushAxisBack(const ViewHull& view, const HullGeometry& g, double max_push_m,
+                      const HullOptions& o) {
   o.Check();
   AxisPush r;
   r.axis_point = g.axis_point;
-  r.start = r.check = CheckHalfTurn(view, g.up, g.axis_point, o);
+  r.start = r.check = CheckSymmetry(view, g, o);
   if (r.start.in_front <= o.axis_push_trigger) return r;
-  // Every image moves back twice the push, so the share in front falls as
-  // the push grows; the first push that clears it is the tightest axis.
+  // Every image moves back twice the push, so the share in front mostly
+  // falls as the push grows; the first push that clears it is the tightest
+  // axis. Where none does (a handle or a lid rim's images stay in front of
+  // something), the push with the fewest images that contradict the view,
+  // if few enough.
+  HullGeometry moved = g;
+  double best_push = 0, best_wrong = 1e9;
+  SymmetryCheck best;
   for (double push = o.axis_push_step_m; push <= max_push_m + 1e-9; push += o.axis_push_step_m) {
-    const Eigen::Vector3d a = g.axis_point + push * away;
-    const HalfTurnCheck c = CheckHalfTurn(view, g.up, a, o);
-    if (c.in_front > o.axis_push_target) continue;
+    moved.axis_point = g.axis_point + push * g.away;
+    const SymmetryCheck c = CheckSymmetry(view, moved, o);
     // Images off the silhouette are not the depth's fault: many of them
-    // mean the half turn does not hold for this object at all.
-    if (c.outside <= o.axis_push_max_outside) r.axis_point = a, r.push_m = push, r.check = c;
+    // mean the symmetry does not hold for this object at all.
+    const bool fits = c.outside <= o.axis_push_max_outside;
+    if (fits && c.in_front <= o.axis_push_trigger && c.in_front + c.outside < best_wrong)
+      best_push = push, best_wrong = c.in_front + c.outside, best = c;
+    if (c.in_front > o.axis_push_target) continue;
+    if (fits) {
+      r.axis_point = moved.axis_point, r.push_m = push, r.check = c;
+      return r;
+    }
     break;
   }
+  if (best_push > 0)
+    r.axis_point = g.axis_point + best_push * g.away, r.push_m = best_push, r.check = best;
   return r;
 }
 
@@ -329,7 +348,7 @@ Mesh SymmetricHullMesh(const ViewHull& view, const HullGeometry& g, const HullOp
   const double voxel = side / (res - 4);
   const Eigen::Vector3d origin = 0.5 * (g.lo + g.hi) - Eigen::Vector3d::Constant(0.5 * res * voxel);
   const double trunc = 2 * voxel;
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(M_PI, g.up).toRotationMatrix();
+  const Eigen::Matrix3d S = g.Symmetry();
   const double big = 10 * voxel;
   const std::vector<Eigen::Vector3d>& seen = view.seen();
   const SeenTop seen_top(seen, g, voxel);
@@ -350,7 +369,7 @@ Mesh SymmetricHullMesh(const ViewHull& view, const HullGeometry& g, const HullOp
       for (int z = 0; z < res; ++z) {
         const size_t i = (size_t(x) * res + y) * res + z;
         const Eigen::Vector3d X = origin + voxel * Eigen::Vector3d(x + 0.5, y + 0.5, z + 0.5);
-        const Eigen::Vector3d Xm = R * (X - g.axis_point) + g.axis_point;
+        const Eigen::Vector3d Xm = S * (X - g.axis_point) + g.axis_point;
         Eigen::Vector3d c1(128, 128, 128), c2 = c1;
         double gap1, gap2;
         const double seen_hull = view.Distance(X, o.depth_tol_m, &c1, &gap1);

@@ -3,7 +3,8 @@
 // the measured surface and inside the silhouette (the one-view visual hull,
 // i.e. not in observed free space), (b) above the support plane, and (c) the
 // same after a half turn about the vertical axis through the footprint
-// centre, or (c') under the observed surface (HullBack). Expressed as a
+// centre (or after the mirror through the vertical plane facing the camera),
+// or (c') under the observed surface (HullBack). Expressed as a
 // signed-distance-like field on a grid (max of the constraints' signed
 // distances = their intersection) and meshed by marching cubes, so it is
 // closed by construction.
@@ -23,22 +24,35 @@ struct HullGeometry {
   // solid of revolution about the axis, its radius at each height taken
   // from the seen points, instead of the half turn.
   bool revolution = false;
+  // The symmetry of (c): false, the half turn about the axis; true, the
+  // mirror through the vertical plane through the axis whose normal is
+  // `away`. The mirror holds for what has one plane of symmetry seen
+  // edge-on, across the view: a jug or a mug with the handle at one side.
+  // The half turn would throw the handle to the other side.
+  bool mirror = false;
+  Eigen::Vector3d away = Eigen::Vector3d::UnitZ();  // horizontal, from the camera (unit)
+  // X's symmetric image is axis_point + Symmetry() (X - axis_point).
+  Eigen::Matrix3d Symmetry() const;
 };
 
 // What the hull takes the unseen back to be.
 enum class HullBack {
-  // (c) as above: the half-turn image of a point must pass (a) and (b) too
-  // (or, with HullGeometry::revolution, the point lies within the seen
-  // radius of the axis at its height). Builds the back of what stands
-  // upright: boxes, cans, bottles.
+  // (c) as above: the symmetric image of a point (HullGeometry::Symmetry,
+  // the half turn or the mirror) must pass (a) and (b) too (or, with
+  // HullGeometry::revolution, the point lies within the seen radius of the
+  // axis at its height). Builds the back of what stands upright: boxes,
+  // cans, bottles. The shape prior reads it as "the half turn".
   kHalfTurn,
+  // The same for the hull; the shape prior reads it as "the mirror".
+  kMirror,
   // (c') the point lies under the observed surface: the solid between what
   // was seen and the support plane. Right for an object seen from above
   // (a banana or scissors lying flat, any box whose top is in view), where
   // a half turn cuts a curved or asymmetric outline down to a wedge.
   kColumns,
   // kHalfTurn when its hull keeps at least min_columns_kept of the kColumns
-  // hull (the symmetry agrees with what was seen), else kColumns.
+  // hull (the symmetry agrees with what was seen), else kColumns. The shape
+  // prior chooses the symmetry from the view (HullOptions::mirror_if_better).
   kAuto,
 };
 
@@ -92,11 +106,25 @@ struct HullOptions {
   // 15 mm: the cap's image had landed in front of the cap, and the cap was
   // carved off); the orbit meat can 9.8 -> 3.4 (17.5 mm). The boxes, cans,
   // the drill and the real YCB-V frames have under 2 % in front, or (the
-  // occluded pitcher, the mug) too many images off the silhouette, and stay.
+  // mug, the real pitcher) too many images off the silhouette, and stay.
+  // Where no push brings the share in front to axis_push_target, the push
+  // with the fewest contradicting images is taken if they are under
+  // axis_push_trigger in front and axis_push_max_outside off (the YCB-V
+  // pitcher rendered side-on: the lid's and handle's images keep 2 % in
+  // front; its mirror was pushed 35 mm, CD 74.7 with the half turn -> 8.6).
   double axis_push_step_m = 0.0025;
   double axis_push_trigger = 0.02;
   double axis_push_target = 0.005;
   double axis_push_max_outside = 0.1;
+  // Where the half turn fails (no push clears its images from in front of
+  // the view, or more than axis_push_max_outside of them fall off the
+  // silhouette), the shape prior takes the mirror (HullGeometry::mirror)
+  // instead when the share of its images that contradict the view (in front
+  // plus off the silhouette, after its own push) is at most this times the
+  // half turn's. Measured (CD x1e3, frame 0; no other case of the 22 in
+  // the notes changes): the real YCB-V pitcher 10.8 -> 2.9 (its largest side
+  // 217 -> 145 mm, true 147), the orbit banana 3.2 -> 1.6.
+  double mirror_if_better = 0.5;
   void Check() const;
 };
 
@@ -129,28 +157,28 @@ class ViewHull {
   std::vector<Eigen::Vector3d> seen_;
 };
 
-// How the half turn about the vertical axis through `axis_point` meets the
-// view: the shares of the seen points whose images land in front of the
-// measured depth (more than mirror_tol_m) but inside the silhouette, and
-// off the silhouette or under the plane. Both 0: the symmetry explains all
-// that was seen.
-struct HalfTurnCheck {
+// How the symmetry of `geometry` (HullGeometry::Symmetry) meets the view:
+// the shares of the seen points whose images land in front of the measured
+// depth (more than mirror_tol_m) but inside the silhouette, and off the
+// silhouette or under the plane. Both 0: the symmetry explains all that was
+// seen.
+struct SymmetryCheck {
   double in_front = 0;
   double outside = 0;
 };
-HalfTurnCheck CheckHalfTurn(const ViewHull& view, const Eigen::Vector3d& up,
-                            const Eigen::Vector3d& axis_point, const HullOptions& options);
+SymmetryCheck CheckSymmetry(const ViewHull& view, const HullGeometry& geometry,
+                            const HullOptions& options);
 
 struct AxisPush {
   Eigen::Vector3d axis_point;  // the axis point to use
   double push_m = 0;           // how far it moved [m]
-  HalfTurnCheck start, check;  // before and after
+  SymmetryCheck start, check;  // before and after
 };
 
-// Moves the axis point of `geometry` along `away` (unit, horizontal, from
-// the camera) by up to `max_push_m` (HullOptions::axis_push_step_m).
-AxisPush PushAxisBack(const ViewHull& view, const HullGeometry& geometry,
-                      const Eigen::Vector3d& away, double max_push_m, const HullOptions& options);
+// Moves the axis point of `geometry` along geometry.away by up to
+// `max_push_m` (HullOptions::axis_push_step_m).
+AxisPush PushAxisBack(const ViewHull& view, const HullGeometry& geometry, double max_push_m,
+                      const HullOptions& options);
 
 struct HullStats {
   bool columns = false;     // the columns back was chosen

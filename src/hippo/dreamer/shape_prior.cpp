@@ -189,28 +189,47 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
     HullOptions ho;
     ho.resolution = o.hull_resolution;
     ho.back = o.hull_back;
+    g.away = e1;
     const ViewHull view(frame, silhouette, depth_mask, g, ho);
-    if (o.axis_push_ratio > 0) {
-      const double width = std::max({rect.size.x(), rect.size.y(), e2_hi - e2_lo});
-      const AxisPush push = PushAxisBack(view, g, e1, o.axis_push_ratio * width, ho);
-      g.axis_point = push.axis_point;
-      res.axis_push_m = push.push_m;
-      res.cam_from_obj.translation() = g.axis_point;
-      // A pushed axis is not the centre of the fitted circle: the footprint
-      // is not that circle, so no solid of revolution about it.
-      if (push.push_m > 0) g.revolution = false;
+    const double width = std::max({rect.size.x(), rect.size.y(), e2_hi - e2_lo});
+    const double max_push = o.axis_push_ratio * width;
+    if (o.hull_back == HullBack::kMirror) g.mirror = true;
+    AxisPush push = PushAxisBack(view, g, max_push, ho);
+    // The half turn fails when no depth of its axis explains the view: its
+    // images stay in front of what was seen, or many fall off the
+    // silhouette (a jug seen side-on: the handle's image lands beyond the
+    // spout). Then the mirror is tried, and kept if it explains the view
+    // clearly better (HullOptions::mirror_if_better).
+    const bool half_turn_fails =
+        push.check.in_front > ho.axis_push_trigger || push.check.outside > ho.axis_push_max_outside;
+    if (o.hull_back == HullBack::kAuto && half_turn_fails) {
+      HullGeometry m = g;
+      m.mirror = true;
+      const AxisPush pm = PushAxisBack(view, m, max_push, ho);
+      auto wrong = [](const SymmetryCheck& c) { return c.in_front + c.outside; };
+      if (wrong(pm.check) <= ho.mirror_if_better * wrong(push.check)) g.mirror = true, push = pm;
     }
-    // The grid holds the seen points, their half-turn images and their feet.
+    g.axis_point = push.axis_point;
+    res.axis_push_m = push.push_m;
+    res.cam_from_obj.translation() = g.axis_point;
+    // A pushed axis is not the centre of the fitted circle: the footprint is
+    // not that circle, so no solid of revolution about it; nor about a mirror.
+    if (push.push_m > 0 || g.mirror) g.revolution = false;
+    // The grid holds the seen points, their symmetric images and their feet.
     g.lo = Eigen::Vector3d::Constant(1e300), g.hi = -g.lo;
+    const Eigen::Matrix3d S = g.Symmetry();
     for (const auto& p : obs.points_) {
-      const Eigen::Vector3d m = R * (p - g.axis_point) + g.axis_point;
+      const Eigen::Vector3d m = S * (p - g.axis_point) + g.axis_point;
       const Eigen::Vector3d b = p - (up.dot(p) + d) * up;  // foot on the plane
       g.lo = g.lo.cwiseMin(p).cwiseMin(m).cwiseMin(b),
       g.hi = g.hi.cwiseMax(p).cwiseMax(m).cwiseMax(b);
     }
     HullStats stats;
     res.mesh = SymmetricHullMesh(view, g, ho, &stats);
-    res.hull_back = stats.columns ? "columns" : stats.revolution ? "revolution" : "half_turn";
+    res.hull_back = stats.columns      ? "columns"
+                    : stats.revolution ? "revolution"
+                    : g.mirror         ? "mirror"
+                                       : "half_turn";
     res.cloud.points_ = res.mesh.vertices_;
     res.cloud.colors_ = res.mesh.vertex_colors_;
     if (!res.mesh.vertices_.empty()) {

@@ -68,7 +68,7 @@ struct ShapePriorResult {
   bool used_plane = false;   // false: up = image up, base at the lowest point
   bool raised_base = false;  // the object rests above the plane (see base_gap_m)
   std::string footprint;     // how the axis was placed: "contour", "rect" or "circle"
-  std::string hull_back;     // kHull: "half_turn", "revolution" or "columns" (HullBack)
+  std::string hull_back;     // kHull: "half_turn", "mirror", "revolution" or "columns" (HullBack)
   int carved = 0;            // rotated points removed by the free-space test
   double axis_push_m = 0;    // kHull: how far the axis was pushed back [m]
 };
