@@ -143,6 +143,47 @@ TEST(HullMirror, OnlyTheMirrorExplainsAJugSeenSideOn) {
   }
 }
 
+// The hull's colours come from trusted object pixels only: marching cubes
+// blends the voxels on both sides of the surface, and a voxel just outside
+// the silhouette used to take the background's colour (seen as
+// table-coloured streaks down the sides). Every vertex colour must be near
+// some colour of the object's own pixels.
+TEST(HullColour, ComesFromTheObjectOnly) {
+  const SceneFrame& s = Jug();
+  HullGeometry g = TrueGeometry(s);
+  g.mirror = true;
+  g.lo = s.cam_from_model * Eigen::Vector3d(-0.06, -0.06, 0) - Eigen::Vector3d::Constant(0.03);
+  g.hi = s.cam_from_model * Eigen::Vector3d(0.06, 0.1, 0.15) + Eigen::Vector3d::Constant(0.03);
+  for (int i = 0; i < 3; ++i)
+    if (g.lo[i] > g.hi[i]) std::swap(g.lo[i], g.hi[i]);
+  const HullOptions o;
+  const ViewHull view(s.frame, s.mask, s.mask, g, o);
+  const Mesh mesh = SymmetricHullMesh(view, g, o);
+  ASSERT_GT(mesh.vertices_.size(), 1000u);
+  ASSERT_EQ(mesh.vertex_colors_.size(), mesh.vertices_.size());
+  // The object's colours: its masked pixels, eroded by two pixels (the
+  // renderer's own rim blends too).
+  std::vector<Eigen::Vector3d> object;
+  const Image<float> sd = SignedDistancePx(s.mask);
+  for (int v = 0; v < s.mask.height; v += 2)
+    for (int u = 0; u < s.mask.width; u += 2)
+      if (sd.at(u, v) < -2)
+        object.push_back(Eigen::Vector3d(s.frame.color.at(u, v, 0), s.frame.color.at(u, v, 1),
+                                         s.frame.color.at(u, v, 2)) /
+                         255.0);
+  ASSERT_GT(object.size(), 500u);
+  int far = 0;
+  for (const Eigen::Vector3d& c : mesh.vertex_colors_) {
+    double best = 1e9;
+    for (const Eigen::Vector3d& q : object) best = std::min(best, (c - q).norm());
+    far += best > 0.1;
+  }
+  const double share = double(far) / mesh.vertices_.size();
+  std::cout << "[ measured ] jug hull: " << share * 100
+            << " % of the vertices are coloured unlike any object pixel\n";
+  EXPECT_LT(share, 0.01);
+}
+
 // The YCB-V pitcher (BOP model 11) in loop16 frame 0: the handle is at the
 // side. The half turn throws it to the other side and no axis depth makes
 // its images agree with the view; the mirror does, once pushed back.

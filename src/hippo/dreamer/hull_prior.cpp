@@ -231,25 +231,33 @@ ViewHull::ViewHull(const RgbdFrame& f, const MaskImage& silhouette, const MaskIm
   const Intrinsics& K = f.camera;
   // Depth bound per silhouette pixel: the trusted depth, or at the eroded rim
   // and in holes the nearest trusted depth within a few pixels. Without it
-  // the rim's cone would be unbounded towards the camera.
+  // the rim's cone would be unbounded towards the camera. The colour of a
+  // pixel near the silhouette comes from that trusted pixel too: the rim's
+  // own pixels mix in the background (seen: table-coloured streaks down the
+  // sides of the hull, where marching cubes blends the voxels just outside).
   front_ = DepthImage(K.width, K.height, 1, 0.f);
+  color_from_.assign(size_t(K.width) * K.height, -1);
   const int reach = 6;
+  const float band = float(o.silhouette_dilate_px + reach);  // [px] beyond the silhouette
+  auto trusted = [&](int u, int v) { return depth_mask.at(u, v) && f.depth.at(u, v) > 0; };
   for (int v = 0; v < K.height; ++v)
     for (int u = 0; u < K.width; ++u) {
-      if (sd_.at(u, v) > o.silhouette_dilate_px) continue;
-      if (depth_mask.at(u, v) && f.depth.at(u, v) > 0) {
-        front_.at(u, v) = f.depth.at(u, v);
-        continue;
+      if (sd_.at(u, v) > band) continue;
+      int from = -1;
+      if (trusted(u, v)) {
+        from = v * K.width + u;
+      } else {
+        int best_r2 = 1 << 30;
+        for (int dv = -reach; dv <= reach; ++dv)
+          for (int du = -reach; du <= reach; ++du) {
+            const int uu = u + du, vv = v + dv, r2 = du * du + dv * dv;
+            if (uu < 0 || vv < 0 || uu >= K.width || vv >= K.height || r2 >= best_r2) continue;
+            if (trusted(uu, vv)) from = vv * K.width + uu, best_r2 = r2;
+          }
       }
-      float best = 0, best_r2 = 1e9f;
-      for (int dv = -reach; dv <= reach; ++dv)
-        for (int du = -reach; du <= reach; ++du) {
-          const int uu = u + du, vv = v + dv;
-          if (uu < 0 || vv < 0 || uu >= K.width || vv >= K.height) continue;
-          const float z = f.depth.at(uu, vv), r2 = float(du * du + dv * dv);
-          if (depth_mask.at(uu, vv) && z > 0 && r2 < best_r2) best = z, best_r2 = r2;
-        }
-      front_.at(u, v) = best;
+      color_from_[size_t(v) * K.width + u] = from;
+      if (from >= 0 && sd_.at(u, v) <= o.silhouette_dilate_px)
+        front_.at(u, v) = f.depth.data[size_t(from)];
     }
   seen_ = BackprojectMasked(f, depth_mask).points_;
 }
@@ -279,9 +287,12 @@ double ViewHull::Distance(const Eigen::Vector3d& X, double depth_tol, Eigen::Vec
     s = std::max(s, z - depth_tol - X.z());
     *front_gap = std::abs(z - X.z());
   }
-  if (!frame_.color.empty())
-    *color = Eigen::Vector3d(frame_.color.at(u, v, 0), frame_.color.at(u, v, 1),
-                             frame_.color.at(u, v, 2));
+  if (!frame_.color.empty()) {
+    const int from = color_from_[size_t(v) * K.width + u];
+    const int cu = from >= 0 ? from % K.width : u, cv = from >= 0 ? from / K.width : v;
+    *color = Eigen::Vector3d(frame_.color.at(cu, cv, 0), frame_.color.at(cu, cv, 1),
+                             frame_.color.at(cu, cv, 2));
+  }
   return std::max(s, -(up_.dot(X) + d_));
 }
 

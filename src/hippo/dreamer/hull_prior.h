@@ -152,8 +152,9 @@ class ViewHull {
   Eigen::Vector3d up_;
   double d_;
   HullOptions o_;
-  Image<float> sd_;   // signed distance to the silhouette [px]
-  DepthImage front_;  // depth bound per silhouette pixel
+  Image<float> sd_;              // signed distance to the silhouette [px]
+  DepthImage front_;             // depth bound per silhouette pixel
+  std::vector<int> color_from_;  // per pixel: the trusted pixel its colour comes from (-1: itself)
   std::vector<Eigen::Vector3d> seen_;
 };
 
