@@ -10,6 +10,7 @@
 
 #include "hippo/dreamer/hull_prior.h"
 #include "hippo/util/error.h"
+#include "hippo/util/parallel.h"
 
 namespace hippo {
 namespace {
@@ -39,8 +40,8 @@ void ExpectSeparates(const SorOptions& o, const char* what) {
   size_t kept_in = 0, kept_out = 0;
   for (size_t i : keep) (i < n_in ? kept_in : kept_out)++;
   const double in_frac = double(kept_in) / n_in, out_removed = 1.0 - double(kept_out) / n_out;
-  std::cout << "[ measured ] " << what << ": inliers kept " << 100 * in_frac << " %, outliers removed "
-            << 100 * out_removed << " %\n";
+  std::cout << "[ measured ] " << what << ": inliers kept " << 100 * in_frac
+            << " %, outliers removed " << 100 * out_removed << " %\n";
   EXPECT_GE(in_frac, 0.95) << what;
   EXPECT_GE(out_removed, 0.95) << what;
   EXPECT_EQ(SorFilter(c, o).points_.size(), keep.size());
@@ -75,6 +76,21 @@ TEST(CloudOpsSor, DisabledKeepsEverything) {
   o.enabled = false;
   EXPECT_EQ(SorInliers(c, o).size(), n_in + n_out);
   EXPECT_EQ(SorFilter(c, o).points_.size(), n_in + n_out);
+}
+
+// The neighbour queries run in parallel blocks; each point writes its own
+// slot, so one thread and all threads give the same inliers.
+TEST(CloudOpsSor, SameInliersOnOneThread) {
+  size_t n_in, n_out;
+  const PointCloud c = NoisyPlaneWithOutliers(&n_in, &n_out);
+  const SorOptions o;
+  const auto parallel = SorInliers(c, o);
+  std::vector<size_t> serial;
+  {
+    const SerialOpenMpScope one_thread;
+    serial = SorInliers(c, o);
+  }
+  EXPECT_EQ(parallel, serial);
 }
 
 TEST(CloudOpsSor, BadOptionsThrow) {
@@ -115,7 +131,8 @@ TEST(CloudOpsObb, MinVolumeRecoversRotatedBoxExtents) {
     Eigen::Vector3d got = b.extent;
     std::sort(got.data(), got.data() + 3);
     std::cout << "[ measured ] trial " << trial << ": extents " << got.transpose() * 1e3 << " mm\n";
-    for (int k = 0; k < 3; ++k) EXPECT_NEAR(got[k] / ext[k], 1.0, 0.01) << "trial " << trial << " side " << k;
+    for (int k = 0; k < 3; ++k)
+      EXPECT_NEAR(got[k] / ext[k], 1.0, 0.01) << "trial " << trial << " side " << k;
     EXPECT_NEAR(b.MaxSide(), 0.2, 0.002);
     EXPECT_LT((b.center - t).norm(), 0.002);
     EXPECT_NEAR(b.axes.determinant(), 1.0, 1e-6);
@@ -128,9 +145,26 @@ TEST(CloudOpsObb, MinVolumeRecoversRotatedBoxExtents) {
   }
 }
 
+// A flat cloud has no 3-D convex hull (qhull refuses it): the box search
+// then runs on all the points.
+TEST(CloudOpsObb, FlatCloudKeepsItsRectangle) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 3).normalized()).matrix();
+  std::vector<Eigen::Vector3d> pts;
+  for (int i = 0; i < 2000; ++i) pts.push_back(R * Eigen::Vector3d(0.12 * u(rng), 0.3 * u(rng), 0));
+  const Obb b = ComputeObb(pts, ObbMethod::kMinVolume);
+  Eigen::Vector3d got = b.extent;
+  std::sort(got.data(), got.data() + 3);
+  EXPECT_LT(got[0], 1e-6);
+  EXPECT_NEAR(got[1], 0.12, 0.003);
+  EXPECT_NEAR(got[2], 0.3, 0.003);
+}
+
 TEST(CloudOpsObb, FewerThanFourPointsThrows) {
-  EXPECT_THROW(ComputeObb({Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY()}),
-               InputError);
+  EXPECT_THROW(
+      ComputeObb({Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY()}),
+      InputError);
 }
 
 TEST(CloudOpsRect, MinAreaRectOfRotatedRectangle) {
@@ -151,13 +185,15 @@ TEST(CloudOpsRect, MinAreaRectOfRotatedRectangle) {
   EXPECT_NEAR(r.dir.norm(), 1.0, 1e-12);
   // The direction is along one of the rectangle's sides.
   const Eigen::Vector2d side = R * Eigen::Vector2d::UnitX();
-  EXPECT_NEAR(std::abs(r.dir.dot(side)) * std::abs(r.dir.dot(Eigen::Vector2d(-side.y(), side.x()))), 0.0, 1e-9);
+  EXPECT_NEAR(std::abs(r.dir.dot(side)) * std::abs(r.dir.dot(Eigen::Vector2d(-side.y(), side.x()))),
+              0.0, 1e-9);
 }
 
 TEST(CloudOpsRect, ConvexHullOfSquarePlusInteriorIsCorners) {
   std::mt19937 rng(9);
   std::uniform_real_distribution<double> u(0.01, 0.99);
-  std::vector<Eigen::Vector2d> pts = {{0, 0}, {1, 0}, {1, 1}, {0, 1}, {0.5, 0}, {1, 0.5}};  // + edge midpoints
+  std::vector<Eigen::Vector2d> pts = {{0, 0}, {1, 0},   {1, 1},
+                                      {0, 1}, {0.5, 0}, {1, 0.5}};  // + edge midpoints
   for (int i = 0; i < 200; ++i) pts.emplace_back(u(rng), u(rng));
   std::shuffle(pts.begin(), pts.end(), rng);
   const auto hull = ConvexHull2(pts);
@@ -184,7 +220,8 @@ TEST(CloudOpsDistance, SignedDistancePxMatchesBruteForce) {
     // A few random blobs plus sprinkled pixels.
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x) {
-        const bool blob = std::hypot(x - 8.0, y - 8.0) < 5 + trial || (x > 14 && x < 20 && y > 3 && y < 12);
+        const bool blob =
+            std::hypot(x - 8.0, y - 8.0) < 5 + trial || (x > 14 && x < 20 && y > 3 && y < 12);
         m.at(x, y) = blob || coin(rng) < 4 ? 255 : 0;
       }
     const Image<float> sd = SignedDistancePx(m);
@@ -197,13 +234,15 @@ TEST(CloudOpsDistance, SignedDistancePxMatchesBruteForce) {
         double best = 1e30;
         for (int yy = 0; yy < h; ++yy)
           for (int xx = 0; xx < w; ++xx)
-            if ((m.at(xx, yy) != 0) != in) best = std::min(best, std::hypot(double(xx - x), double(yy - y)));
+            if ((m.at(xx, yy) != 0) != in)
+              best = std::min(best, std::hypot(double(xx - x), double(yy - y)));
         const double bf = in ? -best : best;
         worst = std::max(worst, std::abs(sd.at(x, y) - bf));
         ASSERT_NEAR(sd.at(x, y), bf, 1.0) << "trial " << trial << " at " << x << "," << y;
         ASSERT_EQ(sd.at(x, y) < 0, in) << "sign at " << x << "," << y;
       }
-    std::cout << "[ measured ] trial " << trial << ": max |SD - brute force| = " << worst << " px\n";
+    std::cout << "[ measured ] trial " << trial << ": max |SD - brute force| = " << worst
+              << " px\n";
   }
 }
 

@@ -3,6 +3,7 @@
 #include <open3d/pipelines/integration/UniformTSDFVolume.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -374,8 +375,10 @@ Mesh SymmetricHullMesh(const ViewHull& view, const HullGeometry& g, const HullOp
   const size_t n = size_t(res) * res * res;
   std::vector<float> s_half(n), s_cols(n);
   std::vector<Eigen::Vector3d> c_half(n), c_cols(n);
-  int in_half = 0, in_cols = 0, in_both = 0;
-  for (int x = 0; x < res; ++x)
+  // One x slab per block, every voxel writes its own slot: the same grid
+  // on any number of threads (the grid is most of the dreamer's time).
+  std::vector<std::array<int, 3>> counts(res, {0, 0, 0});  // in half, in columns, in both
+  ParallelFor(res, [&](int x) {
     for (int y = 0; y < res; ++y)
       for (int z = 0; z < res; ++z) {
         const size_t i = (size_t(x) * res + y) * res + z;
@@ -395,8 +398,11 @@ Mesh SymmetricHullMesh(const ViewHull& view, const HullGeometry& g, const HullOp
         // surface: the front itself, or its mirror image for the back.
         c_half[i] = gap1 <= gap2 ? c1 : c2;
         c_cols[i] = c1;
-        in_half += sh < 0, in_cols += sc < 0, in_both += sh < 0 && sc < 0;
+        counts[x][0] += sh < 0, counts[x][1] += sc < 0, counts[x][2] += sh < 0 && sc < 0;
       }
+  });
+  int in_half = 0, in_cols = 0, in_both = 0;
+  for (const auto& c : counts) in_half += c[0], in_cols += c[1], in_both += c[2];
   // The columns lie under what was seen, so an object without overhangs
   // holds them; a half-turn hull that leaves many of them out contradicts
   // the view, and its symmetry is the wrong guess.
@@ -409,13 +415,15 @@ Mesh SymmetricHullMesh(const ViewHull& view, const HullGeometry& g, const HullOp
       res * voxel, res, trunc, open3d::pipelines::integration::TSDFVolumeColorType::RGB8, origin);
   const std::vector<float>& sdf = use_columns ? s_cols : s_half;
   const std::vector<Eigen::Vector3d>& color = use_columns ? c_cols : c_half;
-  for (size_t i = 0; i < n; ++i) {
-    auto& vx = vol.voxels_[i];
-    vx.tsdf_ = float(std::clamp(sdf[i] / trunc, -1.0, 1.0));
-    vx.weight_ = 1.f;
-    vx.color_ = color[i];
-  }
   if (inside == 0) return Mesh();
+  ParallelBlocks(int(n), 8, [&](int, int begin, int end) {
+    for (int i = begin; i < end; ++i) {
+      auto& vx = vol.voxels_[i];
+      vx.tsdf_ = float(std::clamp(sdf[i] / trunc, -1.0, 1.0));
+      vx.weight_ = 1.f;
+      vx.color_ = color[i];
+    }
+  });
   Mesh mesh = *vol.ExtractTriangleMesh();
   RemoveSmallComponents(&mesh, o.min_component_fraction);
   return mesh;
