@@ -14,6 +14,7 @@
 #include "hippo/dreamer/dreamer.h"
 #include "hippo/io/mesh_io.h"
 #include "hippo/util/error.h"
+#include "hippo/util/parallel.h"
 
 namespace hippo {
 namespace {
@@ -140,6 +141,7 @@ TEST(HullMirror, OnlyTheMirrorExplainsAJugSeenSideOn) {
     EXPECT_NEAR((S * S - Eigen::Matrix3d::Identity()).norm(), 0.0, 1e-12);
     EXPECT_NEAR((S * g->up - g->up).norm(), 0.0, 1e-12);
     EXPECT_NEAR(S.determinant(), g->mirror ? -1.0 : 1.0, 1e-12);
+    EXPECT_NEAR((S * g->away + g->away).norm(), 0.0, 1e-12);  // both send the view's way back
   }
 }
 
@@ -157,14 +159,18 @@ TEST(HullColour, ComesFromTheObjectOnly) {
   for (int i = 0; i < 3; ++i)
     if (g.lo[i] > g.hi[i]) std::swap(g.lo[i], g.hi[i]);
   const HullOptions o;
-  const ViewHull view(s.frame, s.mask, s.mask, g, o);
+  // Trusted depth on the mask eroded by 3 px, as the dreamer's cleaned mask
+  // is eroded: the rim and the band outside take their colour from further in.
+  const Image<float> sd = SignedDistancePx(s.mask);
+  MaskImage eroded(s.mask.width, s.mask.height, 1, 0);
+  for (size_t i = 0; i < eroded.data.size(); ++i) eroded.data[i] = sd.data[i] < -3 ? 255 : 0;
+  const ViewHull view(s.frame, s.mask, eroded, g, o);
   const Mesh mesh = SymmetricHullMesh(view, g, o);
   ASSERT_GT(mesh.vertices_.size(), 1000u);
   ASSERT_EQ(mesh.vertex_colors_.size(), mesh.vertices_.size());
   // The object's colours: its masked pixels, eroded by two pixels (the
   // renderer's own rim blends too).
   std::vector<Eigen::Vector3d> object;
-  const Image<float> sd = SignedDistancePx(s.mask);
   for (int v = 0; v < s.mask.height; v += 2)
     for (int u = 0; u < s.mask.width; u += 2)
       if (sd.at(u, v) < -2)
@@ -181,7 +187,19 @@ TEST(HullColour, ComesFromTheObjectOnly) {
   const double share = double(far) / mesh.vertices_.size();
   std::cout << "[ measured ] jug hull: " << share * 100
             << " % of the vertices are coloured unlike any object pixel\n";
-  EXPECT_LT(share, 0.01);
+  EXPECT_LT(share, 0.001);  // 12.5 % from the own pixels, 0.5 % with the 6 px search alone
+
+  // The grid is filled in parallel slabs: one thread gives the same mesh.
+  Mesh serial;
+  {
+    const SerialOpenMpScope one_thread;
+    serial = SymmetricHullMesh(view, g, o);
+  }
+  ASSERT_EQ(serial.vertices_.size(), mesh.vertices_.size());
+  for (size_t i = 0; i < mesh.vertices_.size(); ++i) {
+    ASSERT_EQ(serial.vertices_[i], mesh.vertices_[i]) << "vertex " << i;
+    ASSERT_EQ(serial.vertex_colors_[i], mesh.vertex_colors_[i]) << "vertex " << i;
+  }
 }
 
 // The YCB-V pitcher (BOP model 11) in loop16 frame 0: the handle is at the

@@ -198,7 +198,7 @@ Obb ComputeObb(const std::vector<Eigen::Vector3d>& pts, ObbMethod method) {
       cloud.points_ = pts;
       const auto hull = std::get<0>(cloud.ComputeConvexHull());
       if (hull && hull->vertices_.size() >= 4) ext = hull->vertices_;
-    } catch (const std::exception&) {
+    } catch (...) {
       ext.clear();  // degenerate (planar) input: qhull refuses it
     }
   }

@@ -54,6 +54,12 @@ nlohmann::json DreamerOptions::ToJson() const {
             {"axis", prior.axis == AxisMethod::kContour ? "contour"
                      : prior.axis == AxisMethod::kFit   ? "fit"
                                                         : "best"},
+            {"hull_back", prior.hull_back == HullBack::kHalfTurn  ? "half-turn"
+                          : prior.hull_back == HullBack::kMirror  ? "mirror"
+                          : prior.hull_back == HullBack::kColumns ? "columns"
+                                                                  : "auto"},
+            {"hull_resolution", prior.hull_resolution},
+            {"axis_push_ratio", prior.axis_push_ratio},
             {"min_depth_ratio", prior.min_depth_ratio},
             {"free_space_tol_m", prior.free_space_tol_m},
             {"bottom_spacing_m", prior.bottom_spacing_m}}},

@@ -232,18 +232,14 @@ ViewHull::ViewHull(const RgbdFrame& f, const MaskImage& silhouette, const MaskIm
   const Intrinsics& K = f.camera;
   // Depth bound per silhouette pixel: the trusted depth, or at the eroded rim
   // and in holes the nearest trusted depth within a few pixels. Without it
-  // the rim's cone would be unbounded towards the camera. The colour of a
-  // pixel near the silhouette comes from that trusted pixel too: the rim's
-  // own pixels mix in the background (seen: table-coloured streaks down the
-  // sides of the hull, where marching cubes blends the voxels just outside).
+  // the rim's cone would be unbounded towards the camera.
   front_ = DepthImage(K.width, K.height, 1, 0.f);
   color_from_.assign(size_t(K.width) * K.height, -1);
   const int reach = 6;
-  const float band = float(o.silhouette_dilate_px + reach);  // [px] beyond the silhouette
   auto trusted = [&](int u, int v) { return depth_mask.at(u, v) && f.depth.at(u, v) > 0; };
   for (int v = 0; v < K.height; ++v)
     for (int u = 0; u < K.width; ++u) {
-      if (sd_.at(u, v) > band) continue;
+      if (sd_.at(u, v) > o.silhouette_dilate_px) continue;
       int from = -1;
       if (trusted(u, v)) {
         from = v * K.width + u;
@@ -257,9 +253,38 @@ ViewHull::ViewHull(const RgbdFrame& f, const MaskImage& silhouette, const MaskIm
           }
       }
       color_from_[size_t(v) * K.width + u] = from;
-      if (from >= 0 && sd_.at(u, v) <= o.silhouette_dilate_px)
-        front_.at(u, v) = f.depth.data[size_t(from)];
+      if (from >= 0) front_.at(u, v) = f.depth.data[size_t(from)];
     }
+  // The colour of a pixel near the silhouette is that of a trusted pixel
+  // nearby: the rim's own pixels mix in the background (seen: table-coloured
+  // streaks down the hull's sides, where marching cubes blends in the voxels
+  // just outside). Sources grow outwards a pixel per pass over the band.
+  const float band = float(o.silhouette_dilate_px + 12);  // [px] beyond the silhouette
+  std::vector<int> todo;
+  for (int v = 1; v < K.height - 1; ++v)
+    for (int u = 1; u < K.width - 1; ++u)
+      if (sd_.at(u, v) <= band && color_from_[size_t(v) * K.width + u] < 0)
+        todo.push_back(v * K.width + u);
+  for (int pass = 0; pass < 20 && !todo.empty(); ++pass) {
+    std::vector<std::pair<int, int>> found;  // applied after the pass: one pixel per pass
+    std::vector<int> left;
+    for (const int i : todo) {
+      int from = -1;
+      for (const int j : {i - 1, i + 1, i - K.width, i + K.width, i - K.width - 1, i - K.width + 1,
+                          i + K.width - 1, i + K.width + 1})
+        if (color_from_[size_t(j)] >= 0) {
+          from = color_from_[size_t(j)];
+          break;
+        }
+      if (from >= 0)
+        found.emplace_back(i, from);
+      else
+        left.push_back(i);
+    }
+    if (found.empty()) break;
+    for (const auto& [i, from] : found) color_from_[size_t(i)] = from;
+    todo.swap(left);
+  }
   seen_ = BackprojectMasked(f, depth_mask).points_;
 }
 
@@ -298,6 +323,8 @@ double ViewHull::Distance(const Eigen::Vector3d& X, double depth_tol, Eigen::Vec
 }
 
 SymmetryCheck CheckSymmetry(const ViewHull& view, const HullGeometry& g, const HullOptions& o) {
+  Require(std::abs(g.away.norm() - 1) < 1e-6 && std::abs(g.away.dot(g.up)) < 1e-6, "hull prior",
+          "HullGeometry::away must be a horizontal unit vector");
   const Eigen::Matrix3d S = g.Symmetry();
   const auto& seen = view.seen();
   const size_t stride = std::max<size_t>(1, seen.size() / 4000);  // enough for a share
@@ -326,9 +353,10 @@ AxisPush PushAxisBack(const ViewHull& view, const HullGeometry& g, double max_pu
   if (r.start.in_front <= o.axis_push_trigger) return r;
   // Every image moves back twice the push, so the share in front mostly
   // falls as the push grows; the first push that clears it is the tightest
-  // axis. Where none does (a handle or a lid rim's images stay in front of
-  // something), the push with the fewest images that contradict the view,
-  // if few enough.
+  // axis. Where none does, or only where many images fall off the
+  // silhouette (a handle's or a lid rim's images stay in front of something
+  // until the axis is far too deep), the push on the way with the fewest
+  // images that contradict the view, if few enough.
   HullGeometry moved = g;
   double best_push = 0, best_wrong = 1e9;
   SymmetryCheck best;
@@ -345,7 +373,7 @@ AxisPush PushAxisBack(const ViewHull& view, const HullGeometry& g, double max_pu
       r.axis_point = moved.axis_point, r.push_m = push, r.check = c;
       return r;
     }
-    break;
+    break;  // cleared only where the images leave the silhouette: too far
   }
   if (best_push > 0)
     r.axis_point = g.axis_point + best_push * g.away, r.push_m = best_push, r.check = best;
@@ -404,7 +432,7 @@ Mesh SymmetricHullMesh(const ViewHull& view, const HullGeometry& g, const HullOp
   int in_half = 0, in_cols = 0, in_both = 0;
   for (const auto& c : counts) in_half += c[0], in_cols += c[1], in_both += c[2];
   // The columns lie under what was seen, so an object without overhangs
-  // holds them; a half-turn hull that leaves many of them out contradicts
+  // holds them; a symmetric hull that leaves many of them out contradicts
   // the view, and its symmetry is the wrong guess.
   const bool use_columns =
       o.back == HullBack::kColumns ||

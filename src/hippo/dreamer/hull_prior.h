@@ -87,31 +87,32 @@ struct HullOptions {
   // of 1 - p10/p95 of their distances to it is at most this.
   double max_out_of_round = 0.11;
   HullBack back = HullBack::kAuto;
-  // Measured share of the columns inside the half-turn hull (frame 0 of the
+  // Measured share of the columns inside the symmetric hull (frame 0 of the
   // synthetic orbits; real YCB-V frames): where the half turn gave the lower
   // CD 0.96-1.00 (sugar, cracker, can, gelatin; real gelatin, brick, chef
   // can, pitcher 0.91, occluded sugar box 0.74), where the columns did
   // 0.38-0.67 (banana, scissors, drill, meat can; real mug, meat can).
   double min_columns_kept = 0.7;
-  // Depth of the symmetry axis (PushAxisBack). The seen front bounds the
-  // footprint's depth from below only, so an axis placed from it can be too
-  // near the camera, never too far. Then the half-turn images of some seen
-  // points land in front of the measured surface, in observed free space.
-  // When more than axis_push_trigger of them do, the axis is pushed back in
-  // steps of axis_push_step_m to the first depth where at most
+  // Depth of the symmetry axis (PushAxisBack), for either symmetry. The
+  // seen front bounds the footprint's depth from below only, so an axis
+  // placed from it can be too near the camera. Then the symmetric images of
+  // some seen points land in front of the measured surface, in observed free
+  // space. When more than axis_push_trigger of them do, the axis is pushed
+  // back in steps of axis_push_step_m to the first depth where at most
   // axis_push_target do, provided that at most axis_push_max_outside of the
-  // images fall off the silhouette there (else the half turn is the wrong
-  // symmetry and the axis stays). Measured (CD x1e3, frame 0): the mustard
+  // images fall off the silhouette there. Failing that (no push clears the
+  // images, or the first that does throws many off the silhouette), the push
+  // on the way with the fewest contradicting images (in front plus off) is
+  // taken if under axis_push_trigger are in front and axis_push_max_outside
+  // off; else the axis stays. Measured (CD x1e3, frame 0): the mustard
   // bottle seen side-on, loop16 41.4 -> 3.5 and orbit 34.1 -> 2.6 (pushed
   // 15 mm: the cap's image had landed in front of the cap, and the cap was
-  // carved off); the orbit meat can 9.8 -> 3.4 (17.5 mm). The boxes, cans,
-  // the drill and the real YCB-V frames have under 2 % in front, or (the
-  // mug, the real pitcher) too many images off the silhouette, and stay.
-  // Where no push brings the share in front to axis_push_target, the push
-  // with the fewest contradicting images is taken if they are under
-  // axis_push_trigger in front and axis_push_max_outside off (the YCB-V
-  // pitcher rendered side-on: the lid's and handle's images keep 2 % in
-  // front; its mirror was pushed 35 mm, CD 74.7 with the half turn -> 8.6).
+  // carved off); the orbit meat can 9.8 -> 3.4 (17.5 mm); the YCB-V pitcher
+  // rendered side-on, mirror pushed 35 mm by the fallback (its lid's and
+  // handle's images keep 2 % in front until the axis is far too deep): CD
+  // 8.6, against 74.7 for the half turn. The boxes, cans, the drill
+  // and the real YCB-V frames have under 2 % in front, or (the mug, the real
+  // pitcher's half turn) too many images off the silhouette, and stay.
   double axis_push_step_m = 0.0025;
   double axis_push_trigger = 0.02;
   double axis_push_target = 0.005;
@@ -122,8 +123,9 @@ struct HullOptions {
   // instead when the share of its images that contradict the view (in front
   // plus off the silhouette, after its own push) is at most this times the
   // half turn's. Measured (CD x1e3, frame 0; no other case of the 22 in
-  // the notes changes): the real YCB-V pitcher 10.8 -> 2.9 (its largest side
-  // 217 -> 145 mm, true 147), the orbit banana 3.2 -> 1.6.
+  // the notes changes): the real YCB-V pitcher 10.8 -> 2.9 (sorted sides
+  // 145x217x246 -> 142x165x237 mm, true 142x147x246), the orbit banana
+  // 3.2 -> 1.6.
   double mirror_if_better = 0.5;
   void Check() const;
 };
@@ -176,8 +178,8 @@ struct AxisPush {
   SymmetryCheck start, check;  // before and after
 };
 
-// Moves the axis point of `geometry` along geometry.away by up to
-// `max_push_m` (HullOptions::axis_push_step_m).
+// Moves the axis point of `geometry` along geometry.away (unit,
+// horizontal) by up to `max_push_m`, by the rule of HullOptions::axis_push_*.
 AxisPush PushAxisBack(const ViewHull& view, const HullGeometry& geometry, double max_push_m,
                       const HullOptions& options);
 

@@ -48,8 +48,9 @@ struct ShapePriorOptions {
   // (a face seen head-on says nothing about the depth behind it).
   double min_depth_ratio = 0.5;
   // kHull: the axis may then be pushed further back, by up to this times
-  // the footprint width, until the half turn no longer throws seen points in
-  // front of the view (PushAxisBack in hull_prior.h); 0 turns the push off.
+  // the footprint width, until the symmetry (half turn or mirror) no longer
+  // throws seen points in front of the view (PushAxisBack in hull_prior.h);
+  // 0 turns the push off (the choice between half turn and mirror stays).
   double axis_push_ratio = 1.0;
   double free_space_tol_m = 0.01;   // carve rotated points this far in front of the depth [m]
   double bottom_spacing_m = 0.003;  // grid spacing of the closing bottom [m]
