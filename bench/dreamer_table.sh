@@ -67,6 +67,8 @@ for im in 1 2; do
     for v in hull raw; do
       job "t2_${im}_${id}_${v}" --scene "$REAL" --im-id "$im" --obj-id "$id" --mask gt --model "$m" --eval --variant "$v"
     done
+    job "t2_${im}_${id}_external" --scene "$REAL" --im-id "$im" --obj-id "$id" --mask gt --model "$m" --eval --prior external \
+        --prior-cmd "$H standin-prior --scene $REAL --im-id $im --obj-id $id --model $m --scale 3.7 --seed 1"
   done
 done
 # 3. scale recovery with the external stand-in prior
@@ -143,8 +145,10 @@ L.append("extent ratio = sorted mesh OBB sides / sorted models_info size; 'GT-fr
          "into the BOP model frame with the estimated and GT poses (same axes as models_info).\n")
 L.append("'vs GT OBB' = sorted mesh OBB sides / sorted OBB sides of the GT model by the same method (models_info sizes "
          "are axis-aligned in the model frame, which for the gelatin box is turned against its faces).\n")
-L.append("| im | obj | CD hull | CD raw | size (mm, sorted) | hull extent (sorted) | ratios | max dev | ≤10% | GT OBB (sorted) | max dev vs GT OBB | GT-frame ratios (x,y,z) | raw max dev |")
-L.append("|---|---|---:|---:|---|---|---|---:|---|---|---:|---|---:|")
+L.append("'stand-in' = the external stand-in prior (the GT model at unknown scale 3.7, seed 1, with noise and outliers) through "
+         "the job protocol and scale recovery; 'scale err' = |recovered / 3.7 − 1|.\n")
+L.append("| im | obj | CD hull | CD raw | CD stand-in | stand-in scale err | size (mm, sorted) | hull extent (sorted) | ratios | max dev | ≤10% | GT OBB (sorted) | max dev vs GT OBB | GT-frame ratios (x,y,z) | raw max dev |")
+L.append("|---|---|---:|---:|---:|---:|---|---|---|---:|---|---|---:|---|---:|")
 for im in ["1", "2"]:
     for g in gt[im]:
         i = g["obj_id"]; nh, nr = f"t2_{im}_{i}_hull", f"t2_{im}_{i}_raw"
@@ -159,7 +163,10 @@ for im in ["1", "2"]:
         v = (ply_vertices(f"{out}/runs/{nh}/mesh.ply") @ R.T + t - tg) @ Rg
         rg = (v.max(0) - v.min(0)) / size
         go = np.array(d["eval"]["gt_obb_extent_mm_sorted"]); devo = np.abs(e / go - 1).max() * 100
-        L.append(f"| {im} | {i} | {d['eval']['chamfer_x1e3']:.2f} | {dr['eval']['chamfer_x1e3']:.2f} | "
+        dx = J(f"t2_{im}_{i}_external")
+        ext_cd = f"{dx['eval']['chamfer_x1e3']:.2f}" if dx and "eval" in dx else f"err rc={rc(f't2_{im}_{i}_external')}"
+        ext_se = f"{abs(dx['scale_s'] / 3.7 - 1) * 100:.2f}%" if dx and "eval" in dx else "—"
+        L.append(f"| {im} | {i} | {d['eval']['chamfer_x1e3']:.2f} | {dr['eval']['chamfer_x1e3']:.2f} | {ext_cd} | {ext_se} | "
                  f"{'×'.join(f'{x:.0f}' for x in np.sort(size))} | {'×'.join(f'{x:.0f}' for x in e)} | "
                  f"{' '.join(f'{x:.2f}' for x in r)} | {dev:.0f}% | {'yes' if dev <= 10 else 'NO'} | "
                  f"{'×'.join(f'{x:.0f}' for x in go)} | {devo:.0f}% | "
