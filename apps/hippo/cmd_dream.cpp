@@ -108,10 +108,7 @@ void AddDream(CLI::App& app) {
     o.prior.axis = a->axis == "fit"       ? AxisMethod::kFit
                    : a->axis == "contour" ? AxisMethod::kContour
                                           : AxisMethod::kBest;
-    o.prior.hull_back = a->hull_back == "half-turn" ? HullBack::kHalfTurn
-                        : a->hull_back == "mirror"  ? HullBack::kMirror
-                        : a->hull_back == "columns" ? HullBack::kColumns
-                                                    : HullBack::kAuto;
+    o.prior.hull_back = HullBackFromString(a->hull_back);
     o.meshing.method = a->mesher == "poisson" ? MeshMethod::kPoisson : MeshMethod::kSdf;
     o.external.command = SplitWords(a->prior_cmd);
     o.Check();

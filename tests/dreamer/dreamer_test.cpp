@@ -84,12 +84,7 @@ TEST(DreamerBuiltin, FlatAsymmetricObjectTakesTheColumnsBack) {
     arm.Translate(Eigen::Vector3d(0, 0.03, 0));
     model += arm;
     model.Translate(Eigen::Vector3d(-0.07, -0.06, 0));
-    model.vertex_colors_.clear();
-    for (const auto& v : model.vertices_)
-      model.vertex_colors_.push_back(
-          Eigen::Vector3d(0.3 + 3 * std::abs(v.x()), 0.6, 0.2 + 5 * v.z()));
-    model.ComputeVertexNormals();
-    return test::RenderLoop16(model, "dreamer_flat_l");
+    return test::RenderPaintedLoop16(model, {0.3, 0.6, 0.2}, {3, 0, 5}, "dreamer_flat_l");
   }();
   const DreamerResult r = Dream(s.frame, s.mask, DreamerOptions());
   ASSERT_EQ(r.status, DreamStatus::kOk) << r.message;

@@ -4,6 +4,7 @@
 // test process, on first use, into a TempDir.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <string>
 
@@ -46,6 +47,19 @@ inline SceneFrame RenderLoop16(const Mesh& model, const std::string& name) {
   o.trajectory.kind = "loop16";
   SynthesizeScene(model, o, dir);
   return LoadSceneFrame(dir, model);
+}
+
+// loop16 of `model` painted by position: each vertex gets the colour
+// base + gain ⊙ (|x|, y, z) (the renderer needs colours; the geometry tests
+// do not use them), and normals.
+inline SceneFrame RenderPaintedLoop16(Mesh model, const Eigen::Vector3d& base,
+                                      const Eigen::Vector3d& gain, const std::string& name) {
+  model.vertex_colors_.clear();
+  for (const auto& v : model.vertices_)
+    model.vertex_colors_.push_back(
+        base + gain.cwiseProduct(Eigen::Vector3d(std::abs(v.x()), v.y(), v.z())));
+  model.ComputeVertexNormals();
+  return RenderLoop16(model, name);
 }
 
 // loop16 of the procedural demo box.

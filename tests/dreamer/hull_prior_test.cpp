@@ -30,12 +30,7 @@ const SceneFrame& Bottle() {
     Mesh cap = *Mesh::CreateCylinder(0.012, 0.03, 48, 4);
     cap.Translate(Eigen::Vector3d(0, 0, 0.165));
     model += cap;
-    model.vertex_colors_.clear();
-    for (const auto& v : model.vertices_)
-      model.vertex_colors_.push_back(
-          Eigen::Vector3d(0.4 + 4 * std::abs(v.x()), 0.5 + 3 * v.y(), 0.3 + 2 * v.z()));
-    model.ComputeVertexNormals();
-    return test::RenderLoop16(model, "hull_bottle");
+    return test::RenderPaintedLoop16(model, {0.4, 0.5, 0.3}, {4, 3, 2}, "hull_bottle");
   }();
   return s;
 }
@@ -111,12 +106,7 @@ const SceneFrame& Jug() {
     add_box(0.015, 0.015, 0.09, Eigen::Vector3d(-0.0075, 0.075, 0.025));  // the grip
     add_box(0.015, 0.03, 0.015, Eigen::Vector3d(-0.0075, 0.045, 0.1));    // upper arm
     add_box(0.015, 0.03, 0.015, Eigen::Vector3d(-0.0075, 0.045, 0.025));  // lower arm
-    model.vertex_colors_.clear();
-    for (const auto& v : model.vertices_)
-      model.vertex_colors_.push_back(
-          Eigen::Vector3d(0.3 + 3 * std::abs(v.x()), 0.5 + 2 * v.y(), 0.3 + 2 * v.z()));
-    model.ComputeVertexNormals();
-    return test::RenderLoop16(model, "hull_jug");
+    return test::RenderPaintedLoop16(model, {0.3, 0.5, 0.3}, {3, 2, 2}, "hull_jug");
   }();
   return s;
 }

@@ -54,10 +54,7 @@ nlohmann::json DreamerOptions::ToJson() const {
             {"axis", prior.axis == AxisMethod::kContour ? "contour"
                      : prior.axis == AxisMethod::kFit   ? "fit"
                                                         : "best"},
-            {"hull_back", prior.hull_back == HullBack::kHalfTurn  ? "half-turn"
-                          : prior.hull_back == HullBack::kMirror  ? "mirror"
-                          : prior.hull_back == HullBack::kColumns ? "columns"
-                                                                  : "auto"},
+            {"hull_back", ToString(prior.hull_back)},
             {"hull_resolution", prior.hull_resolution},
             {"axis_push_ratio", prior.axis_push_ratio},
             {"min_depth_ratio", prior.min_depth_ratio},

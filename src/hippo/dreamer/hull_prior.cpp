@@ -29,6 +29,27 @@ void HullOptions::Check() const {
           "hull prior", "bad axis push options (step > 0, shares and mirror_if_better in [0, 1])");
 }
 
+const char* ToString(HullBack b) {
+  switch (b) {
+    case HullBack::kHalfTurn:
+      return "half-turn";
+    case HullBack::kMirror:
+      return "mirror";
+    case HullBack::kColumns:
+      return "columns";
+    case HullBack::kAuto:
+      return "auto";
+  }
+  return "?";
+}
+
+HullBack HullBackFromString(const std::string& s) {
+  for (const HullBack b :
+       {HullBack::kHalfTurn, HullBack::kMirror, HullBack::kColumns, HullBack::kAuto})
+    if (s == ToString(b)) return b;
+  throw InputError("hull prior: unknown back '" + s + "' (auto, half-turn, mirror, columns)");
+}
+
 Eigen::Matrix3d HullGeometry::Symmetry() const {
   const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
   return mirror ? Eigen::Matrix3d(I - 2 * away * away.transpose())

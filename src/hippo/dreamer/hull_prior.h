@@ -9,6 +9,7 @@
 // distances = their intersection) and meshed by marching cubes, so it is
 // closed by construction.
 #include <Eigen/Geometry>
+#include <string>
 
 #include "hippo/types/frame.h"
 #include "hippo/types/mesh.h"
@@ -55,6 +56,9 @@ enum class HullBack {
   // prior chooses the symmetry from the view (HullOptions::mirror_if_better).
   kAuto,
 };
+// "half-turn", "mirror", "columns", "auto" (the CLI's and options.json's names).
+const char* ToString(HullBack b);
+HullBack HullBackFromString(const std::string& s);  // throws InputError
 
 struct HullOptions {
   int resolution = 64;           // grid cells along the longest side
