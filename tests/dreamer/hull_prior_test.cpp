@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <iostream>
+#include <random>
 
 #include "dreamer_test_util.h"
 #include "hippo/dreamer/dreamer.h"
@@ -219,6 +220,99 @@ TEST(HullMirror, ShapePriorTakesTheMirrorForAPitcherSeenSideOn) {
   EXPECT_LT(cd, cd_columns);
 }
 
+// The rim's depth bound: a plane through the trusted depths nearby, in O(1)
+// per window. Exact on a plane (also extrapolated off the trusted pixels),
+// and the least-squares plane of the window on any depth (against a direct
+// fit of the same pixels).
+TEST(HullRim, TrustedPlanesFitTheWindow) {
+  const int w = 40, h = 30;
+  DepthImage depth(w, h, 1, 0.f);
+  MaskImage trusted(w, h, 1, 0);
+  auto plane = [](int u, int v) { return 0.5 + 0.004 * u - 0.0025 * v; };
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      depth.at(u, v) = float(plane(u, v));
+      trusted.at(u, v) = (u - 20) * (u - 20) + (v - 15) * (v - 15) < 100 ? 255 : 0;
+    }
+  const TrustedPlanes planes(depth, trusted);
+  for (const auto& [u, v] : std::vector<std::pair<int, int>>{{20, 15}, {30, 15}, {31, 24}, {8, 9}})
+    EXPECT_NEAR(planes.DepthAt(u, v, 6, 0.5, 1.0), plane(u, v), 1e-5) << u << "," << v;
+  EXPECT_EQ(planes.DepthAt(2, 2, 3, 0.7, 1.0), 0.7);  // no trusted pixel near: the fallback
+  EXPECT_NEAR(planes.DepthAt(30, 15, 6, 0.5, 0.01), 0.51, 1e-9);  // clamped to the step
+
+  // Any depth, any holes: the least-squares plane of the window's pixels.
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> z(0.4f, 0.9f);
+  for (auto& d : depth.data) d = z(rng);
+  for (auto& t : trusted.data) t = rng() % 3 ? 255 : 0;
+  depth.at(5, 5) = 0;  // no depth: never trusted
+  const TrustedPlanes noisy(depth, trusted);
+  for (const auto& [u, v] : std::vector<std::pair<int, int>>{{5, 5}, {0, 0}, {39, 29}, {17, 11}}) {
+    Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d b = Eigen::Vector3d::Zero();
+    for (int vv = std::max(0, v - 4); vv <= std::min(h - 1, v + 4); ++vv)
+      for (int uu = std::max(0, u - 4); uu <= std::min(w - 1, u + 4); ++uu) {
+        if (!trusted.at(uu, vv) || depth.at(uu, vv) <= 0) continue;
+        const Eigen::Vector3d q(1, uu - u, vv - v);
+        A += q * q.transpose(), b += q * double(depth.at(uu, vv));
+      }
+    EXPECT_NEAR(noisy.DepthAt(u, v, 4, 0.6, 1.0), A.ldlt().solve(b)(0), 1e-6) << u << "," << v;
+  }
+}
+
+// A box turned 35° to the view, its depth trusted only on the mask eroded
+// by 3 px (as the dreamer erodes): with the nearest trusted depth copied to
+// the rim, the bound sits in front of the faces that recede towards the rim
+// and the hull grows a lip beyond them; the extrapolated plane keeps the
+// hull on the box.
+TEST(HullRim, SeenFacesStayOnATurnedBox) {
+  static const SceneFrame s = [] {
+    Mesh model = *Mesh::CreateBox(0.06, 0.095, 0.12);
+    model.Translate(Eigen::Vector3d(-0.03, -0.0475, 0));
+    model.Rotate(Eigen::AngleAxisd(35 * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix(),
+                 Eigen::Vector3d::Zero());
+    return test::RenderPaintedLoop16(model, {0.4, 0.5, 0.3}, {4, 3, 2}, "hull_turned_box");
+  }();
+  HullGeometry g = TrueGeometry(s);
+  g.lo = s.cam_from_model * Eigen::Vector3d(-0.08, -0.08, 0) - Eigen::Vector3d::Constant(0.02);
+  g.hi = s.cam_from_model * Eigen::Vector3d(0.08, 0.08, 0.13) + Eigen::Vector3d::Constant(0.02);
+  for (int i = 0; i < 3; ++i)
+    if (g.lo[i] > g.hi[i]) std::swap(g.lo[i], g.hi[i]);
+  const Image<float> sd = SignedDistancePx(s.mask);
+  MaskImage eroded(s.mask.width, s.mask.height, 1, 0);
+  for (size_t i = 0; i < eroded.data.size(); ++i) eroded.data[i] = sd.data[i] < -3 ? 255 : 0;
+  // How far the hull reaches beyond the box's seen faces [m]: the 99th
+  // percentile, over the vertices nearest a face the camera sees, of their
+  // distance outside that face (box frame). The unseen faces' offset is the
+  // mirror tolerance's, not the rim's.
+  const Eigen::Matrix3d turn =
+      Eigen::AngleAxisd(-35 * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Vector3d half(0.03, 0.0475, 0.06), centre(0, 0, 0.06);
+  const Eigen::Vector3d camera = turn * (s.cam_from_model.inverse().translation()) - centre;
+  auto beyond = [&](const HullOptions& o) {
+    const ViewHull view(s.frame, s.mask, eroded, g, o);
+    const Mesh mesh = SymmetricHullMesh(view, g, o);
+    std::vector<double> out;
+    for (const auto& X : mesh.vertices_) {
+      const Eigen::Vector3d q = turn * (s.cam_from_model.inverse() * X) - centre;
+      int k;
+      (q.cwiseAbs() - half).maxCoeff(&k);  // the face the vertex is nearest
+      const double sign = q[k] > 0 ? 1 : -1;
+      if (sign * camera[k] > half[k]) out.push_back(std::max(0.0, sign * q[k] - half[k]));
+    }
+    EXPECT_GT(out.size(), 1000u);
+    std::nth_element(out.begin(), out.begin() + out.size() * 99 / 100, out.end());
+    return out[out.size() * 99 / 100];
+  };
+  HullOptions nearest;
+  nearest.rim_extrapolate_px = 0;
+  const double with_plane = beyond(HullOptions()), with_nearest = beyond(nearest);
+  std::cout << "[ measured ] turned box, 99th percentile beyond the box: " << with_plane * 1e3
+            << " mm with the rim's plane, " << with_nearest * 1e3 << " mm with its nearest depth\n";
+  EXPECT_LT(with_plane, 0.002);
+  EXPECT_LT(with_plane, 0.7 * with_nearest);
+}
+
 TEST(HullAxis, BadPushOptionsThrow) {
   HullOptions o;
   o.axis_push_step_m = 0;
@@ -228,6 +322,9 @@ TEST(HullAxis, BadPushOptionsThrow) {
   EXPECT_THROW(o.Check(), InputError);
   o = HullOptions();
   o.mirror_if_better = -0.1;
+  EXPECT_THROW(o.Check(), InputError);
+  o = HullOptions();
+  o.rim_extrapolate_px = -1;
   EXPECT_THROW(o.Check(), InputError);
 }
 

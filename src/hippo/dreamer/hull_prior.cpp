@@ -19,6 +19,8 @@ void HullOptions::Check() const {
   Require(resolution >= 8 && resolution <= 512, "hull prior", "resolution must be in [8, 512]");
   Require(silhouette_dilate_px >= 0 && depth_tol_m >= 0 && mirror_tol_m >= 0 && occluder_gap_m > 0,
           "hull prior", "bad tolerances");
+  Require(rim_extrapolate_px >= 0 && rim_extrapolate_px <= 64 && rim_max_step_m >= 0, "hull prior",
+          "rim_extrapolate_px must be in [0, 64], rim_max_step_m >= 0");
   Require(min_component_fraction >= 0 && min_component_fraction <= 1, "hull prior",
           "min_component_fraction must be in [0, 1]");
   Require(min_columns_kept >= 0 && min_columns_kept <= 1, "hull prior",
@@ -246,6 +248,46 @@ Image<float> SignedDistancePx(const MaskImage& mask) {
   return sd;
 }
 
+TrustedPlanes::TrustedPlanes(const DepthImage& depth, const MaskImage& trusted)
+    : w_(depth.width + 1), h_(depth.height + 1), sums_(size_t(w_) * h_) {
+  Require(trusted.SameSize(depth.width, depth.height), "hull prior",
+          "trusted mask and depth differ in size");
+  for (int v = 0; v < depth.height; ++v) {
+    Moments row{};
+    for (int u = 0; u < depth.width; ++u) {
+      const double z = depth.at(u, v);
+      if (trusted.at(u, v) && z > 0) {
+        const std::array<double, 9> m = {
+            1, double(u), double(v), double(u) * u, double(u) * v, double(v) * v, z, u * z, v * z};
+        for (int k = 0; k < 9; ++k) row[k] += m[k];
+      }
+      const Moments& above = At(u + 1, v);
+      Moments& here = sums_[size_t(v + 1) * w_ + u + 1];
+      for (int k = 0; k < 9; ++k) here[k] = above[k] + row[k];
+    }
+  }
+}
+
+double TrustedPlanes::DepthAt(int u, int v, int r, double fallback, double max_step) const {
+  const int u0 = std::clamp(u - r, 0, w_ - 1), v0 = std::clamp(v - r, 0, h_ - 1);
+  const int u1 = std::clamp(u + r + 1, 0, w_ - 1), v1 = std::clamp(v + r + 1, 0, h_ - 1);
+  Moments m;
+  for (int k = 0; k < 9; ++k) m[k] = At(u1, v1)[k] - At(u0, v1)[k] - At(u1, v0)[k] + At(u0, v0)[k];
+  const double n = m[0];
+  if (n < 6) return fallback;
+  // Moments about (u, v): the intercept is the depth at the pixel.
+  const double su = m[1] - u * n, sv = m[2] - v * n;
+  const double suu = m[3] - 2 * u * m[1] + double(u) * u * n;
+  const double suv = m[4] - u * m[2] - v * m[1] + double(u) * v * n;
+  const double svv = m[5] - 2 * v * m[2] + double(v) * v * n;
+  const double sz = m[6], suz = m[7] - u * m[6], svz = m[8] - v * m[6];
+  Eigen::Matrix3d A;
+  A << n, su, sv, su, suu, suv, sv, suv, svv;
+  if (A.determinant() < 1e-6 * std::pow(A.trace(), 3)) return fallback;
+  const double z = A.ldlt().solve(Eigen::Vector3d(sz, suz, svz))(0);
+  return std::clamp(z, fallback - max_step, fallback + max_step);
+}
+
 ViewHull::ViewHull(const RgbdFrame& f, const MaskImage& silhouette, const MaskImage& depth_mask,
                    const HullGeometry& g, const HullOptions& o)
     : frame_(f), up_(g.up), d_(g.d), o_(o), sd_(SignedDistancePx(silhouette)) {
@@ -258,6 +300,16 @@ ViewHull::ViewHull(const RgbdFrame& f, const MaskImage& silhouette, const MaskIm
   color_from_.assign(size_t(K.width) * K.height, -1);
   const int reach = 6;
   auto trusted = [&](int u, int v) { return depth_mask.at(u, v) && f.depth.at(u, v) > 0; };
+  // A silhouette pixel without trusted depth (the eroded rim, holes): the
+  // plane z = a + b du + c dv fitted to the trusted depths within r px,
+  // evaluated at the pixel. Copying the nearest trusted depth instead puts
+  // the bound in front of a face that recedes towards the rim (the rule at
+  // an outer contour), by its slope times the erosion: the hull then grew
+  // a lip there, 2-3 mm beyond the seen faces of the real YCB-V boxes. The
+  // front of a convex body has a convex depth, which lies behind any plane
+  // fitted to it outside the points fitted, so the bound stays a
+  // free-space bound.
+  const TrustedPlanes planes(f.depth, depth_mask);
   for (int v = 0; v < K.height; ++v)
     for (int u = 0; u < K.width; ++u) {
       if (sd_.at(u, v) > o.silhouette_dilate_px) continue;
@@ -274,7 +326,12 @@ ViewHull::ViewHull(const RgbdFrame& f, const MaskImage& silhouette, const MaskIm
           }
       }
       color_from_[size_t(v) * K.width + u] = from;
-      if (from >= 0) front_.at(u, v) = f.depth.data[size_t(from)];
+      if (from < 0) continue;
+      front_.at(u, v) = f.depth.data[size_t(from)];
+      if (o.rim_extrapolate_px > 0 && !trusted(u, v)) {
+        front_.at(u, v) =
+            float(planes.DepthAt(u, v, o.rim_extrapolate_px, front_.at(u, v), o.rim_max_step_m));
+      }
     }
   // The colour of a pixel near the silhouette is that of a trusted pixel
   // nearby: the rim's own pixels mix in the background (seen: table-coloured

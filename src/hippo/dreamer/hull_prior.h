@@ -9,6 +9,7 @@
 // distances = their intersection) and meshed by marching cubes, so it is
 // closed by construction.
 #include <Eigen/Geometry>
+#include <array>
 #include <string>
 
 #include "hippo/types/frame.h"
@@ -73,6 +74,18 @@ struct HullOptions {
   // 9.9 -> 4.7, foam brick 4.0 -> 2.9, chef can 4.9 -> 3.1, occluded meat can
   // 257 -> 274 (the one worse). Larger mirror tolerances grow the boxes.
   double depth_tol_m = 0.001;
+  // Depth bound at a silhouette pixel without trusted depth (the eroded rim,
+  // holes): the plane fitted to the trusted depths within this many px,
+  // extrapolated to the pixel, at most rim_max_step_m from the nearest
+  // trusted depth (0 px: that depth itself, which lets the hull grow a lip
+  // in front of a face that recedes towards the rim). Measured on the real
+  // YCB-V frames, extent in the model's axes against models_info (worst
+  // axis), 0 -> 10 px: gelatin 13 -> 6 %, foam brick 17 -> 10 %, pitcher
+  // 9 -> 8 %, the rest unchanged; 22 single-frame cases' CD within 0.1.
+  // From 16 px the side-on mustard bottle's axis push stops short (CD 3.5
+  // -> 5.8): the window reaches across its shoulders.
+  int rim_extrapolate_px = 10;
+  double rim_max_step_m = 0.02;
   double mirror_tol_m = 0.008;
   // Occlusion-aware silhouette: outside the mask, a voxel hidden behind
   // another object (a nearer measurement above the plane) is not carved.
@@ -200,5 +213,24 @@ Mesh SymmetricHullMesh(const ViewHull& view, const HullGeometry& geometry,
 // Exact Euclidean distance transform (Felzenszwalb & Huttenlocher) of a mask:
 // signed distance in pixels to the mask boundary, negative inside.
 Image<float> SignedDistancePx(const MaskImage& mask);
+
+// Least-squares planes z = a + b u + c v through the trusted depths (mask on,
+// depth > 0) of any square window, in O(1) per window from summed-area
+// tables of the nine moments. ViewHull extrapolates the depth bound of the
+// eroded rim with it.
+class TrustedPlanes {
+ public:
+  TrustedPlanes(const DepthImage& depth, const MaskImage& trusted);
+  // The plane of the trusted pixels within r px of (u, v) (a square window),
+  // evaluated at (u, v); `fallback` when they are fewer than 6 or on a line.
+  // The result is at most max_step from `fallback`.
+  double DepthAt(int u, int v, int r, double fallback, double max_step) const;
+
+ private:
+  using Moments = std::array<double, 9>;
+  const Moments& At(int u, int v) const { return sums_[size_t(v) * w_ + u]; }
+  int w_, h_;
+  std::vector<Moments> sums_;
+};
 
 }  // namespace hippo
