@@ -258,6 +258,12 @@ TEST(HullRim, TrustedPlanesFitTheWindow) {
       }
     EXPECT_NEAR(noisy.DepthAt(u, v, 4, 0.6, 1.0), A.ldlt().solve(b)(0), 1e-6) << u << "," << v;
   }
+  // Tables over a box: the same planes for windows inside it; nothing
+  // outside it counts.
+  const TrustedPlanes boxed(depth, trusted, 10, 5, 30, 25);
+  for (const auto& [u, v] : std::vector<std::pair<int, int>>{{15, 10}, {20, 20}, {25, 12}})
+    EXPECT_NEAR(boxed.DepthAt(u, v, 4, 0.6, 1.0), noisy.DepthAt(u, v, 4, 0.6, 1.0), 1e-9);
+  EXPECT_EQ(boxed.DepthAt(2, 2, 3, 0.7, 1.0), 0.7);
 }
 
 // A box turned 35° to the view, its depth trusted only on the mask eroded

@@ -248,31 +248,40 @@ Image<float> SignedDistancePx(const MaskImage& mask) {
   return sd;
 }
 
-TrustedPlanes::TrustedPlanes(const DepthImage& depth, const MaskImage& trusted)
-    : w_(depth.width + 1), h_(depth.height + 1), sums_(size_t(w_) * h_) {
+TrustedPlanes::TrustedPlanes(const DepthImage& depth, const MaskImage& trusted, int u0, int v0,
+                             int u1, int v1)
+    : u0_(std::clamp(u0, 0, depth.width)),
+      v0_(std::clamp(v0, 0, depth.height)),
+      w_(std::max(u0_, std::min(u1, depth.width)) - u0_ + 1),
+      h_(std::max(v0_, std::min(v1, depth.height)) - v0_ + 1),
+      sums_(size_t(w_) * h_) {
   Require(trusted.SameSize(depth.width, depth.height), "hull prior",
           "trusted mask and depth differ in size");
-  for (int v = 0; v < depth.height; ++v) {
+  for (int y = 0; y + 1 < h_; ++y) {
     Moments row{};
-    for (int u = 0; u < depth.width; ++u) {
+    const int v = v0_ + y;
+    for (int x = 0; x + 1 < w_; ++x) {
+      const int u = u0_ + x;
       const double z = depth.at(u, v);
       if (trusted.at(u, v) && z > 0) {
         const std::array<double, 9> m = {
             1, double(u), double(v), double(u) * u, double(u) * v, double(v) * v, z, u * z, v * z};
         for (int k = 0; k < 9; ++k) row[k] += m[k];
       }
-      const Moments& above = At(u + 1, v);
-      Moments& here = sums_[size_t(v + 1) * w_ + u + 1];
+      const Moments& above = At(x + 1, y);
+      Moments& here = sums_[size_t(y + 1) * w_ + x + 1];
       for (int k = 0; k < 9; ++k) here[k] = above[k] + row[k];
     }
   }
 }
 
 double TrustedPlanes::DepthAt(int u, int v, int r, double fallback, double max_step) const {
-  const int u0 = std::clamp(u - r, 0, w_ - 1), v0 = std::clamp(v - r, 0, h_ - 1);
-  const int u1 = std::clamp(u + r + 1, 0, w_ - 1), v1 = std::clamp(v + r + 1, 0, h_ - 1);
+  // Table corners of the window (the table's row and column 0 are zeros).
+  const int x0 = std::clamp(u - r - u0_, 0, w_ - 1), y0 = std::clamp(v - r - v0_, 0, h_ - 1);
+  const int x1 = std::clamp(u + r + 1 - u0_, 0, w_ - 1),
+            y1 = std::clamp(v + r + 1 - v0_, 0, h_ - 1);
   Moments m;
-  for (int k = 0; k < 9; ++k) m[k] = At(u1, v1)[k] - At(u0, v1)[k] - At(u1, v0)[k] + At(u0, v0)[k];
+  for (int k = 0; k < 9; ++k) m[k] = At(x1, y1)[k] - At(x0, y1)[k] - At(x1, y0)[k] + At(x0, y0)[k];
   const double n = m[0];
   if (n < 6) return fallback;
   // Moments about (u, v): the intercept is the depth at the pixel.
@@ -309,7 +318,15 @@ ViewHull::ViewHull(const RgbdFrame& f, const MaskImage& silhouette, const MaskIm
   // front of a convex body has a convex depth, which lies behind any plane
   // fitted to it outside the points fitted, so the bound stays a
   // free-space bound.
-  const TrustedPlanes planes(f.depth, depth_mask);
+  int box_lo_u = K.width, box_lo_v = K.height, box_hi_u = 0, box_hi_v = 0;  // the silhouette's
+  for (int v = 0; v < K.height; ++v)
+    for (int u = 0; u < K.width; ++u)
+      if (sd_.at(u, v) <= o.silhouette_dilate_px)
+        box_lo_u = std::min(box_lo_u, u), box_hi_u = std::max(box_hi_u, u + 1),
+        box_lo_v = std::min(box_lo_v, v), box_hi_v = std::max(box_hi_v, v + 1);
+  const int r = o.rim_extrapolate_px;
+  const TrustedPlanes planes(f.depth, depth_mask, box_lo_u - r, box_lo_v - r, box_hi_u + r,
+                             box_hi_v + r);
   for (int v = 0; v < K.height; ++v)
     for (int u = 0; u < K.width; ++u) {
       if (sd_.at(u, v) > o.silhouette_dilate_px) continue;

@@ -220,7 +220,9 @@ Image<float> SignedDistancePx(const MaskImage& mask);
 // eroded rim with it.
 class TrustedPlanes {
  public:
-  TrustedPlanes(const DepthImage& depth, const MaskImage& trusted);
+  // Only the pixels of the box [u0, u1) x [v0, v1) count (default: all).
+  TrustedPlanes(const DepthImage& depth, const MaskImage& trusted, int u0 = 0, int v0 = 0,
+                int u1 = 1 << 30, int v1 = 1 << 30);
   // The plane of the trusted pixels within r px of (u, v) (a square window),
   // evaluated at (u, v); `fallback` when they are fewer than 6 or on a line.
   // The result is at most max_step from `fallback`.
@@ -229,7 +231,7 @@ class TrustedPlanes {
  private:
   using Moments = std::array<double, 9>;
   const Moments& At(int u, int v) const { return sums_[size_t(v) * w_ + u]; }
-  int w_, h_;
+  int u0_, v0_, w_, h_;  // the box's corner; the tables' size (box + 1)
   std::vector<Moments> sums_;
 };
 
