@@ -147,8 +147,11 @@ L.append("'vs GT OBB' = sorted mesh OBB sides / sorted OBB sides of the GT model
          "are axis-aligned in the model frame, which for the gelatin box is turned against its faces).\n")
 L.append("'stand-in' = the external stand-in prior (the GT model at unknown scale 3.7, seed 1, with noise and outliers) through "
          "the job protocol and scale recovery; 'scale err' = |recovered / 3.7 − 1|.\n")
-L.append("| im | obj | CD hull | CD raw | CD stand-in | stand-in scale err | size (mm, sorted) | hull extent (sorted) | ratios | max dev | ≤10% | GT OBB (sorted) | max dev vs GT OBB | GT-frame ratios (x,y,z) | raw max dev |")
-L.append("|---|---|---:|---:|---:|---:|---|---|---|---:|---|---|---:|---|---:|")
+L.append("The verdict '≤10%' is on the GT-frame ratios: models_info sizes are the extents along the model's own axes, "
+         "and only the GT-frame comparison measures along the same axes (it carries the GT pose's own misfit to the "
+         "real depth, a few mm). The sorted-OBB comparison is shown beside it.\n")
+L.append("| im | obj | CD hull | CD raw | CD stand-in | stand-in scale err | size (mm, sorted) | hull extent (sorted) | ratios | max dev | GT OBB (sorted) | max dev vs GT OBB | GT-frame ratios (x,y,z) | GT-frame max dev | ≤10% | raw max dev |")
+L.append("|---|---|---:|---:|---:|---:|---|---|---|---:|---|---:|---|---:|---|---:|")
 for im in ["1", "2"]:
     for g in gt[im]:
         i = g["obj_id"]; nh, nr = f"t2_{im}_{i}_hull", f"t2_{im}_{i}_raw"
@@ -161,16 +164,16 @@ for im in ["1", "2"]:
         R = np.array(row[4].split(), float).reshape(3, 3); t = np.array(row[5].split(), float)
         Rg = np.array(g["cam_R_m2c"]).reshape(3, 3); tg = np.array(g["cam_t_m2c"])
         v = (ply_vertices(f"{out}/runs/{nh}/mesh.ply") @ R.T + t - tg) @ Rg
-        rg = (v.max(0) - v.min(0)) / size
+        rg = (v.max(0) - v.min(0)) / size; devg = np.abs(rg - 1).max() * 100
         go = np.array(d["eval"]["gt_obb_extent_mm_sorted"]); devo = np.abs(e / go - 1).max() * 100
         dx = J(f"t2_{im}_{i}_external")
         ext_cd = f"{dx['eval']['chamfer_x1e3']:.2f}" if dx and "eval" in dx else f"err rc={rc(f't2_{im}_{i}_external')}"
         ext_se = f"{abs(dx['scale_s'] / 3.7 - 1) * 100:.2f}%" if dx and "eval" in dx else "—"
         L.append(f"| {im} | {i} | {d['eval']['chamfer_x1e3']:.2f} | {dr['eval']['chamfer_x1e3']:.2f} | {ext_cd} | {ext_se} | "
                  f"{'×'.join(f'{x:.0f}' for x in np.sort(size))} | {'×'.join(f'{x:.0f}' for x in e)} | "
-                 f"{' '.join(f'{x:.2f}' for x in r)} | {dev:.0f}% | {'yes' if dev <= 10 else 'NO'} | "
+                 f"{' '.join(f'{x:.2f}' for x in r)} | {dev:.0f}% | "
                  f"{'×'.join(f'{x:.0f}' for x in go)} | {devo:.0f}% | "
-                 f"{' '.join(f'{x:.2f}' for x in rg)} | {devr:.0f}% |")
+                 f"{' '.join(f'{x:.2f}' for x in rg)} | {devg:.1f}% | {'yes' if devg <= 10 else 'NO'} | {devr:.0f}% |")
 
 # 3. scale recovery
 L.append("\n## 3. Scale recovery |scale_s/s − 1| (external stand-in, 8 scales 10^(-1..1) × seeds 1..8)\n")
