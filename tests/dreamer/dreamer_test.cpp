@@ -71,7 +71,8 @@ TEST(DreamerBuiltin, DemoBoxHullBeatsRaw) {
   EXPECT_NEAR(r.mesh.GetMinBound().z(), 0.0, 0.01);
   EXPECT_NEAR(r.mesh.GetMaxBound().z(), 0.14, 0.01);  // the demo box is 14 cm tall
   EXPECT_GT(r.timings_ms.count("total"), 0u);
-  EXPECT_EQ(r.hull_back, "half_turn");  // an upright box: the half turn holds
+  // An upright box: a symmetric back, the inversion (HullOptions::invert_boxes).
+  EXPECT_EQ(r.hull_back, "inversion");
 }
 
 // An L-shaped slab (14 × 12 cm, 2.5 cm thick) lying on the table, seen from

@@ -319,6 +319,48 @@ TEST(HullRim, SeenFacesStayOnATurnedBox) {
   EXPECT_LT(with_plane, 0.7 * with_nearest);
 }
 
+// A box whose large faces stand 6 degrees off square to the table (a
+// parallelepiped: its top stays level), as the real YCB-V gelatin box's
+// large seen face stands 4 degrees off. The half turn mirrors that tilt and
+// builds a wedge; the central inversion maps each face onto its parallel
+// opposite, and the shape prior takes it.
+TEST(HullInversion, ShapePriorTakesItForASkewedBox) {
+  static const SceneFrame s = [] {
+    Mesh model = *Mesh::CreateBox(0.04, 0.09, 0.12, /*create_uv_map=*/false);
+    model.Translate(Eigen::Vector3d(-0.02, -0.045, 0));
+    for (auto& v : model.vertices_) v.x() += std::tan(6 * M_PI / 180) * (v.z() - 0.06);
+    model.Rotate(Eigen::AngleAxisd(30 * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix(),
+                 Eigen::Vector3d::Zero());
+    return test::RenderPaintedLoop16(model, {0.4, 0.5, 0.3}, {4, 3, 2}, "hull_skewed_box");
+  }();
+  DreamerOptions half;
+  half.prior.hull_back = HullBack::kHalfTurn;
+  const DreamerResult r = Dream(s.frame, s.mask, DreamerOptions()),
+                      rh = Dream(s.frame, s.mask, half);
+  ASSERT_EQ(r.status, DreamStatus::kOk) << r.message;
+  ASSERT_EQ(rh.status, DreamStatus::kOk) << rh.message;
+  const double cd = test::ChamferX1e3(r.mesh, r.cam_from_obj, s),
+               cd_half = test::ChamferX1e3(rh.mesh, rh.cam_from_obj, s);
+  std::cout << "[ measured ] skewed box frame 0: CD x1e3 " << cd << " (" << r.hull_back << "), "
+            << cd_half << " with the half turn\n";
+  EXPECT_EQ(r.hull_back, "inversion");
+  EXPECT_LT(cd, 0.7 * cd_half);
+  // The bottle's cap is not a box's: under the inversion the body's bottom
+  // lands beside the cap, off the silhouette, and the half turn stays.
+  const SceneFrame& b = Bottle();
+  const DreamerResult rb = Dream(b.frame, b.mask, DreamerOptions());
+  ASSERT_EQ(rb.status, DreamStatus::kOk) << rb.message;
+  EXPECT_EQ(rb.hull_back, "half_turn");
+  // The inversion is an involution that sends a height h to height - h.
+  HullGeometry g = TrueGeometry(s);
+  g.invert = true;
+  g.height = 0.12;
+  const Eigen::Vector3d X = g.axis_point + 0.03 * g.up + 0.01 * g.away;
+  EXPECT_NEAR((g.Image(g.Image(X)) - X).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(g.up.dot(g.Image(X) - g.axis_point), 0.09, 1e-12);
+  EXPECT_NEAR((g.Image(X) - g.axis_point - 0.09 * g.up + 0.01 * g.away).norm(), 0.0, 1e-12);
+}
+
 TEST(HullAxis, BadPushOptionsThrow) {
   HullOptions o;
   o.axis_push_step_m = 0;
@@ -332,6 +374,11 @@ TEST(HullAxis, BadPushOptionsThrow) {
   o = HullOptions();
   o.rim_extrapolate_px = -1;
   EXPECT_THROW(o.Check(), InputError);
+  o = HullOptions();
+  o.invert_slack = -0.01;
+  EXPECT_THROW(o.Check(), InputError);
+  EXPECT_EQ(HullBackFromString("inversion"), HullBack::kInversion);
+  EXPECT_THROW(HullBackFromString("upside-down"), InputError);
 }
 
 }  // namespace

@@ -27,8 +27,10 @@ void HullOptions::Check() const {
           "min_columns_kept must be in [0, 1]");
   Require(axis_push_step_m > 0 && axis_push_trigger >= 0 && axis_push_trigger <= 1 &&
               axis_push_target >= 0 && axis_push_target <= 1 && axis_push_max_outside >= 0 &&
-              axis_push_max_outside <= 1 && mirror_if_better >= 0 && mirror_if_better <= 1,
-          "hull prior", "bad axis push options (step > 0, shares and mirror_if_better in [0, 1])");
+              axis_push_max_outside <= 1 && mirror_if_better >= 0 && mirror_if_better <= 1 &&
+              invert_slack >= 0 && invert_slack <= 1,
+          "hull prior",
+          "bad axis push options (step > 0; shares, mirror_if_better, invert_slack in [0, 1])");
 }
 
 const char* ToString(HullBack b) {
@@ -37,6 +39,8 @@ const char* ToString(HullBack b) {
       return "half-turn";
     case HullBack::kMirror:
       return "mirror";
+    case HullBack::kInversion:
+      return "inversion";
     case HullBack::kColumns:
       return "columns";
     case HullBack::kAuto:
@@ -46,16 +50,23 @@ const char* ToString(HullBack b) {
 }
 
 HullBack HullBackFromString(const std::string& s) {
-  for (const HullBack b :
-       {HullBack::kHalfTurn, HullBack::kMirror, HullBack::kColumns, HullBack::kAuto})
+  for (const HullBack b : {HullBack::kHalfTurn, HullBack::kMirror, HullBack::kInversion,
+                           HullBack::kColumns, HullBack::kAuto})
     if (s == ToString(b)) return b;
-  throw InputError("hull prior: unknown back '" + s + "' (auto, half-turn, mirror, columns)");
+  throw InputError("hull prior: unknown back '" + s +
+                   "' (auto, half-turn, mirror, inversion, columns)");
 }
 
 Eigen::Matrix3d HullGeometry::Symmetry() const {
   const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  if (invert && !mirror) return -I;
   return mirror ? Eigen::Matrix3d(I - 2 * away * away.transpose())
                 : Eigen::Matrix3d(2 * up * up.transpose() - I);  // the half turn about `up`
+}
+
+Eigen::Vector3d HullGeometry::Image(const Eigen::Vector3d& X) const {
+  const Eigen::Vector3d m = Symmetry() * (X - axis_point) + axis_point;
+  return invert && !mirror ? Eigen::Vector3d(m + height * up) : m;
 }
 
 namespace {
@@ -420,12 +431,11 @@ double ViewHull::Distance(const Eigen::Vector3d& X, double depth_tol, Eigen::Vec
 SymmetryCheck CheckSymmetry(const ViewHull& view, const HullGeometry& g, const HullOptions& o) {
   Require(std::abs(g.away.norm() - 1) < 1e-6 && std::abs(g.away.dot(g.up)) < 1e-6, "hull prior",
           "HullGeometry::away must be a horizontal unit vector");
-  const Eigen::Matrix3d S = g.Symmetry();
   const auto& seen = view.seen();
   const size_t stride = std::max<size_t>(1, seen.size() / 4000);  // enough for a share
   int n = 0, in_front = 0, outside = 0;
   for (size_t i = 0; i < seen.size(); i += stride, ++n) {
-    const Eigen::Vector3d m = S * (seen[i] - g.axis_point) + g.axis_point;
+    const Eigen::Vector3d m = g.Image(seen[i]);
     Eigen::Vector3d c;
     double gap;
     if (view.Distance(m, o.mirror_tol_m, &c, &gap) <= 0) continue;
@@ -483,7 +493,6 @@ Mesh SymmetricHullMesh(const ViewHull& view, const HullGeometry& g, const HullOp
   const double voxel = side / (res - 4);
   const Eigen::Vector3d origin = 0.5 * (g.lo + g.hi) - Eigen::Vector3d::Constant(0.5 * res * voxel);
   const double trunc = 2 * voxel;
-  const Eigen::Matrix3d S = g.Symmetry();
   const double big = 10 * voxel;
   const std::vector<Eigen::Vector3d>& seen = view.seen();
   const SeenTop seen_top(seen, g, voxel);
@@ -494,6 +503,8 @@ Mesh SymmetricHullMesh(const ViewHull& view, const HullGeometry& g, const HullOp
     if (seen_radius->OutOfRound() > o.max_out_of_round) seen_radius.reset();
   }
 
+  HullGeometry upright = g;
+  upright.invert = false;
   // Both backs on the grid; the TSDF gets the chosen one.
   const size_t n = size_t(res) * res * res;
   std::vector<float> s_half(n), s_cols(n);
@@ -506,11 +517,14 @@ Mesh SymmetricHullMesh(const ViewHull& view, const HullGeometry& g, const HullOp
       for (int z = 0; z < res; ++z) {
         const size_t i = (size_t(x) * res + y) * res + z;
         const Eigen::Vector3d X = origin + voxel * Eigen::Vector3d(x + 0.5, y + 0.5, z + 0.5);
-        const Eigen::Vector3d Xm = S * (X - g.axis_point) + g.axis_point;
+        const Eigen::Vector3d Xm = g.Image(X);
         Eigen::Vector3d c1(128, 128, 128), c2 = c1;
         double gap1, gap2;
         const double seen_hull = view.Distance(X, o.depth_tol_m, &c1, &gap1);
         const double mirror = view.Distance(Xm, o.mirror_tol_m, &c2, &gap2);  // also its colour
+        // The inversion turns the back's texture upside down; a box is
+        // also symmetric under the half turn, whose image keeps it upright.
+        if (g.invert && !g.mirror) view.Distance(upright.Image(X), o.mirror_tol_m, &c2, &gap2);
         double sh = std::max(seen_hull, seen_radius ? seen_radius->Beyond(X, big) : mirror);
         double sc = std::max(seen_hull, columns(X));
         // The outermost layer is outside, so the surface always closes.

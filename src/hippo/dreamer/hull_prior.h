@@ -33,8 +33,16 @@ struct HullGeometry {
   // The half turn would throw the handle to the other side.
   bool mirror = false;
   Eigen::Vector3d away = Eigen::Vector3d::UnitZ();  // horizontal, from the camera (unit)
-  // X's symmetric image is axis_point + Symmetry() (X - axis_point).
+  // With `invert` (and neither of the above): the central inversion through
+  // the point `height`/2 above axis_point, which maps every face of a box
+  // onto the opposite one, parallel, also where the seen faces are not
+  // quite square to the plane (the half turn tilts the back the other way).
+  bool invert = false;
+  double height = 0;  // [m], for `invert`: the top's height above the plane
+  // The symmetry's linear part, and the image of X (camera frame):
+  // axis_point + Symmetry() (X - axis_point), raised by `height` for invert.
   Eigen::Matrix3d Symmetry() const;
+  Eigen::Vector3d Image(const Eigen::Vector3d& X) const;
 };
 
 // What the hull takes the unseen back to be.
@@ -47,6 +55,9 @@ enum class HullBack {
   kHalfTurn,
   // The same for the hull; the shape prior reads it as "the mirror".
   kMirror,
+  // The same for the hull; the shape prior reads it as "the central
+  // inversion" (HullGeometry::invert), for a box.
+  kInversion,
   // (c') the point lies under the observed surface: the solid between what
   // was seen and the support plane. Right for an object seen from above
   // (a banana or scissors lying flat, any box whose top is in view), where
@@ -54,10 +65,12 @@ enum class HullBack {
   kColumns,
   // kHalfTurn when its hull keeps at least min_columns_kept of the kColumns
   // hull (the symmetry agrees with what was seen), else kColumns. The shape
-  // prior chooses the symmetry from the view (HullOptions::mirror_if_better).
+  // prior chooses the symmetry from the view (HullOptions::mirror_if_better,
+  // HullOptions::invert_boxes).
   kAuto,
 };
-// "half-turn", "mirror", "columns", "auto" (the CLI's and options.json's names).
+// "half-turn", "mirror", "inversion", "columns", "auto" (the CLI's and
+// options.json's names).
 const char* ToString(HullBack b);
 HullBack HullBackFromString(const std::string& s);  // throws InputError
 
@@ -144,6 +157,27 @@ struct HullOptions {
   // 145x217x246 -> 142x165x237 mm, true 142x147x246), the orbit banana
   // 3.2 -> 1.6.
   double mirror_if_better = 0.5;
+  // A rectangular footprint (not a mirror) takes the central inversion
+  // (HullGeometry::invert) instead of the half turn when the inversion
+  // explains the view as the half turn must: after its own push at most
+  // axis_push_trigger of its images in front of the view and at most
+  // axis_push_max_outside off the silhouette, and at most invert_slack more
+  // of them contradicting the view (in front plus off) than the half turn's
+  // (a box with a narrow cap: 7.5 % against 0; the bottom's images land
+  // beside the cap). On a true box both symmetries hold. Where the seen faces stand
+  // off square to the plane (the real YCB-V gelatin box's large face, by 4
+  // degrees) the half turn mirrors the tilt into a wedge, and its images
+  // mostly land behind the object, where no check sees them. Measured (CD
+  // x1e3, frame 0): a 40x90x120 mm box skewed 0/3/6/9 degrees at three
+  // turns, 12 loop16 views: the inversion never worse, at 6 degrees
+  // 7.5/6.9/6.1 -> 3.0/2.4/1.7; of the 22 cases the 8 boxes: loop16 sugar
+  // 1.37 -> 0.80 (with noise 2.10 -> 1.52), orbit sugar 2.25 -> 1.74, orbit
+  // gelatin 3.21 -> 3.01, real gelatin 4.70 -> 3.78, real foam brick 2.75
+  // -> 2.43, orbit cracker 1.34 -> 1.39; the occluded real sugar box (37 %
+  // of its images off the silhouette) and the box skewed 9 degrees along
+  // the view (4.5 % off) keep the half turn.
+  bool invert_boxes = true;
+  double invert_slack = 0.03;
   void Check() const;
 };
 

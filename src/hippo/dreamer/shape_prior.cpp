@@ -202,24 +202,41 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
     // clearly better (HullOptions::mirror_if_better).
     const bool half_turn_fails =
         push.check.in_front > ho.axis_push_trigger || push.check.outside > ho.axis_push_max_outside;
+    auto wrong = [](const SymmetryCheck& c) { return c.in_front + c.outside; };
     if (o.hull_back == HullBack::kAuto && half_turn_fails) {
       HullGeometry m = g;
       m.mirror = true;
       const AxisPush pm = PushAxisBack(view, m, max_push, ho);
-      auto wrong = [](const SymmetryCheck& c) { return c.in_front + c.outside; };
       if (wrong(pm.check) <= ho.mirror_if_better * wrong(push.check)) g.mirror = true, push = pm;
+    }
+    // A box takes the central inversion when it explains the view as the
+    // half turn must (HullOptions::invert_boxes): it maps each seen face
+    // onto the opposite one, parallel, also where the seen faces stand a
+    // few degrees off square to the plane.
+    const bool box = res.footprint == "rect" && !g.mirror;
+    if ((o.hull_back == HullBack::kAuto && box && ho.invert_boxes) ||
+        o.hull_back == HullBack::kInversion) {
+      HullGeometry iv = g;
+      iv.invert = true;
+      iv.height = top;
+      const AxisPush pi = PushAxisBack(view, iv, max_push, ho);
+      const bool explains = pi.check.in_front <= ho.axis_push_trigger &&
+                            pi.check.outside <= ho.axis_push_max_outside &&
+                            wrong(pi.check) <= wrong(push.check) + ho.invert_slack;
+      if (o.hull_back == HullBack::kInversion || explains)
+        g.invert = true, g.height = top, push = pi;
     }
     g.axis_point = push.axis_point;
     res.axis_push_m = push.push_m;
     res.cam_from_obj.translation() = g.axis_point;
     // A pushed axis is not the centre of the fitted circle: the footprint is
-    // not that circle, so no solid of revolution about it; nor about a mirror.
-    if (push.push_m > 0 || g.mirror) g.revolution = false;
+    // not that circle, so no solid of revolution about it; nor after another
+    // symmetry was chosen.
+    if (push.push_m > 0 || g.mirror || g.invert) g.revolution = false;
     // The grid holds the seen points, their symmetric images and their feet.
     g.lo = Eigen::Vector3d::Constant(1e300), g.hi = -g.lo;
-    const Eigen::Matrix3d S = g.Symmetry();
     for (const auto& p : obs.points_) {
-      const Eigen::Vector3d m = S * (p - g.axis_point) + g.axis_point;
+      const Eigen::Vector3d m = g.Image(p);
       const Eigen::Vector3d b = p - (up.dot(p) + d) * up;  // foot on the plane
       g.lo = g.lo.cwiseMin(p).cwiseMin(m).cwiseMin(b),
       g.hi = g.hi.cwiseMax(p).cwiseMax(m).cwiseMax(b);
@@ -229,6 +246,7 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
     res.hull_back = stats.columns      ? "columns"
                     : stats.revolution ? "revolution"
                     : g.mirror         ? "mirror"
+                    : g.invert         ? "inversion"
                                        : "half_turn";
     res.cloud.points_ = res.mesh.vertices_;
     res.cloud.colors_ = res.mesh.vertex_colors_;
