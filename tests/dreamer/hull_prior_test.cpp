@@ -264,6 +264,16 @@ TEST(HullRim, TrustedPlanesFitTheWindow) {
   for (const auto& [u, v] : std::vector<std::pair<int, int>>{{15, 10}, {20, 20}, {25, 12}})
     EXPECT_NEAR(boxed.DepthAt(u, v, 4, 0.6, 1.0), noisy.DepthAt(u, v, 4, 0.6, 1.0), 1e-9);
   EXPECT_EQ(boxed.DepthAt(2, 2, 3, 0.7, 1.0), 0.7);
+  // A window across the box's edge fits the pixels inside the box only, and a
+  // box reaching off the image (as ViewHull passes) is clipped to it.
+  MaskImage inside(w, h, 1, 0);
+  for (int v = 5; v < 25; ++v)
+    for (int u = 10; u < 30; ++u) inside.at(u, v) = trusted.at(u, v);
+  const TrustedPlanes clipped(depth, inside), off_image(depth, trusted, -5, -5, 60, 50);
+  for (const auto& [u, v] : std::vector<std::pair<int, int>>{{11, 6}, {29, 24}, {10, 15}})
+    EXPECT_NEAR(boxed.DepthAt(u, v, 4, 0.6, 1.0), clipped.DepthAt(u, v, 4, 0.6, 1.0), 1e-9);
+  for (const auto& [u, v] : std::vector<std::pair<int, int>>{{0, 0}, {39, 29}, {17, 11}})
+    EXPECT_NEAR(off_image.DepthAt(u, v, 4, 0.6, 1.0), noisy.DepthAt(u, v, 4, 0.6, 1.0), 1e-9);
 }
 
 // A box turned 35° to the view, its depth trusted only on the mask eroded
@@ -290,33 +300,65 @@ TEST(HullRim, SeenFacesStayOnATurnedBox) {
   // How far the hull reaches beyond the box's seen faces [m]: the 99th
   // percentile, over the vertices nearest a face the camera sees, of their
   // distance outside that face (box frame). The unseen faces' offset is the
-  // mirror tolerance's, not the rim's.
+  // mirror tolerance's, not the rim's. And whether it carves them: the 99th
+  // percentile of the distance from points on the seen faces to the hull's
+  // nearest vertex.
   const Eigen::Matrix3d turn =
       Eigen::AngleAxisd(-35 * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   const Eigen::Vector3d half(0.03, 0.0475, 0.06), centre(0, 0, 0.06);
   const Eigen::Vector3d camera = turn * (s.cam_from_model.inverse().translation()) - centre;
-  auto beyond = [&](const HullOptions& o) {
+  auto seen_face = [&](int k, double sign) { return sign * camera[k] > half[k]; };
+  std::vector<Eigen::Vector3d> on_faces;  // box frame
+  for (int k = 0; k < 3; ++k)
+    for (const double sign : {-1.0, 1.0}) {
+      if (!seen_face(k, sign)) continue;
+      for (int i = 1; i < 20; ++i)
+        for (int j = 1; j < 20; ++j) {
+          Eigen::Vector3d q;
+          q[k] = sign * half[k];
+          q[(k + 1) % 3] = half[(k + 1) % 3] * (i / 10.0 - 1);
+          q[(k + 2) % 3] = half[(k + 2) % 3] * (j / 10.0 - 1);
+          on_faces.push_back(q);
+        }
+    }
+  auto p99 = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + v.size() * 99 / 100, v.end());
+    return v[v.size() * 99 / 100];
+  };
+  struct Reach {
+    double beyond, carved;
+  };
+  auto measure = [&](const HullOptions& o) {
     const ViewHull view(s.frame, s.mask, eroded, g, o);
     const Mesh mesh = SymmetricHullMesh(view, g, o);
-    std::vector<double> out;
+    std::vector<double> out, gap;
+    std::vector<Eigen::Vector3d> box_vertices;
     for (const auto& X : mesh.vertices_) {
       const Eigen::Vector3d q = turn * (s.cam_from_model.inverse() * X) - centre;
+      box_vertices.push_back(q);
       int k;
       (q.cwiseAbs() - half).maxCoeff(&k);  // the face the vertex is nearest
       const double sign = q[k] > 0 ? 1 : -1;
-      if (sign * camera[k] > half[k]) out.push_back(std::max(0.0, sign * q[k] - half[k]));
+      if (seen_face(k, sign)) out.push_back(std::max(0.0, sign * q[k] - half[k]));
     }
     EXPECT_GT(out.size(), 1000u);
-    std::nth_element(out.begin(), out.begin() + out.size() * 99 / 100, out.end());
-    return out[out.size() * 99 / 100];
+    for (const auto& q : on_faces) {
+      double best = 1e9;
+      for (const auto& b : box_vertices) best = std::min(best, (b - q).squaredNorm());
+      gap.push_back(std::sqrt(best));
+    }
+    return Reach{p99(out), p99(gap)};
   };
   HullOptions nearest;
   nearest.rim_extrapolate_px = 0;
-  const double with_plane = beyond(HullOptions()), with_nearest = beyond(nearest);
-  std::cout << "[ measured ] turned box, 99th percentile beyond the box: " << with_plane * 1e3
-            << " mm with the rim's plane, " << with_nearest * 1e3 << " mm with its nearest depth\n";
-  EXPECT_LT(with_plane, 0.002);
-  EXPECT_LT(with_plane, 0.7 * with_nearest);
+  const Reach with_plane = measure(HullOptions()), with_nearest = measure(nearest);
+  std::cout << "[ measured ] turned box, 99th percentile beyond the seen faces: "
+            << with_plane.beyond * 1e3 << " mm with the rim's plane, " << with_nearest.beyond * 1e3
+            << " mm with its nearest depth; seen faces to the hull: " << with_plane.carved * 1e3
+            << ", " << with_nearest.carved * 1e3 << " mm\n";
+  EXPECT_LT(with_plane.beyond, 0.002);
+  EXPECT_LT(with_plane.beyond, 0.7 * with_nearest.beyond);
+  EXPECT_LT(with_plane.carved, with_nearest.carved + 0.0005);  // the plane carves nothing off
 }
 
 // A box whose large faces stand 6 degrees off square to the table (a
@@ -350,6 +392,7 @@ TEST(HullInversion, ShapePriorTakesItForASkewedBox) {
   const SceneFrame& b = Bottle();
   const DreamerResult rb = Dream(b.frame, b.mask, DreamerOptions());
   ASSERT_EQ(rb.status, DreamStatus::kOk) << rb.message;
+  EXPECT_EQ(rb.footprint, "rect");  // so the inversion was tried
   EXPECT_EQ(rb.hull_back, "half_turn");
   // The inversion is an involution that sends a height h to height - h.
   HullGeometry g = TrueGeometry(s);

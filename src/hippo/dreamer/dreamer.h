@@ -50,7 +50,7 @@ struct DreamerResult {
   Obb partial_obb;
   double scale = 1.0;  // external: s of Eq. 1 (g_max / r_max)
   std::string
-      hull_back;  // builtin hull: "half_turn", "mirror", "revolution" or "columns" (hull_prior.h)
+      hull_back;  // builtin hull: "half_turn", "mirror", "inversion", "revolution", "columns"
   std::string footprint;   // builtin: how the axis was placed ("rect", "circle", "contour")
   double axis_push_m = 0;  // builtin hull: how far the symmetry axis was pushed back [m]
   std::map<std::string, double> timings_ms;

@@ -59,14 +59,17 @@ HullBack HullBackFromString(const std::string& s) {
 
 Eigen::Matrix3d HullGeometry::Symmetry() const {
   const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
-  if (invert && !mirror) return -I;
+  if (Inverts()) return -I;
   return mirror ? Eigen::Matrix3d(I - 2 * away * away.transpose())
                 : Eigen::Matrix3d(2 * up * up.transpose() - I);  // the half turn about `up`
 }
 
 Eigen::Vector3d HullGeometry::Image(const Eigen::Vector3d& X) const {
-  const Eigen::Vector3d m = Symmetry() * (X - axis_point) + axis_point;
-  return invert && !mirror ? Eigen::Vector3d(m + height * up) : m;
+  // Symmetry() written out: this runs twice per grid voxel.
+  const Eigen::Vector3d q = X - axis_point;
+  if (Inverts()) return axis_point + height * up - q;
+  if (mirror) return X - 2 * away.dot(q) * away;
+  return axis_point + 2 * up.dot(q) * up - q;
 }
 
 namespace {
@@ -322,22 +325,29 @@ ViewHull::ViewHull(const RgbdFrame& f, const MaskImage& silhouette, const MaskIm
   auto trusted = [&](int u, int v) { return depth_mask.at(u, v) && f.depth.at(u, v) > 0; };
   // A silhouette pixel without trusted depth (the eroded rim, holes): the
   // plane z = a + b du + c dv fitted to the trusted depths within r px,
-  // evaluated at the pixel. Copying the nearest trusted depth instead puts
-  // the bound in front of a face that recedes towards the rim (the rule at
-  // an outer contour), by its slope times the erosion: the hull then grew
-  // a lip there, 2-3 mm beyond the seen faces of the real YCB-V boxes. The
-  // front of a convex body has a convex depth, which lies behind any plane
-  // fitted to it outside the points fitted, so the bound stays a
-  // free-space bound.
-  int box_lo_u = K.width, box_lo_v = K.height, box_hi_u = 0, box_hi_v = 0;  // the silhouette's
-  for (int v = 0; v < K.height; ++v)
-    for (int u = 0; u < K.width; ++u)
-      if (sd_.at(u, v) <= o.silhouette_dilate_px)
-        box_lo_u = std::min(box_lo_u, u), box_hi_u = std::max(box_hi_u, u + 1),
-        box_lo_v = std::min(box_lo_v, v), box_hi_v = std::max(box_hi_v, v + 1);
+  // evaluated at the pixel. Copying the nearest trusted depth puts the bound
+  // in front of a face that recedes towards the rim (the rule at an outer
+  // contour), by its slope times the erosion: the hull then grew a lip
+  // there, 2-3 mm beyond the seen faces of the real YCB-V boxes. Across the
+  // rim a convex front stays behind the plane extrapolated past the fitted
+  // points, so the bound stays a free-space bound. Where the depth also
+  // curves along the rim, or inside a hole (interpolated), a convex front
+  // lies in front of the plane by its sag over the window: about 1 mm for a
+  // can of 3 cm radius at 0.5 m and r = 10, the depth tolerance. The
+  // turned-box test checks the seen faces are not carved. (Keeping the
+  // nearer of plane and nearest depth in holes grew the real foam brick
+  // 7 -> 10 % along one axis.)
   const int r = o.rim_extrapolate_px;
-  const TrustedPlanes planes(f.depth, depth_mask, box_lo_u - r, box_lo_v - r, box_hi_u + r,
-                             box_hi_v + r);
+  std::optional<TrustedPlanes> planes;
+  if (r > 0) {
+    int lo_u = K.width, lo_v = K.height, hi_u = 0, hi_v = 0;  // the silhouette's box
+    for (int v = 0; v < K.height; ++v)
+      for (int u = 0; u < K.width; ++u)
+        if (sd_.at(u, v) <= o.silhouette_dilate_px)
+          lo_u = std::min(lo_u, u), hi_u = std::max(hi_u, u + 1), lo_v = std::min(lo_v, v),
+          hi_v = std::max(hi_v, v + 1);
+    planes.emplace(f.depth, depth_mask, lo_u - r, lo_v - r, hi_u + r, hi_v + r);
+  }
   for (int v = 0; v < K.height; ++v)
     for (int u = 0; u < K.width; ++u) {
       if (sd_.at(u, v) > o.silhouette_dilate_px) continue;
@@ -356,9 +366,8 @@ ViewHull::ViewHull(const RgbdFrame& f, const MaskImage& silhouette, const MaskIm
       color_from_[size_t(v) * K.width + u] = from;
       if (from < 0) continue;
       front_.at(u, v) = f.depth.data[size_t(from)];
-      if (o.rim_extrapolate_px > 0 && !trusted(u, v)) {
-        front_.at(u, v) =
-            float(planes.DepthAt(u, v, o.rim_extrapolate_px, front_.at(u, v), o.rim_max_step_m));
+      if (planes && !trusted(u, v)) {
+        front_.at(u, v) = float(planes->DepthAt(u, v, r, front_.at(u, v), o.rim_max_step_m));
       }
     }
   // The colour of a pixel near the silhouette is that of a trusted pixel
@@ -431,6 +440,7 @@ double ViewHull::Distance(const Eigen::Vector3d& X, double depth_tol, Eigen::Vec
 SymmetryCheck CheckSymmetry(const ViewHull& view, const HullGeometry& g, const HullOptions& o) {
   Require(std::abs(g.away.norm() - 1) < 1e-6 && std::abs(g.away.dot(g.up)) < 1e-6, "hull prior",
           "HullGeometry::away must be a horizontal unit vector");
+  Require(!g.Inverts() || g.height > 0, "hull prior", "the inversion needs the top's height > 0");
   const auto& seen = view.seen();
   const size_t stride = std::max<size_t>(1, seen.size() / 4000);  // enough for a share
   int n = 0, in_front = 0, outside = 0;
@@ -488,6 +498,7 @@ AxisPush PushAxisBack(const ViewHull& view, const HullGeometry& g, double max_pu
 Mesh SymmetricHullMesh(const ViewHull& view, const HullGeometry& g, const HullOptions& o,
                        HullStats* stats) {
   o.Check();
+  Require(!g.Inverts() || g.height > 0, "hull prior", "the inversion needs the top's height > 0");
   const double side = (g.hi - g.lo).maxCoeff();
   const int res = o.resolution;
   const double voxel = side / (res - 4);
@@ -524,7 +535,8 @@ Mesh SymmetricHullMesh(const ViewHull& view, const HullGeometry& g, const HullOp
         const double mirror = view.Distance(Xm, o.mirror_tol_m, &c2, &gap2);  // also its colour
         // The inversion turns the back's texture upside down; a box is
         // also symmetric under the half turn, whose image keeps it upright.
-        if (g.invert && !g.mirror) view.Distance(upright.Image(X), o.mirror_tol_m, &c2, &gap2);
+        double gap_upright;  // the choice of colour below stays with the inversion's gap
+        if (g.Inverts()) view.Distance(upright.Image(X), o.mirror_tol_m, &c2, &gap_upright);
         double sh = std::max(seen_hull, seen_radius ? seen_radius->Beyond(X, big) : mirror);
         double sc = std::max(seen_hull, columns(X));
         // The outermost layer is outside, so the surface always closes.

@@ -3,8 +3,9 @@
 // the measured surface and inside the silhouette (the one-view visual hull,
 // i.e. not in observed free space), (b) above the support plane, and (c) the
 // same after a half turn about the vertical axis through the footprint
-// centre (or after the mirror through the vertical plane facing the camera),
-// or (c') under the observed surface (HullBack). Expressed as a
+// centre (or after the mirror through the vertical plane facing the camera,
+// or the central inversion of a box), or (c') under the observed surface
+// (HullBack). Expressed as a
 // signed-distance-like field on a grid (max of the constraints' signed
 // distances = their intersection) and meshed by marching cubes, so it is
 // closed by construction.
@@ -38,7 +39,10 @@ struct HullGeometry {
   // onto the opposite one, parallel, also where the seen faces are not
   // quite square to the plane (the half turn tilts the back the other way).
   bool invert = false;
-  double height = 0;  // [m], for `invert`: the top's height above the plane
+  // [m], for `invert`: the top's height above the plane (the shape prior
+  // takes the highest seen point). Nothing above it survives the inversion.
+  double height = 0;
+  bool Inverts() const { return invert && !mirror; }
   // The symmetry's linear part, and the image of X (camera frame):
   // axis_point + Symmetry() (X - axis_point), raised by `height` for invert.
   Eigen::Matrix3d Symmetry() const;
@@ -47,8 +51,8 @@ struct HullGeometry {
 
 // What the hull takes the unseen back to be.
 enum class HullBack {
-  // (c) as above: the symmetric image of a point (HullGeometry::Symmetry,
-  // the half turn or the mirror) must pass (a) and (b) too (or, with
+  // (c) as above: the symmetric image of a point (HullGeometry::Image: the
+  // half turn, the mirror or the inversion) must pass (a) and (b) too (or, with
   // HullGeometry::revolution, the point lies within the seen radius of the
   // axis at its height). Builds the back of what stands upright: boxes,
   // cans, bottles. The shape prior reads it as "the half turn".
@@ -211,7 +215,7 @@ class ViewHull {
   std::vector<Eigen::Vector3d> seen_;
 };
 
-// How the symmetry of `geometry` (HullGeometry::Symmetry) meets the view:
+// How the symmetry of `geometry` (HullGeometry::Image) meets the view:
 // the shares of the seen points whose images land in front of the measured
 // depth (more than mirror_tol_m) but inside the silhouette, and off the
 // silhouette or under the plane. Both 0: the symmetry explains all that was
@@ -264,7 +268,7 @@ class TrustedPlanes {
 
  private:
   using Moments = std::array<double, 9>;
-  const Moments& At(int u, int v) const { return sums_[size_t(v) * w_ + u]; }
+  const Moments& At(int x, int y) const { return sums_[size_t(y) * w_ + x]; }  // table coords
   int u0_, v0_, w_, h_;  // the box's corner; the tables' size (box + 1)
   std::vector<Moments> sums_;
 };

@@ -223,8 +223,7 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
       const bool explains = pi.check.in_front <= ho.axis_push_trigger &&
                             pi.check.outside <= ho.axis_push_max_outside &&
                             wrong(pi.check) <= wrong(push.check) + ho.invert_slack;
-      if (o.hull_back == HullBack::kInversion || explains)
-        g.invert = true, g.height = top, push = pi;
+      if (o.hull_back == HullBack::kInversion || explains) g = iv, push = pi;
     }
     g.axis_point = push.axis_point;
     res.axis_push_m = push.push_m;

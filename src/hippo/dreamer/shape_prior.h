@@ -48,7 +48,7 @@ struct ShapePriorOptions {
   // (a face seen head-on says nothing about the depth behind it).
   double min_depth_ratio = 0.5;
   // kHull: the axis may then be pushed further back, by up to this times
-  // the footprint width, until the symmetry (half turn or mirror) no longer
+  // the footprint width, until the symmetry (half turn, mirror, inversion) no longer
   // throws seen points in front of the view (PushAxisBack in hull_prior.h);
   // 0 turns the push off (the choice between half turn and mirror stays).
   double axis_push_ratio = 1.0;
@@ -69,7 +69,7 @@ struct ShapePriorResult {
   bool used_plane = false;   // false: up = image up, base at the lowest point
   bool raised_base = false;  // the object rests above the plane (see base_gap_m)
   std::string footprint;     // how the axis was placed: "contour", "rect" or "circle"
-  std::string hull_back;     // kHull: "half_turn", "mirror", "revolution" or "columns" (HullBack)
+  std::string hull_back;     // kHull: "half_turn", "mirror", "inversion", "revolution", "columns"
   int carved = 0;            // rotated points removed by the free-space test
   double axis_push_m = 0;    // kHull: how far the axis was pushed back [m]
 };
