@@ -125,10 +125,12 @@ TEST(HullMirror, OnlyTheMirrorExplainsAJugSeenSideOn) {
   EXPECT_LE(cm.in_front, o.axis_push_trigger);
   EXPECT_LE(cm.outside, 0.02);
   EXPECT_GT(ch.outside, o.axis_push_max_outside);  // the handle's image lands on empty table
-  // The symmetry matrices: a reflection (det -1) and a rotation (det +1),
-  // both involutions that keep `up`.
+  // The symmetries' linear parts, read off Image(): a reflection (det -1)
+  // and a rotation (det +1), both involutions that keep `up`.
   for (const HullGeometry* g : std::initializer_list<const HullGeometry*>{&half, &mirror}) {
-    const Eigen::Matrix3d S = g->Symmetry();
+    Eigen::Matrix3d S;
+    for (int k = 0; k < 3; ++k)
+      S.col(k) = g->Image(g->axis_point + Eigen::Vector3d::Unit(k)) - g->Image(g->axis_point);
     EXPECT_NEAR((S * S - Eigen::Matrix3d::Identity()).norm(), 0.0, 1e-12);
     EXPECT_NEAR((S * g->up - g->up).norm(), 0.0, 1e-12);
     EXPECT_NEAR(S.determinant(), g->mirror ? -1.0 : 1.0, 1e-12);

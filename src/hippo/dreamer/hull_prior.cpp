@@ -57,15 +57,8 @@ HullBack HullBackFromString(const std::string& s) {
                    "' (auto, half-turn, mirror, inversion, columns)");
 }
 
-Eigen::Matrix3d HullGeometry::Symmetry() const {
-  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
-  if (Inverts()) return -I;
-  return mirror ? Eigen::Matrix3d(I - 2 * away * away.transpose())
-                : Eigen::Matrix3d(2 * up * up.transpose() - I);  // the half turn about `up`
-}
-
 Eigen::Vector3d HullGeometry::Image(const Eigen::Vector3d& X) const {
-  // Symmetry() written out: this runs twice per grid voxel.
+  // S written out, no matrix: this runs twice per grid voxel.
   const Eigen::Vector3d q = X - axis_point;
   if (Inverts()) return axis_point + height * up - q;
   if (mirror) return X - 2 * away.dot(q) * away;

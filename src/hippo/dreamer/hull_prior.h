@@ -43,9 +43,9 @@ struct HullGeometry {
   // takes the highest seen point). Nothing above it survives the inversion.
   double height = 0;
   bool Inverts() const { return invert && !mirror; }
-  // The symmetry's linear part, and the image of X (camera frame):
-  // axis_point + Symmetry() (X - axis_point), raised by `height` for invert.
-  Eigen::Matrix3d Symmetry() const;
+  // The symmetric image of X (camera frame): axis_point + S (X - axis_point)
+  // with S the half turn 2 up upᵀ - I, the mirror I - 2 away awayᵀ, or for
+  // invert -I, raised by `height`.
   Eigen::Vector3d Image(const Eigen::Vector3d& X) const;
 };
 
