@@ -17,8 +17,9 @@ find_package(PNG REQUIRED)
 find_package(Threads REQUIRED)
 find_package(OpenMP REQUIRED)  # the register hypotheses and the tracker's crop loops
 
-# Core library: one folder per pipeline stage under src/hippo/.
+# Core library: one folder per pipeline stage under src/hippo/ (layers: README "Code map").
 file(GLOB HIPPO_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/hippo/*/*.cpp)
+list(FILTER HIPPO_SOURCES EXCLUDE REGEX "/src/hippo/testing/")
 add_library(hippo_core ${HIPPO_SOURCES})
 target_include_directories(hippo_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
 # PIC: the Python module links the same library.
@@ -27,22 +28,33 @@ target_link_libraries(hippo_core PUBLIC Eigen3::Eigen Open3D::Open3D nlohmann_js
                                         PRIVATE PNG::PNG Threads::Threads OpenMP::OpenMP_CXX)
 target_compile_options(hippo_core PRIVATE -Wall -Wextra)
 
+# Fixtures and baselines (the stand-in prior, the Open3D registration and ICP
+# baselines): linked by the tests and the CLI's bench and stand-in commands,
+# never by hippo_core or the Python module.
+file(GLOB HIPPO_TESTING_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/hippo/testing/*.cpp)
+add_library(hippo_testing STATIC ${HIPPO_TESTING_SOURCES})
+target_link_libraries(hippo_testing PUBLIC hippo_core)
+target_compile_options(hippo_testing PRIVATE -Wall -Wextra)
+
 # CLI: a thin table of subcommands over the library.
 file(GLOB HIPPO_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/hippo/*.cpp)
 add_executable(hippo ${HIPPO_APP_SOURCES})
-target_link_libraries(hippo PRIVATE hippo_core CLI11::CLI11)
+target_link_libraries(hippo PRIVATE hippo_core hippo_testing CLI11::CLI11)
 target_compile_options(hippo PRIVATE -Wall -Wextra)
 
 enable_testing()
 find_package(GTest REQUIRED)
 file(GLOB_RECURSE HIPPO_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
 add_executable(hippo_tests ${HIPPO_TEST_SOURCES})
-target_link_libraries(hippo_tests PRIVATE hippo_core GTest::gtest GTest::gtest_main)
+target_link_libraries(hippo_tests PRIVATE hippo_core hippo_testing GTest::gtest GTest::gtest_main)
 target_compile_definitions(hippo_tests PRIVATE HIPPO_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                                HIPPO_CLI_PATH="$<TARGET_FILE:hippo>")
 add_dependencies(hippo_tests hippo)
 include(GoogleTest)
 gtest_discover_tests(hippo_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+# The layering of src/hippo/ (README "Code map"): a stage includes only its own
+# headers and lower layers.
+add_test(NAME layering COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check_layers.sh ${CMAKE_SOURCE_DIR}/src/hippo)
 
 # Python module `hippo` (Debian's pybind11, for /usr/bin/python3), in build/python/.
 set(PYTHON_EXECUTABLE /usr/bin/python3)
@@ -50,7 +62,8 @@ set(Python_EXECUTABLE /usr/bin/python3)
 find_package(pybind11 CONFIG QUIET)
 if(pybind11_FOUND)
   # NO_EXTRAS: no LTO (a serial LTO link of the whole library costs minutes on 2 cores).
-  pybind11_add_module(hippo_python NO_EXTRAS ${CMAKE_SOURCE_DIR}/python/hippo_module.cpp)
+  file(GLOB HIPPO_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/python/*.cpp)
+  pybind11_add_module(hippo_python NO_EXTRAS ${HIPPO_PYTHON_SOURCES})
   set_target_properties(hippo_python PROPERTIES OUTPUT_NAME hippo LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
   target_link_libraries(hippo_python PRIVATE hippo_core)
   add_test(NAME python_tests COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/python/tests)

@@ -11,11 +11,12 @@
 #include "hippo/dreamer/dreamer.h"
 #include "hippo/eval/sequence_eval.h"
 #include "hippo/track/crop_render.h"
+#include "hippo/testing/icp_baseline.h"
 #include "hippo/track/sequence.h"
 #include "hippo/io/bop.h"
 #include "hippo/io/mesh_io.h"
 #include "hippo/synth/procedural.h"
-#include "hippo/synth/rasterizer.h"
+#include "hippo/geometry/rasterizer.h"
 #include "hippo/synth/synth.h"
 #include "hippo/synth/trajectory.h"
 

@@ -8,7 +8,7 @@
 #include "hippo/io/bop.h"
 #include "hippo/io/mesh_io.h"
 #include "hippo/track/register.h"
-#include "hippo/track/register_baseline.h"
+#include "hippo/testing/register_baseline.h"
 #include "hippo/util/error.h"
 #include "hippo/util/files.h"
 #include "hippo/util/stats.h"
@@ -67,13 +67,13 @@ void AddBenchRegister(CLI::App* bench) {
         const double adds = err.Adds(r.cam_from_obj, g.cam_from_model) * 1e3;
         const double adds_b = err.Adds(b.cam_from_obj, g.cam_from_model) * 1e3;
         ours_ms.push_back(Median(reg)), base_ms.push_back(Median(base));
-        ours_ok += r.valid && adds < 10, base_ok += b.valid && adds_b < 10;
+        ours_ok += r.ok() && adds < 10, base_ok += b.ok() && adds_b < 10;
         objects.push_back({{"im_id", im},
                            {"obj_id", g.obj_id},
                            {"hippo",
                             {{"adds_mm", adds},
                              {"score", r.fit.score},
-                             {"status", r.status},
+                             {"status", ToString(r.status)},
                              {"register_ms", Median(reg)},
                              {"coarse_ms", Median(coarse)},
                              {"fine_ms", Median(fine)},

@@ -95,7 +95,7 @@ void AddBenchUpdate(CLI::App* bench) {
       const UpdateResult r = UpdateMesh(prior, kfs, uo);
       const double ours = MsSince(t0);
       nlohmann::json row = {{"points", n}, {"hippo_ms", ours}, {"hippo_steps_ms", r.timings_ms},
-                            {"hippo_ok", r.ok}};
+                            {"hippo_ok", r.ok()}};
       if (a->baseline) {
         // Open3D 0.16: FarthestPointDownSample, KDTreeFlann nearest search, Poisson depth 8.
         auto t = Clock::now();
@@ -185,7 +185,7 @@ void AddBenchUpdate(CLI::App* bench) {
           RefineOptions ro;
           ro.iterations = 10;
           const RefineResult rr = refiner->Refine(f, poses.back(), &mask, ro);
-          if (rr.valid) pose = rr.cam_from_obj;
+          if (rr.has_pose()) pose = rr.cam_from_obj;
           const Eigen::AngleAxisd err((pose.linear() * GtRelative(l.scene, id, d.cam_from_obj).linear().transpose()));
           rot_err_max = std::max(rot_err_max, err.angle() * 180 / M_PI);
         }
@@ -201,9 +201,9 @@ void AddBenchUpdate(CLI::App* bench) {
         const UpdateResult u = UpdateMesh(prior, kfs, uo);
         row["update_ms"] = MsSince(tu);
         ms += keyframe_ms + MsSince(tu);
-        if (u.ok) value = cd(u.mesh);
+        if (u.ok()) value = cd(u.mesh);
         last = u.mesh;
-        row["ok"] = u.ok;
+        row["ok"] = u.ok();
         row["measured_points"] = u.measured_points;
         row["prior_kept"] = u.prior_kept;
         if (refiner) refiner = std::make_unique<Refiner>(u.mesh, RefineOptions());

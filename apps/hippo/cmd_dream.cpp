@@ -12,6 +12,7 @@
 #include "hippo/io/image_io.h"
 #include "hippo/io/mesh_io.h"
 #include "hippo/io/results_csv.h"
+#include "hippo/segment/segment.h"
 #include "hippo/util/error.h"
 #include "hippo/util/files.h"
 #include "hippo/util/json_file.h"
@@ -22,7 +23,7 @@ namespace {
 
 struct DreamArgs {
   std::string scene, mask = "gt", prior = "builtin", prior_cmd, variant = "hull";
-  std::string mesher = "sdf", out, model, prompt, axis = "best", hull_back = "auto";
+  std::string mesher = "sdf", out, model, prompt, axis = "best", hull_back = "auto", config;
   int im_id = 0, obj_id = 1;
   bool no_sor = false, eval = false, sor_mean = false;
   DreamerOptions o;
@@ -54,7 +55,7 @@ MaskImage ChooseMask(const BopScene& scene, const RgbdFrame& frame, const std::s
       p.pixel = Eigen::Vector2i(u, v);
     }
     const TabletopResult t = SegmentTabletop(frame, p);
-    Require(t.status == SegmentStatus::kOk, "tabletop segmentation", ToString(t.status));
+    Require(t.ok(), "tabletop segmentation", ToString(t.status));
     return t.mask;
   }
   MaskImage m = ReadMaskImage(how);
@@ -88,7 +89,7 @@ void AddDream(CLI::App& app) {
   cmd->add_option("--hull-back", a->hull_back,
                   "hull's unseen back: auto | half-turn | mirror | inversion | columns")
       ->check(CLI::IsMember({"auto", "half-turn", "mirror", "inversion", "columns"}));
-  cmd->add_option("--axis-push-ratio", a->o.prior.axis_push_ratio,
+  cmd->add_option("--axis-push-ratio", a->o.prior.hull.axis_push_ratio,
                   "hull: push the axis back up to this x footprint width (0: off)")
       ->capture_default_str();
   cmd->add_flag("--no-sor", a->no_sor, "skip the SOR filter (Eq. 2)");
@@ -98,19 +99,19 @@ void AddDream(CLI::App& app) {
                 "classic SOR (mean neighbour distance) instead of Eq. 2");
   cmd->add_flag("--eval", a->eval, "report Chamfer against the GT model (needs GT pose)");
   cmd->add_option("--model", a->model, "GT model for --eval (default: the scene's models/)");
+  AddDreamerConfig(cmd, &a->config);
   cmd->add_option("--out", a->out, "output folder")->required();
   cmd->callback([a] {
     DreamerOptions o = a->o;
-    o.backend = a->prior;
+    o.backend = PriorBackendFromString(a->prior);
     o.sor.enabled = !a->no_sor;
     if (a->sor_mean) o.sor.mode = SorMode::kMeanDistance;
     o.prior.variant = PriorVariantFromString(a->variant);
-    o.prior.axis = a->axis == "fit"       ? AxisMethod::kFit
-                   : a->axis == "contour" ? AxisMethod::kContour
-                                          : AxisMethod::kBest;
-    o.prior.hull_back = HullBackFromString(a->hull_back);
-    o.meshing.method = a->mesher == "poisson" ? MeshMethod::kPoisson : MeshMethod::kSdf;
+    o.prior.axis = AxisMethodFromString(a->axis);
+    o.prior.hull.back = HullBackFromString(a->hull_back);
+    o.meshing.method = MeshMethodFromString(a->mesher);
     o.external.command = SplitWords(a->prior_cmd);
+    o = WithDreamerConfig(o, a->config);
     o.Check();
     const BopScene scene = BopScene::Open(a->scene);
     const RgbdFrame frame = scene.LoadFrame(a->im_id);
@@ -122,8 +123,8 @@ void AddDream(CLI::App& app) {
                         {"timings_ms", r.timings_ms},
                         {"measured_points", r.partial.points_.size()},
                         {"prior_points", r.prior.points_.size()},
-                        {"hull_back", r.hull_back},
-                        {"footprint", r.footprint},
+                        {"hull_back", ToString(r.hull_back)},
+                        {"footprint", ToString(r.footprint)},
                         {"axis_push_mm", r.axis_push_m * 1e3},
                         {"scale_s", r.scale}};
     if (!r.ok()) {
@@ -154,7 +155,7 @@ void AddDream(CLI::App& app) {
       Eigen::Vector3d gt_obb = ComputeObb(gt.vertices_).extent * 1e3;
       std::sort(gt_obb.data(), gt_obb.data() + 3);
       j["eval"] = {{"chamfer_x1e3", m.chamfer_x1e3},
-                   {"mean_sym_dist_mm", m.mean_sym_dist_mm},
+                   {"mean_sym_dist_mm", m.mean_sym_dist_m * 1e3},
                    {"fscore_5mm", m.fscore},
                    {"gt_obb_extent_mm_sorted", {gt_obb[0], gt_obb[1], gt_obb[2]}}};
     }

@@ -79,7 +79,7 @@ void AddEval(CLI::App& app) {
           if (r.im_id != im_id || r.obj_id != ma->obj_id) continue;
           for (const BopGt& g : list) {
             if (g.obj_id != ma->obj_id) continue;
-            pred = TransformedCopy(pred, GtFromPred(g.cam_from_model, r.cam_from_model));
+            pred = TransformedCopy(pred, GtFromPred(g.cam_from_model, r.cam_from_obj));
             done = true;
             break;
           }
@@ -90,7 +90,7 @@ void AddEval(CLI::App& app) {
       Require(done, ma->results, "no result matches a GT frame of object " + std::to_string(ma->obj_id));
     }
     const MeshMetrics m = CompareMeshes(pred, gt, ma->o);
-    nlohmann::json j = {{"chamfer_x1e3", m.chamfer_x1e3}, {"mean_sym_dist_mm", m.mean_sym_dist_mm},
+    nlohmann::json j = {{"chamfer_x1e3", m.chamfer_x1e3}, {"mean_sym_dist_mm", m.mean_sym_dist_m * 1e3},
                         {"fscore_5mm", m.fscore},          {"precision", m.precision},
                         {"recall", m.recall}};
     std::cout << j.dump(1) << "\n";

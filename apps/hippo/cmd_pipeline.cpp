@@ -60,8 +60,8 @@ int RunTrackToDir(const std::string& scene_dir, RunSceneOptions o, const std::st
     if (s.contains(k)) brief[k] = s[k];
   brief["out"] = out_dir;
   std::cout << brief.dump(1) << "\n";
-  if (run.status == "ok") return 0;
-  if (run.status == "partial") return 4;
+  if (run.status == RunStatus::kOk) return 0;
+  if (run.status == RunStatus::kPartial) return 4;
   return 3;
 }
 
@@ -69,7 +69,7 @@ void AddTrack(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "track", "dreamer + tracking + mesh updates over a BOP scene (the whole pipeline)");
   struct Args {
-    std::string scene, out, model, prior = "builtin", mode = "carve";
+    std::string scene, out, model, prior = "builtin", mode = "carve", mask = "gt", config;
     std::vector<std::string> prior_cmd;
     RunSceneOptions o;
     OutputOptions oo;
@@ -78,7 +78,7 @@ void AddTrack(CLI::App& app) {
   auto a = std::make_shared<Args>();
   cmd->add_option("--scene", a->scene, "BOP scene folder")->required();
   cmd->add_option("--obj-id", a->o.obj_id, "object id (dataset masks, GT)")->capture_default_str();
-  cmd->add_option("--mask", a->o.mask, "gt (mask_visib) | tabletop | folder of <im_id:06d>.png")
+  cmd->add_option("--mask", a->mask, "gt (mask_visib) | tabletop | folder of <im_id:06d>.png")
       ->capture_default_str();
   cmd->add_option("--prior", a->prior, "builtin | external")
       ->check(CLI::IsMember({"builtin", "external"}));
@@ -109,10 +109,13 @@ void AddTrack(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--quiet", a->quiet, "no progress bar");
   cmd->add_flag("!--no-report", a->oo.report, "skip report/");
+  AddDreamerConfig(cmd, &a->config);
   cmd->add_option("--out", a->out, "output folder")->required();
   cmd->callback([a] {
-    a->o.pipeline.dreamer.backend = a->prior;
+    a->o.SetMask(a->mask);
+    a->o.pipeline.dreamer.backend = PriorBackendFromString(a->prior);
     a->o.pipeline.dreamer.external.command = a->prior_cmd;
+    a->o.pipeline.dreamer = WithDreamerConfig(a->o.pipeline.dreamer, a->config);
     a->o.pipeline.update.mode = ReplaceModeFromString(a->mode);
     a->o.pipeline.updates = !a->no_update;
     Require(a->prior != "external" || !a->prior_cmd.empty(), "--prior-cmd",

@@ -1,7 +1,7 @@
 // `hippo standin-prior`: the weight-free stand-in for an external learned
 // prior (DESIGN.md §3), used as --prior-cmd in tests and benchmarks.
 #include "commands.h"
-#include "hippo/dreamer/standin_prior.h"
+#include "hippo/testing/standin_prior.h"
 #include "hippo/io/bop.h"
 #include "hippo/io/mesh_io.h"
 #include "hippo/util/error.h"

@@ -57,10 +57,12 @@ void AddTrackOnly(CLI::App& app) {
                         {"median_ms", Median(r.ms)},
                         {"fps", 1000.0 / std::max(1e-9, Median(r.ms))},
                         {"eval", e.ToJson()},
-                        {"lost_frames", std::count(r.status.begin(), r.status.end(), "lost")}};
+                        {"lost_frames", std::count(r.status.begin(), r.status.end(), TrackStatus::kLost)}};
     StagedDir out(a->out);
     WriteResultsCsv(out.path() / "poses.csv", r.poses);
-    WriteJsonFile(out.path() / "timings.json", {{"per_frame_ms", r.ms}, {"status", r.status}});
+    std::vector<std::string> status;
+    for (const TrackStatus s : r.status) status.push_back(ToString(s));
+    WriteJsonFile(out.path() / "timings.json", {{"per_frame_ms", r.ms}, {"status", status}});
     WriteJsonFile(out.path() / "options.json", {{"obj_id", a->o.obj_id},
                                                 {"iterations", a->o.tracker.refine.iterations},
                                                 {"crop", a->o.tracker.refine.crop.size},

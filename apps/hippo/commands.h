@@ -26,6 +26,12 @@ int RunTrackToDir(const std::string& scene_dir, RunSceneOptions options, const s
                   const std::string& out_dir, const OutputOptions& output, bool quiet, const nlohmann::json& extra);
 
 
+// `--dreamer-config FILE.json`: a patch of options.json's "dreamer" block
+// (DreamerOptions::ToJson()), applied after the flags; an empty path returns
+// `o` unchanged. Errors name the file and the key.
+void AddDreamerConfig(CLI::App* cmd, std::string* path);
+DreamerOptions WithDreamerConfig(const DreamerOptions& o, const std::string& path);
+
 // Thrown by a subcommand to end with a given exit code after printing its
 // own result (e.g. 3: ran, but produced no result; the status says why).
 struct ExitCode {

@@ -103,7 +103,7 @@ def test_bad_mask_pose_and_mesh(scene):
     # A good call: refining from the GT pose stays there.
     r = hippo.refine(model["vertices"], model["faces"], model["colors"], frame, pose,
                      track_sequence.read_mask(scene, 0, gt, 1))
-    assert r.valid and np.linalg.norm(r.cam_from_obj[:3, 3] - pose[:3, 3]) < 0.005
+    assert r.has_pose and np.linalg.norm(r.cam_from_obj[:3, 3] - pose[:3, 3]) < 0.005
 
 
 def test_refiner_built_once_gives_the_functions_results(scene):
@@ -115,10 +115,10 @@ def test_refiner_built_once_gives_the_functions_results(scene):
     refiner = hippo.Refiner(model["vertices"], model["faces"], model["colors"])
     a = refiner.refine(frame, pose, mask)
     b = hippo.refine(model["vertices"], model["faces"], model["colors"], frame, pose, mask)
-    assert a.valid and np.array_equal(a.cam_from_obj, b.cam_from_obj)
+    assert a.has_pose and np.array_equal(a.cam_from_obj, b.cam_from_obj)
     g = refiner.register(frame, mask)
     h = hippo.register(model["vertices"], model["faces"], model["colors"], frame, mask)
-    assert g.valid and np.array_equal(g.cam_from_obj, h.cam_from_obj)
+    assert g.ok and np.array_equal(g.cam_from_obj, h.cam_from_obj)
     points = np.ascontiguousarray(model["vertices"][::10])
     assert hippo.adds(points, g.cam_from_obj, pose) < 0.01  # registered from scratch
     with pytest.raises(ValueError, match="faces"):
@@ -178,3 +178,17 @@ def test_metrics():
     assert abs(hippo.add(pts, S, T) - 0.05) < 1e-12
     assert hippo.adds(pts, S, T) <= hippo.add(pts, S, T)
     assert hippo.voc_auc([0.0] * 10, 10) == pytest.approx(100.0)
+
+
+def test_every_hull_option_reaches_the_dreamer():
+    import json
+    o = hippo.DreamerOptions()
+    o.prior.hull.occlusion_aware = True
+    o.prior.hull.back = hippo.HullBack.columns
+    j = json.loads(o.to_json())
+    assert j["prior"]["hull"]["occlusion_aware"] is True
+    assert j["prior"]["hull"]["back"] == "columns"
+    p = o.patched('{"prior": {"hull": {"mirror_tol_m": 0.004}}}')
+    assert p.prior.hull.mirror_tol_m == 0.004 and p.prior.hull.occlusion_aware
+    with pytest.raises(ValueError, match="unknown option 'prior.hul'"):
+        o.patched('{"prior": {"hul": {}}}')

@@ -113,12 +113,6 @@ TEST(Cli, MissingMeshFileNamesIt) {
   EXPECT_NE(r.out.find("/nonexistent/"), std::string::npos) << r.out;
 }
 
-}  // namespace
-}  // namespace hippo
-
-namespace hippo {
-namespace {
-
 // The README's main job: renders its own sequence and runs the whole pipeline.
 TEST(Cli, DemoRunsThePipelineOnItsOwnSequence) {
   const fs::path dir = test::TempDir("cli_demo") / "demo";
@@ -134,12 +128,6 @@ TEST(Cli, DemoRunsThePipelineOnItsOwnSequence) {
     EXPECT_TRUE(fs::exists(dir / "track" / f)) << f;
   EXPECT_EQ(ReadResultsCsv(dir / "track" / "poses.csv").size(), 60u);
 }
-
-}  // namespace
-}  // namespace hippo
-
-namespace hippo {
-namespace {
 
 // A 40-frame noisy orbit of the demo object, rendered once per process.
 const fs::path& TrackScene() {

@@ -14,9 +14,10 @@
 #include "../cli_runner.h"
 #include "../test_data.h"
 #include "dreamer_test_util.h"
-#include "hippo/eval/surface_sampling.h"
+#include "hippo/geometry/surface_sampling.h"
 #include "hippo/io/image_io.h"
 #include "hippo/util/error.h"
+#include "hippo/util/json_file.h"
 
 namespace hippo {
 namespace {
@@ -41,7 +42,7 @@ double PartialCloudChamfer(const PointCloud& partial, const SceneFrame& s) {
 TEST(DreamerBuiltin, DemoBoxHullBeatsRaw) {
   const SceneFrame& s = test::DemoLoop16();
   const DreamerOptions o;
-  ASSERT_EQ(o.backend, "builtin");
+  ASSERT_EQ(o.backend, PriorBackend::kBuiltin);
   ASSERT_EQ(o.prior.variant, PriorVariant::kHull);
   const DreamerResult r = Dream(s.frame, s.mask, o);
   ASSERT_EQ(r.status, DreamStatus::kOk) << r.message;
@@ -72,7 +73,7 @@ TEST(DreamerBuiltin, DemoBoxHullBeatsRaw) {
   EXPECT_NEAR(r.mesh.GetMaxBound().z(), 0.14, 0.01);  // the demo box is 14 cm tall
   EXPECT_GT(r.timings_ms.count("total"), 0u);
   // An upright box: a symmetric back, the inversion (HullOptions::invert_boxes).
-  EXPECT_EQ(r.hull_back, "inversion");
+  EXPECT_STREQ(ToString(r.hull_back), "inversion");
 }
 
 // An L-shaped slab (14 × 12 cm, 2.5 cm thick) lying on the table, seen from
@@ -90,14 +91,14 @@ TEST(DreamerBuiltin, FlatAsymmetricObjectTakesTheColumnsBack) {
   const DreamerResult r = Dream(s.frame, s.mask, DreamerOptions());
   ASSERT_EQ(r.status, DreamStatus::kOk) << r.message;
   DreamerOptions half;
-  half.prior.hull_back = HullBack::kHalfTurn;
+  half.prior.hull.back = HullBack::kHalfTurn;
   const DreamerResult rh = Dream(s.frame, s.mask, half);
   ASSERT_EQ(rh.status, DreamStatus::kOk) << rh.message;
   const double cd = ChamferX1e3(r.mesh, r.cam_from_obj, s),
                cd_half = ChamferX1e3(rh.mesh, rh.cam_from_obj, s);
-  std::cout << "[ measured ] flat L slab frame 0: CD x1e3 " << cd << " (" << r.hull_back << "), "
+  std::cout << "[ measured ] flat L slab frame 0: CD x1e3 " << cd << " (" << ToString(r.hull_back) << "), "
             << cd_half << " with the half turn\n";
-  EXPECT_EQ(r.hull_back, "columns");
+  EXPECT_STREQ(ToString(r.hull_back), "columns");
   EXPECT_TRUE(Closed(r.mesh));
   EXPECT_LT(cd, 0.5 * cd_half);
 }
@@ -136,7 +137,7 @@ TEST(DreamerBuiltinYcb, SideOnMustardBottleBeatsBundleSdf) {
   const DreamerResult r = Dream(s.frame, s.mask, DreamerOptions());
   ASSERT_EQ(r.status, DreamStatus::kOk) << r.message;
   DreamerOptions unpushed;
-  unpushed.prior.axis_push_ratio = 0;
+  unpushed.prior.hull.axis_push_ratio = 0;
   const DreamerResult ru = Dream(s.frame, s.mask, unpushed);
   ASSERT_EQ(ru.status, DreamStatus::kOk) << ru.message;
   const double cd = ChamferX1e3(r.mesh, r.cam_from_obj, s),
@@ -185,7 +186,7 @@ TEST(DreamerBuiltin, CanPriorIsRound) {
   const double cd = ChamferX1e3(r.mesh, r.cam_from_obj, s);
   std::cout << "[ measured ] can frame 0: radius " << r_lo * 1e3 << "-" << r_hi * 1e3
             << " mm (true 35), CD x1e3 " << cd << "\n";
-  EXPECT_EQ(r.hull_back, "revolution");
+  EXPECT_STREQ(ToString(r.hull_back), "revolution");
   EXPECT_LT(r_hi - r_lo, 0.0025);
   EXPECT_NEAR(0.5 * (r_lo + r_hi), 0.035, 0.003);
   EXPECT_LT(cd, 5.0);
@@ -268,12 +269,46 @@ TEST(DreamerInput, BadIntrinsicsThrow) {
 
 TEST(DreamerInput, BadOptionsThrow) {
   const SceneFrame& s = test::DemoLoop16();
+  test::ExpectInputErrorContaining([] { PriorBackendFromString("wonder3d"); },
+                                   {"backend", "'wonder3d'", "builtin, external, callback"});
   DreamerOptions o;
-  o.backend = "wonder3d";
+  o.backend = PriorBackend::kCallback;  // no callback
   EXPECT_THROW(Dream(s.frame, s.mask, o), InputError);
   o = DreamerOptions();
-  o.backend = "external";  // no command
+  o.backend = PriorBackend::kExternal;  // no command
   EXPECT_THROW(Dream(s.frame, s.mask, o), InputError);
+}
+
+// options.json's "dreamer" block reaches every hull option, and a patch of it
+// (--dreamer-config) sets them; bad keys, types and values name the file.
+TEST(DreamerOptionsJson, PatchReachesHullOptionsAndRoundTrips) {
+  const DreamerOptions d;
+  const nlohmann::json j = d.ToJson();
+  EXPECT_EQ(d.Patched(j, "same.json").ToJson(), j);
+  EXPECT_EQ(j["prior"]["hull"]["back"], "auto");
+  EXPECT_EQ(j["backend"], "builtin");
+  ASSERT_TRUE(j["prior"]["hull"].contains("occlusion_aware"));
+  const DreamerOptions p = d.Patched(
+      {{"prior", {{"hull", {{"occlusion_aware", true}, {"back", "columns"}, {"mirror_tol_m", 0.004}}}}},
+       {"meshing", {{"method", "poisson"}}}},
+      "cfg.json");
+  EXPECT_TRUE(p.prior.hull.occlusion_aware);
+  EXPECT_EQ(p.prior.hull.back, HullBack::kColumns);
+  EXPECT_DOUBLE_EQ(p.prior.hull.mirror_tol_m, 0.004);
+  EXPECT_EQ(p.meshing.method, MeshMethod::kPoisson);
+  EXPECT_EQ(p.prior.hull.resolution, d.prior.hull.resolution);  // untouched keys keep their values
+  test::ExpectInputErrorContaining(
+      [&] { d.Patched({{"prior", {{"hull", {{"occlusion_awar", true}}}}}}, "cfg.json"); },
+      {"cfg.json", "unknown option 'prior.hull.occlusion_awar'"});
+  test::ExpectInputErrorContaining([&] { d.Patched({{"min_points", "many"}}, "cfg.json"); },
+                                   {"cfg.json"});
+  test::ExpectInputErrorContaining(
+      [&] { d.Patched({{"prior", {{"hull", {{"back", "sideways"}}}}}}, "cfg.json"); },
+      {"cfg.json", "'sideways'"});
+  test::ExpectInputErrorContaining([&] { d.Patched({{"min_points", 3}}, "cfg.json"); },
+                                   {"cfg.json", "min_points"});
+  test::ExpectInputErrorContaining([&] { d.Patched(nlohmann::json::array(), "cfg.json"); },
+                                   {"cfg.json", "object"});
 }
 
 // ---- CLI ----
@@ -320,6 +355,27 @@ TEST(DreamerCli, DreamWithEvalWritesOutputs) {
   EXPECT_GT(m.triangles_.size(), 100u);
   // mesh.ply is in mm on disk, metres after reading: the demo box is 14 cm tall.
   EXPECT_NEAR(m.GetMaxBound().z() - m.GetMinBound().z(), 0.14, 0.015);
+}
+
+// --dreamer-config reaches a hull option no flag sets; a misspelt key is
+// exit 2 naming the file and the key, and writes nothing.
+TEST(DreamerCli, DreamerConfigSetsHullOptionsAndRejectsUnknownKeys) {
+  const SceneFrame& s = test::DemoLoop16();
+  const fs::path dir = test::TempDir("dreamer_cli_config");
+  WriteJsonFile(dir / "cfg.json", {{"prior", {{"hull", {{"back", "columns"}, {"occlusion_aware", true}}}}}});
+  const CliRun r = Hippo("dream --scene " + s.dir.string() + " --im-id 0 --dreamer-config " +
+                         (dir / "cfg.json").string() + " --out " + (dir / "out").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(ParseJson(r.out).value("hull_back", ""), "columns") << r.out;
+  const nlohmann::json o = ReadJsonFile(dir / "out" / "options.json");
+  EXPECT_EQ(o["prior"]["hull"]["occlusion_aware"], true) << o.dump();
+  WriteJsonFile(dir / "bad.json", {{"prior", {{"hull", {{"occlusion", true}}}}}});
+  const CliRun bad = test::Hippo("dream --scene " + s.dir.string() + " --im-id 0 --dreamer-config " +
+                                 (dir / "bad.json").string() + " --out " + (dir / "bad").string());
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_NE(bad.out.find("bad.json"), std::string::npos) << bad.out;
+  EXPECT_NE(bad.out.find("prior.hull.occlusion"), std::string::npos) << bad.out;
+  EXPECT_FALSE(fs::exists(dir / "bad"));
 }
 
 }  // namespace

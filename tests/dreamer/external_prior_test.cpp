@@ -39,7 +39,7 @@ class ExternalPriorTest : public ::testing::Test {
 
   static DreamerResult Run(const std::vector<std::string>& cmd, double timeout_s = 20) {
     DreamerOptions o;
-    o.backend = "external";
+    o.backend = PriorBackend::kExternal;
     o.external.command = cmd;
     o.external.timeout_s = timeout_s;
     DreamerResult r;
@@ -96,7 +96,7 @@ TEST_F(ExternalPriorTest, NoOutput) {
 
 TEST_F(ExternalPriorTest, EmptyCommandIsInputError) {
   DreamerOptions o;
-  o.backend = "external";
+  o.backend = PriorBackend::kExternal;
   EXPECT_THROW(Dream(*frame_, *mask_, o), InputError);
   o.external.command = {"true"};
   o.external.timeout_s = 0;

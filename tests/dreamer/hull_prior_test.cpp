@@ -12,6 +12,8 @@
 #include <random>
 
 #include "dreamer_test_util.h"
+#include "hippo/geometry/distance_transform.h"
+#include "hippo/geometry/trusted_planes.h"
 #include "hippo/dreamer/dreamer.h"
 #include "hippo/io/mesh_io.h"
 #include "hippo/util/error.h"
@@ -205,18 +207,18 @@ TEST(HullMirror, ShapePriorTakesTheMirrorForAPitcherSeenSideOn) {
   const DreamerResult r = Dream(s.frame, s.mask, DreamerOptions());
   ASSERT_EQ(r.status, DreamStatus::kOk) << r.message;
   DreamerOptions half, columns;
-  half.prior.hull_back = HullBack::kHalfTurn;
-  columns.prior.hull_back = HullBack::kColumns;
+  half.prior.hull.back = HullBack::kHalfTurn;
+  columns.prior.hull.back = HullBack::kColumns;
   const DreamerResult rh = Dream(s.frame, s.mask, half), rc = Dream(s.frame, s.mask, columns);
   ASSERT_EQ(rh.status, DreamStatus::kOk) << rh.message;
   ASSERT_EQ(rc.status, DreamStatus::kOk) << rc.message;
   const double cd = test::ChamferX1e3(r.mesh, r.cam_from_obj, s),
                cd_half = test::ChamferX1e3(rh.mesh, rh.cam_from_obj, s),
                cd_columns = test::ChamferX1e3(rc.mesh, rc.cam_from_obj, s);
-  std::cout << "[ measured ] pitcher frame 0: CD x1e3 " << cd << " (" << r.hull_back
+  std::cout << "[ measured ] pitcher frame 0: CD x1e3 " << cd << " (" << ToString(r.hull_back)
             << ", axis pushed " << r.axis_push_m * 1e3 << " mm), " << cd_half
             << " with the half turn, " << cd_columns << " with the columns\n";
-  EXPECT_EQ(r.hull_back, "mirror");
+  EXPECT_STREQ(ToString(r.hull_back), "mirror");
   EXPECT_LT(cd, 10.0);
   EXPECT_LT(cd, 0.2 * cd_half);
   EXPECT_LT(cd, cd_columns);
@@ -378,24 +380,24 @@ TEST(HullInversion, ShapePriorTakesItForASkewedBox) {
     return test::RenderPaintedLoop16(model, {0.4, 0.5, 0.3}, {4, 3, 2}, "hull_skewed_box");
   }();
   DreamerOptions half;
-  half.prior.hull_back = HullBack::kHalfTurn;
+  half.prior.hull.back = HullBack::kHalfTurn;
   const DreamerResult r = Dream(s.frame, s.mask, DreamerOptions()),
                       rh = Dream(s.frame, s.mask, half);
   ASSERT_EQ(r.status, DreamStatus::kOk) << r.message;
   ASSERT_EQ(rh.status, DreamStatus::kOk) << rh.message;
   const double cd = test::ChamferX1e3(r.mesh, r.cam_from_obj, s),
                cd_half = test::ChamferX1e3(rh.mesh, rh.cam_from_obj, s);
-  std::cout << "[ measured ] skewed box frame 0: CD x1e3 " << cd << " (" << r.hull_back << "), "
+  std::cout << "[ measured ] skewed box frame 0: CD x1e3 " << cd << " (" << ToString(r.hull_back) << "), "
             << cd_half << " with the half turn\n";
-  EXPECT_EQ(r.hull_back, "inversion");
+  EXPECT_STREQ(ToString(r.hull_back), "inversion");
   EXPECT_LT(cd, 0.7 * cd_half);
   // The bottle's cap is not a box's: under the inversion the body's bottom
   // lands beside the cap, off the silhouette, and the half turn stays.
   const SceneFrame& b = Bottle();
   const DreamerResult rb = Dream(b.frame, b.mask, DreamerOptions());
   ASSERT_EQ(rb.status, DreamStatus::kOk) << rb.message;
-  EXPECT_EQ(rb.footprint, "rect");  // so the inversion was tried
-  EXPECT_EQ(rb.hull_back, "half_turn");
+  EXPECT_EQ(rb.footprint, Footprint::kRect);  // so the inversion was tried
+  EXPECT_STREQ(ToString(rb.hull_back), "half_turn");
   // The inversion is an involution that sends a height h to height - h.
   HullGeometry g = TrueGeometry(s);
   g.invert = true;

@@ -16,7 +16,7 @@ using test::SceneFrame;
 
 DreamerOptions StandinOptions(const SceneFrame& s, double scale, int seed) {
   DreamerOptions o;
-  o.backend = "external";
+  o.backend = PriorBackend::kExternal;
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.17g", scale);
   o.external.command = {HIPPO_CLI_PATH, "standin-prior", "--scene", s.dir.string(), "--im-id", "0",
@@ -58,12 +58,6 @@ TEST(ScaleRecovery, SugarBoxStandinScalesWithinTwoPercent) {
     EXPECT_LT(std::abs(side_err), 0.02) << "scale " << scale;
   }
 }
-
-}  // namespace
-}  // namespace hippo
-
-namespace hippo {
-namespace {
 
 // The similarity-fit alternative (Umeyama on pixel pairs, then
 // point-to-plane ICP) recovers the scale as well.

@@ -13,7 +13,7 @@
 #include <open3d/t/geometry/RaycastingScene.h>
 #include <open3d/t/geometry/TriangleMesh.h>
 
-#include "hippo/eval/surface_sampling.h"
+#include "hippo/geometry/surface_sampling.h"
 #include "hippo/util/error.h"
 
 namespace hippo {
@@ -129,7 +129,7 @@ TEST(ChamferTest, SphereAgainstScaledSphereMatchesAnalyticValue) {
   const MeshMetrics m = CompareMeshes(*pred, *gt);
   EXPECT_NEAR(m.chamfer_x1e3, 20.0, 1.0);  // 5 %
   EXPECT_GT(m.chamfer_x1e3, 19.9);         // bias can only be positive (up to faceting)
-  EXPECT_NEAR(m.mean_sym_dist_mm, 10.0, 0.5);  // 0.1 r = 10 mm in metres
+  EXPECT_NEAR(m.mean_sym_dist_m, 0.010, 0.0005);  // 0.1 r = 10 mm
   EXPECT_LT(m.fscore, 0.01);                   // nothing within 5 mm of a 10 mm gap
 
   // The normalisation makes the CD scale-invariant: the same shapes 3x larger give the same CD.
@@ -146,7 +146,7 @@ TEST(ChamferTest, IdenticalMeshesGiveNearZeroAndFullFscore) {
   const MeshMetrics m = CompareMeshes(*gt, *gt);
   EXPECT_GT(m.chamfer_x1e3, 0.0);  // samples really are independent
   EXPECT_LT(m.chamfer_x1e3, 1.0);
-  EXPECT_LT(m.mean_sym_dist_mm, 1.0);
+  EXPECT_LT(m.mean_sym_dist_m, 0.001);
   EXPECT_EQ(m.precision, 1.0);
   EXPECT_EQ(m.recall, 1.0);
   EXPECT_EQ(m.fscore, 1.0);
@@ -178,7 +178,7 @@ TEST(MeshMetricsTest, MatchesOpen3dPointCloudDistance) {
     return c / d.size();
   };
   const double mean_pred_m = mean(d_pred, 1.0, 1), mean_gt_m = mean(d_gt, 1.0, 1);
-  EXPECT_NEAR(m.mean_sym_dist_mm / 1e3, 0.5 * (mean_pred_m + mean_gt_m), 1e-9);
+  EXPECT_NEAR(m.mean_sym_dist_m, 0.5 * (mean_pred_m + mean_gt_m), 1e-9);
   EXPECT_NEAR(m.chamfer_x1e3,
               1e3 * (mean(d_pred, 1.0 / s.radius, 2) + mean(d_gt, 1.0 / s.radius, 2)), 1e-9);
   EXPECT_DOUBLE_EQ(m.precision, within(d_pred));

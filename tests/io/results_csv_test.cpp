@@ -29,7 +29,7 @@ TEST(ResultsCsv, RoundTripsExactly) {
     EXPECT_EQ(out[i].im_id, in[i].im_id);
     EXPECT_EQ(out[i].obj_id, 5);
     EXPECT_DOUBLE_EQ(out[i].score, in[i].score);
-    EXPECT_NEAR((out[i].cam_from_model.matrix() - in[i].cam_from_model.matrix()).norm(), 0, 1e-12);
+    EXPECT_NEAR((out[i].cam_from_obj.matrix() - in[i].cam_from_obj.matrix()).norm(), 0, 1e-12);
   }
 }
 
@@ -60,7 +60,7 @@ TEST(ResultsCsv, WrongFieldCountAndMissingFile) {
 TEST(ResultsCsv, NonFinitePoseIsNotWritten) {
   const auto dir = test::TempDir("csv_nan");
   PoseResult r;
-  r.cam_from_model.translation().x() = std::nan("");
+  r.cam_from_obj.translation().x() = std::nan("");
   EXPECT_THROW(WriteResultsCsv(dir / "r.csv", {r}), InputError);
   EXPECT_FALSE(std::filesystem::exists(dir / "r.csv"));
 }

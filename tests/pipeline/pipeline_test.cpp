@@ -34,7 +34,7 @@ TEST(Pipeline, TracksAndUpdatesAnOrbit) {
   // frame in one loaded ctest -j2 run (mesh_version 0 there).
   o.camera_fps = 30;
   const RunSceneResult r = RunScene(scene, o);
-  EXPECT_EQ(r.status, "ok") << r.message;
+  EXPECT_EQ(r.status, RunStatus::kOk) << r.message;
   ASSERT_EQ(r.poses.size(), 90u);
   int keyframes = 0;
   for (const auto& f : r.frames) keyframes += f.result.keyframe;
@@ -58,7 +58,7 @@ TEST(Pipeline, ReproducibleSwaps) {
   const RunSceneResult a = RunScene(scene, o), b = RunScene(scene, o);
   ASSERT_EQ(a.poses.size(), b.poses.size());
   for (size_t i = 0; i < a.poses.size(); ++i)
-    ASSERT_TRUE(a.poses[i].cam_from_model.matrix() == b.poses[i].cam_from_model.matrix()) << i;
+    ASSERT_TRUE(a.poses[i].cam_from_obj.matrix() == b.poses[i].cam_from_obj.matrix()) << i;
   ASSERT_EQ(a.versions.size(), b.versions.size());
   for (size_t i = 1; i < a.versions.size(); ++i)
     EXPECT_EQ(a.versions[i].swapped_frame, a.versions[i].started_frame + 5);
@@ -70,7 +70,7 @@ TEST(Pipeline, AsyncSwapsNeverWait) {
   RunSceneOptions o;
   o.pipeline.swap_after_frames = -1;
   const RunSceneResult r = RunScene(scene, o);
-  EXPECT_EQ(r.status, "ok");
+  EXPECT_EQ(r.status, RunStatus::kOk);
   // wait_ms then only times taking a finished result: microseconds, unless
   // the OS preempts the thread in that window (seen once under ctest -j2 with
   // the tracker's and the update's threads on 2 cores). A real wait would be
@@ -89,7 +89,7 @@ TEST(Pipeline, ObjectNeverSeenIsAStatus) {
   RunSceneOptions o;
   o.obj_id = 77;  // not in the scene
   const RunSceneResult r = RunScene(scene, o);
-  EXPECT_EQ(r.status, "object_never_seen");
+  EXPECT_EQ(r.status, RunStatus::kObjectNeverSeen);
   EXPECT_TRUE(r.poses.empty());
 }
 
@@ -102,7 +102,7 @@ TEST(Pipeline, CameraRatePacesTheReplay) {
   // A lower bound only (sleep_until never wakes early): frame n is not taken
   // before n / 200 s.
   EXPECT_GE(MsSince(t), 1000.0 * (scene.ImageIds().size() - 1) / o.camera_fps);
-  EXPECT_EQ(r.status, "ok");
+  EXPECT_EQ(r.status, RunStatus::kOk);
   RunSceneOptions bad;
   bad.camera_fps = -1;
   test::ExpectInputErrorContaining([&] { bad.Check(); }, {"camera_fps"});

@@ -11,7 +11,7 @@
 #include "../test_data.h"
 #include "hippo/io/bop.h"
 #include "hippo/io/mesh_io.h"
-#include "hippo/synth/rasterizer.h"
+#include "hippo/geometry/rasterizer.h"
 #include "synth_test_util.h"
 
 namespace hippo {

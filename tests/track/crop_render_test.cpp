@@ -10,7 +10,7 @@
 #include "../test_data.h"
 #include "hippo/io/mesh_io.h"
 #include "hippo/synth/procedural.h"
-#include "hippo/synth/rasterizer.h"
+#include "hippo/geometry/rasterizer.h"
 #include "hippo/synth/trajectory.h"
 #include "hippo/track/crop.h"
 #include "hippo/util/error.h"

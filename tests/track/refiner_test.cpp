@@ -76,7 +76,7 @@ double MeanAddAfterRefine(bool noise, int iterations, double* worst_mm, bool dem
     const Eigen::Isometry3d gt = scene.gt().at(k)[0].cam_from_model;
     const MaskImage mask = scene.LoadMask(k, 0, true);  // the segmenter's job in the pipeline
     const RefineResult r = refiner.Refine(f, Perturb(gt, refiner.center(), 10, 0.02, &rng), &mask);
-    EXPECT_TRUE(r.valid) << r.status;
+    EXPECT_TRUE(r.ok()) << ToString(r.status);
     const double add = err.Add(r.cam_from_obj, gt) * 1e3;
     sum += add;
     *worst_mm = std::max(*worst_mm, add);
@@ -127,7 +127,7 @@ TEST(TrackRefiner, TracksAnOrbitFromTheFirstGtPose) {
             << ", ADD-S AUC " << e.adds_auc << "\n";
   EXPECT_GT(e.add_auc, 95.0);
   EXPECT_GT(e.adds_auc, 95.0);
-  for (const auto& st : r.status) EXPECT_NE(st, "lost");
+  for (const TrackStatus st : r.status) EXPECT_NE(st, TrackStatus::kLost);
 }
 
 // Largest rotation error [deg] over a tracked sequence.
@@ -135,7 +135,7 @@ double MaxRotationErrorDeg(const BopScene& scene, const SequenceResult& r) {
   double worst = 0;
   for (const PoseResult& p : r.poses) {
     const Eigen::Isometry3d gt = scene.gt().at(p.im_id)[0].cam_from_model;
-    const Eigen::AngleAxisd e(gt.linear().transpose() * p.cam_from_model.linear());
+    const Eigen::AngleAxisd e(gt.linear().transpose() * p.cam_from_obj.linear());
     worst = std::max(worst, e.angle() * 180 / M_PI);
   }
   return worst;
@@ -174,15 +174,16 @@ TEST(TrackRefiner, BadInputIsAStatusOrAnError) {
   // A pose with NaN.
   Eigen::Isometry3d nan_pose = gt;
   nan_pose.translation().x() = std::nan("");
-  EXPECT_EQ(refiner.Refine(f, nan_pose).status, "pose_not_finite");
+  EXPECT_EQ(refiner.Refine(f, nan_pose).status, RefineStatus::kPoseNotFinite);
   // The object behind the camera: no crop.
   Eigen::Isometry3d behind = gt;
   behind.translation().z() = -1;
-  EXPECT_FALSE(refiner.Refine(f, behind).valid);
+  EXPECT_FALSE(refiner.Refine(f, behind).has_pose());
   // Far off to the side: the crop is outside the image.
   Eigen::Isometry3d aside = gt;
   aside.translation().x() += 5;
-  EXPECT_EQ(refiner.Refine(f, aside).status, "crop_outside_image");
+  EXPECT_EQ(refiner.Refine(f, aside).status, RefineStatus::kCropOutsideImage);
+  EXPECT_FALSE(refiner.Refine(f, aside).has_pose());
   // All-zero depth: valid call, nothing to fit, score 0, pose unchanged.
   std::fill(f.depth.data.begin(), f.depth.data.end(), 0.f);
   const RefineResult r = refiner.Refine(f, gt);
@@ -193,12 +194,6 @@ TEST(TrackRefiner, BadInputIsAStatusOrAnError) {
   no_faces.triangles_.clear();
   EXPECT_THROW(Refiner(no_faces, RefineOptions{}), InputError);
 }
-
-}  // namespace
-}  // namespace hippo
-
-namespace hippo {
-namespace {
 
 // Occluded for 10 frames (a board in front of the object, no mask), then
 // visible again: the tracker declares the track lost and re-registers from
@@ -262,8 +257,8 @@ double MeanAddOfDemoTrack(const std::string& trajectory, int frames, bool consta
   double sum = 0;
   *worst_orthonormality = 0;
   for (const PoseResult& p : r.poses) {
-    sum += err.Add(p.cam_from_model, scene.gt().at(p.im_id)[0].cam_from_model) * 1e3;
-    const Eigen::Matrix3d R = p.cam_from_model.linear();
+    sum += err.Add(p.cam_from_obj, scene.gt().at(p.im_id)[0].cam_from_model) * 1e3;
+    const Eigen::Matrix3d R = p.cam_from_obj.linear();
     *worst_orthonormality =
         std::max(*worst_orthonormality, (R.transpose() * R - Eigen::Matrix3d::Identity()).norm());
   }
@@ -294,12 +289,6 @@ TEST(TrackTracker, ConstantVelocityCostsNothingOnAShakingHand) {
             << " mm without the constant-velocity guess\n";
   EXPECT_LT(with, 1.1 * without);
 }
-
-}  // namespace
-}  // namespace hippo
-
-namespace hippo {
-namespace {
 
 // Max rotation error [deg] over a noisy orbit of the tomato soup can.
 double MaxRotationErrorOnCan(bool color, const std::filesystem::path& dir) {

@@ -12,7 +12,7 @@
 #include "hippo/io/bop.h"
 #include "hippo/io/mesh_io.h"
 #include "hippo/synth/procedural.h"
-#include "hippo/synth/rasterizer.h"
+#include "hippo/geometry/rasterizer.h"
 
 namespace hippo {
 namespace {
@@ -39,7 +39,7 @@ int RegisterRandomRotations(const Mesh& model, int trials, unsigned seed) {
     RgbdFrame f;
     f.camera = K, f.color = rr.color, f.depth = rr.depth;
     const RegisterResult r = Register(refiner, f, raster.Coverage(0));
-    EXPECT_TRUE(r.valid) << r.status;
+    EXPECT_TRUE(r.ok()) << ToString(r.status);
     const double adds = err.Adds(r.cam_from_obj, gt);
     ok += adds < 0.01;
     std::cout << "[ measured ] trial " << t << ": ADD-S " << adds * 1e3 << " mm, score "
@@ -93,15 +93,10 @@ TEST(TrackRegister, EmptyMaskIsAStatus) {
   f.camera.cy = 24;
   f.depth = DepthImage(64, 48, 1, 0.5f);
   const RegisterResult r = Register(refiner, f, MaskImage(64, 48, 1, 0));
-  EXPECT_FALSE(r.valid);
-  EXPECT_EQ(r.status, "empty_mask");
+  EXPECT_FALSE(r.ok());
+  EXPECT_EQ(r.status, RegisterStatus::kEmptyMask);
+  EXPECT_STREQ(ToString(r.status), "empty_mask");
 }
-
-}  // namespace
-}  // namespace hippo
-
-namespace hippo {
-namespace {
 
 // The hypotheses run on all threads; each lands in its own slot, so the
 // result must not depend on the thread count.
@@ -124,7 +119,7 @@ TEST(TrackRegister, SameResultOnOneAndTwoThreads) {
   omp_set_num_threads(2);
   const RegisterResult two = Register(refiner, f, raster.Coverage(0));
   omp_set_num_threads(threads);
-  ASSERT_TRUE(one.valid && two.valid);
+  ASSERT_TRUE(one.ok() && two.ok());
   EXPECT_EQ(one.cam_from_obj.matrix(), two.cam_from_obj.matrix());
   EXPECT_EQ(one.fit.score, two.fit.score);
 }

@@ -129,12 +129,6 @@ TEST(FarthestPointSample, EdgeCases) {
   }
 }
 
-}  // namespace
-}  // namespace hippo
-
-namespace hippo {
-namespace {
-
 // Keyframe k of a loop16 scene in the dreamer's object frame (GT relative pose).
 Eigen::Isometry3d GtRelative(const BopScene& s, int k, const Eigen::Isometry3d& cam0_from_obj) {
   return s.gt().at(k)[0].cam_from_model * s.gt().at(0)[0].cam_from_model.inverse() * cam0_from_obj;
@@ -162,7 +156,7 @@ TEST(MeshUpdate, ChamferDoesNotGrowWithFrames) {
             scene.LoadFrame(id), scene.LoadMask(id, 0), GtRelative(scene, id, d.cam_from_obj), id, o)));
       }
       const UpdateResult u = UpdateMesh(prior, kfs, o);
-      ASSERT_TRUE(u.ok) << u.status;
+      ASSERT_TRUE(u.ok()) << ToString(u.status);
       EXPECT_GT(u.measured_points, 1000u);
       const double cd = test::ChamferX1e3(u.mesh, d.cam_from_obj, s);
       // 5 %: the sampling noise of a 30k-sample Chamfer distance is ≈ 2–3 %.
@@ -187,7 +181,7 @@ TEST(MeshUpdate, FpsCapsTheMeasuredPoints) {
   for (int id : {0, 4}) kfs.push_back(std::make_shared<const Keyframe>(MakeKeyframe(
       scene.LoadFrame(id), scene.LoadMask(id, 0), GtRelative(scene, id, d.cam_from_obj), id, o)));
   const UpdateResult u = UpdateMesh(prior, kfs, o);
-  ASSERT_TRUE(u.ok);
+  ASSERT_TRUE(u.ok());
   EXPECT_GT(u.measured_points, 2000u);
   EXPECT_EQ(u.sampled_points, 2000u);
   // Measured points registered into the object frame lie on the GT surface
@@ -207,8 +201,9 @@ TEST(MeshUpdate, NoPointsIsAStatus) {
   prior.points_ = {Eigen::Vector3d::Zero()};
   prior.normals_ = {Eigen::Vector3d::UnitZ()};
   const UpdateResult u = UpdateMesh(prior, {}, UpdateOptions());
-  EXPECT_FALSE(u.ok);
-  EXPECT_EQ(u.status, "no_measured_points");
+  EXPECT_FALSE(u.ok());
+  EXPECT_EQ(u.status, UpdateStatus::kNoMeasuredPoints);
+  EXPECT_STREQ(ToString(u.status), "no_measured_points");
   UpdateOptions bad;
   bad.max_points = 5;
   test::ExpectInputErrorContaining([&] { bad.Check(); }, {"update", "max_points"});

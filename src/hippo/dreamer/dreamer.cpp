@@ -2,74 +2,31 @@
 
 #include <chrono>
 
+#include "hippo/geometry/plane.h"
+#include "hippo/util/enum_names.h"
 #include "hippo/util/error.h"
 
 namespace hippo {
 
-const char* ToString(DreamStatus s) {
-  switch (s) {
-    case DreamStatus::kOk:
-      return "ok";
-    case DreamStatus::kEmptyMask:
-      return "empty_mask";
-    case DreamStatus::kNoDepth:
-      return "no_valid_depth_in_mask";
-    case DreamStatus::kTooFewPoints:
-      return "too_few_points";
-    case DreamStatus::kPriorFailed:
-      return "prior_failed";
-    case DreamStatus::kMeshingFailed:
-      return "meshing_failed";
-  }
-  return "?";
-}
+HIPPO_ENUM_NAMES(DreamStatus, "dream status", {DreamStatus::kOk, "ok"},
+                 {DreamStatus::kEmptyMask, "empty_mask"},
+                 {DreamStatus::kNoDepth, "no_valid_depth_in_mask"},
+                 {DreamStatus::kTooFewPoints, "too_few_points"},
+                 {DreamStatus::kPriorFailed, "prior_failed"},
+                 {DreamStatus::kMeshingFailed, "meshing_failed"})
+HIPPO_ENUM_NAMES(PriorBackend, "dreamer: backend", {PriorBackend::kBuiltin, "builtin"},
+                 {PriorBackend::kExternal, "external"}, {PriorBackend::kCallback, "callback"})
 
 void DreamerOptions::Check() const {
-  Require(backend == "builtin" || backend == "external" || backend == "callback", "dreamer",
-          "backend must be builtin, external or callback, got '" + backend + "'");
-  Require(backend != "callback" || bool(prior_callback), "dreamer",
+  Require(backend != PriorBackend::kCallback || bool(prior_callback), "dreamer",
           "backend callback needs a prior_callback");
   cleanup.Check();
   sor.Check();
   prior.Check();
-  if (backend == "external") external.Check();
+  if (backend == PriorBackend::kExternal) external.Check();
   scale.Check();
   meshing.Check();
   Require(min_points >= 20, "dreamer", "min_points must be >= 20");
-}
-
-nlohmann::json DreamerOptions::ToJson() const {
-  return {{"backend", backend},
-          {"cleanup",
-           {{"erode_px", cleanup.erode_px},
-            {"outlier_mad", cleanup.outlier_mad},
-            {"outlier_min_m", cleanup.outlier_min_m}}},
-          {"sor",
-           {{"enabled", sor.enabled},
-            {"neighbours", sor.neighbours},
-            {"k", sor.k},
-            {"robust_sigma", sor.robust_sigma}}},
-          {"prior",
-           {{"variant", ToString(prior.variant)},
-            {"axis", prior.axis == AxisMethod::kContour ? "contour"
-                     : prior.axis == AxisMethod::kFit   ? "fit"
-                                                        : "best"},
-            {"hull_back", ToString(prior.hull_back)},
-            {"hull_resolution", prior.hull_resolution},
-            {"axis_push_ratio", prior.axis_push_ratio},
-            {"min_depth_ratio", prior.min_depth_ratio},
-            {"free_space_tol_m", prior.free_space_tol_m},
-            {"bottom_spacing_m", prior.bottom_spacing_m}}},
-          {"external", {{"command", external.command}, {"timeout_s", external.timeout_s}}},
-          {"scale",
-           {{"method", scale.method == AlignMethod::kObbIcp ? "obb-icp" : "similarity"},
-            {"obb", scale.obb == ObbMethod::kPca ? "pca" : "min-volume"},
-            {"icp_max_dist_m", scale.icp_max_dist_m}}},
-          {"meshing",
-           {{"method", meshing.method == MeshMethod::kSdf ? "sdf" : "poisson"},
-            {"resolution", meshing.resolution},
-            {"poisson_depth", meshing.poisson_depth}}},
-          {"min_points", min_points}};
 }
 
 namespace {
@@ -126,7 +83,7 @@ DreamerResult Dream(const RgbdFrame& frame, const MaskImage& mask, const Dreamer
   timer.Lap("obb");
 
   Mesh prior_mesh;
-  if (o.backend == "builtin") {
+  if (o.backend == PriorBackend::kBuiltin) {
     const auto plane = EstimateSupportPlane(frame, mask);
     timer.Lap("support_plane");
     ShapePriorResult sp = BuildShapePrior(r.partial, frame, mask, clean, plane, o.prior);
@@ -141,7 +98,7 @@ DreamerResult Dream(const RgbdFrame& frame, const MaskImage& mask, const Dreamer
   } else {
     ExternalPrior ext;
     try {
-      ext = o.backend == "callback" ? o.prior_callback(frame, mask)
+      ext = o.backend == PriorBackend::kCallback ? o.prior_callback(frame, mask)
                                     : RunExternalPrior(frame, mask, o.external);
     } catch (const std::exception& e) {  // InputError, or an error raised in a callback
       return Fail(r, DreamStatus::kPriorFailed, e.what());

@@ -8,12 +8,12 @@
 #include <string>
 #include <vector>
 
-#include "hippo/dreamer/cloud_ops.h"
+#include "hippo/geometry/cloud_ops.h"
 #include "hippo/dreamer/external_prior.h"
-#include "hippo/dreamer/mesher.h"
+#include "hippo/geometry/mesher.h"
 #include "hippo/dreamer/scale.h"
 #include "hippo/dreamer/shape_prior.h"
-#include "hippo/segment/segment.h"
+#include "hippo/geometry/masks.h"
 
 namespace hippo {
 
@@ -22,8 +22,17 @@ namespace hippo {
 // view's points, camera frame, any scale. Throw InputError on failure.
 using PriorCallback = std::function<ExternalPrior(const RgbdFrame& frame, const MaskImage& mask)>;
 
+// Where the complete object comes from.
+enum class PriorBackend {
+  kBuiltin,   // the weight-free shape prior (shape_prior.h)
+  kExternal,  // an image-to-3D command through the job protocol (DESIGN.md §3)
+  kCallback,  // an in-process model (PriorCallback, e.g. from Python)
+};
+const char* ToString(PriorBackend b);  // "builtin", "external", "callback"
+PriorBackend PriorBackendFromString(const std::string& s);
+
 struct DreamerOptions {
-  std::string backend = "builtin";  // builtin | external | callback
+  PriorBackend backend = PriorBackend::kBuiltin;
   MaskCleanupOptions cleanup;
   SorOptions sor;
   ShapePriorOptions prior;        // builtin backend
@@ -33,11 +42,17 @@ struct DreamerOptions {
   MeshingOptions meshing;
   int min_points = 100;  // fewer measured points: status kTooFewPoints
   void Check() const;
+  // Every field but prior_callback, by its C++ name (options.json's "dreamer").
   nlohmann::json ToJson() const;
+  // These options with the keys of `patch` (a subset of ToJson()'s, at any
+  // depth) replaced; throws InputError naming `where` and the key on an
+  // unknown key, a wrong type or a bad value.
+  DreamerOptions Patched(const nlohmann::json& patch, const std::string& where) const;
 };
 
 enum class DreamStatus { kOk, kEmptyMask, kNoDepth, kTooFewPoints, kPriorFailed, kMeshingFailed };
 const char* ToString(DreamStatus s);
+DreamStatus DreamStatusFromString(const std::string& s);
 
 struct DreamerResult {
   DreamStatus status = DreamStatus::kOk;
@@ -49,9 +64,8 @@ struct DreamerResult {
   PointCloud prior;    // complete cloud, camera frame
   Obb partial_obb;
   double scale = 1.0;  // external: s of Eq. 1 (g_max / r_max)
-  std::string
-      hull_back;  // builtin hull: "half_turn", "mirror", "inversion", "revolution", "columns"
-  std::string footprint;   // builtin: how the axis was placed ("rect", "circle", "contour")
+  BuiltBack hull_back = BuiltBack::kNone;  // builtin hull: the back that was built
+  Footprint footprint = Footprint::kNone;  // builtin: how the axis was placed
   double axis_push_m = 0;  // builtin hull: how far the symmetry axis was pushed back [m]
   std::map<std::string, double> timings_ms;
   bool ok() const { return status == DreamStatus::kOk; }

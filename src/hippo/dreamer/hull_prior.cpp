@@ -8,8 +8,11 @@
 #include <limits>
 #include <optional>
 
-#include "hippo/dreamer/cloud_ops.h"
-#include "hippo/dreamer/mesher.h"
+#include "hippo/geometry/cloud_ops.h"
+#include "hippo/geometry/distance_transform.h"
+#include "hippo/geometry/mesher.h"
+#include "hippo/geometry/trusted_planes.h"
+#include "hippo/util/enum_names.h"
 #include "hippo/util/error.h"
 #include "hippo/util/parallel.h"
 
@@ -31,31 +34,17 @@ void HullOptions::Check() const {
               invert_slack >= 0 && invert_slack <= 1,
           "hull prior",
           "bad axis push options (step > 0; shares, mirror_if_better, invert_slack in [0, 1])");
+  Require(axis_push_ratio >= 0 && axis_push_ratio <= 4, "hull prior",
+          "axis_push_ratio must be in [0, 4]");
 }
 
-const char* ToString(HullBack b) {
-  switch (b) {
-    case HullBack::kHalfTurn:
-      return "half-turn";
-    case HullBack::kMirror:
-      return "mirror";
-    case HullBack::kInversion:
-      return "inversion";
-    case HullBack::kColumns:
-      return "columns";
-    case HullBack::kAuto:
-      return "auto";
-  }
-  return "?";
-}
-
-HullBack HullBackFromString(const std::string& s) {
-  for (const HullBack b : {HullBack::kHalfTurn, HullBack::kMirror, HullBack::kInversion,
-                           HullBack::kColumns, HullBack::kAuto})
-    if (s == ToString(b)) return b;
-  throw InputError("hull prior: unknown back '" + s +
-                   "' (auto, half-turn, mirror, inversion, columns)");
-}
+HIPPO_ENUM_NAMES(HullBack, "hull prior: back", {HullBack::kAuto, "auto"},
+                 {HullBack::kHalfTurn, "half-turn"}, {HullBack::kMirror, "mirror"},
+                 {HullBack::kInversion, "inversion"}, {HullBack::kColumns, "columns"})
+HIPPO_ENUM_NAMES(BuiltBack, "hull prior: built back", {BuiltBack::kNone, ""},
+                 {BuiltBack::kHalfTurn, "half_turn"}, {BuiltBack::kMirror, "mirror"},
+                 {BuiltBack::kInversion, "inversion"}, {BuiltBack::kRevolution, "revolution"},
+                 {BuiltBack::kColumns, "columns"})
 
 Eigen::Vector3d HullGeometry::Image(const Eigen::Vector3d& X) const {
   // S written out, no matrix: this runs twice per grid voxel.
@@ -66,73 +55,6 @@ Eigen::Vector3d HullGeometry::Image(const Eigen::Vector3d& X) const {
 }
 
 namespace {
-
-// 1-D squared distance transform of f (Felzenszwalb & Huttenlocher 2012):
-// the lower envelope of the parabolas (q - p)² + f[p].
-void Edt1d(const std::vector<double>& f, std::vector<double>* d, std::vector<int>* v,
-           std::vector<double>* z) {
-  const int n = int(f.size());
-  const double inf = std::numeric_limits<double>::infinity();
-  auto cross = [&](int q, int p) {
-    return ((f[q] + double(q) * q) - (f[p] + double(p) * p)) / (2.0 * (q - p));
-  };
-  int k = 0;
-  (*v)[0] = 0;
-  (*z)[0] = -inf;
-  (*z)[1] = inf;
-  for (int q = 1; q < n; ++q) {
-    double s = cross(q, (*v)[k]);
-    while (s <= (*z)[k]) {
-      --k;
-      s = cross(q, (*v)[k]);
-    }
-    ++k;
-    (*v)[k] = q;
-    (*z)[k] = s;
-    (*z)[k + 1] = inf;
-  }
-  k = 0;
-  for (int q = 0; q < n; ++q) {
-    while ((*z)[k + 1] < q) ++k;
-    const int p = (*v)[k];
-    (*d)[q] = double(q - p) * (q - p) + f[p];
-  }
-}
-
-// Squared distance of every pixel to the nearest pixel where (mask != 0) == target.
-Image<float> SquaredDistanceTo(const MaskImage& m, bool target) {
-  const int w = m.width, h = m.height;
-  const double far = 1e10;  // larger than any squared image distance, exact in double
-  Image<float> out(w, h, 1, 0.f);
-  const int n = std::max(w, h);
-  std::vector<double> f(n), d(n), z(n + 1);
-  std::vector<int> v(n);
-  // Columns: on a binary image the 1-D transform is the distance to the
-  // nearest target pixel above or below, found by two sweeps.
-  std::vector<int> up(h);
-  for (int x = 0; x < w; ++x) {
-    int last = -1;
-    for (int y = 0; y < h; ++y) {
-      if ((m.at(x, y) != 0) == target) last = y;
-      up[y] = last;
-    }
-    last = -1;
-    for (int y = h - 1; y >= 0; --y) {
-      if ((m.at(x, y) != 0) == target) last = y;
-      int dist = -1;
-      if (up[y] >= 0) dist = y - up[y];
-      if (last >= 0 && (dist < 0 || last - y < dist)) dist = last - y;
-      out.at(x, y) = dist < 0 ? float(far) : float(dist) * float(dist);
-    }
-  }
-  for (int y = 0; y < h; ++y) {
-    f.resize(w), d.resize(w);
-    for (int x = 0; x < w; ++x) f[x] = out.at(x, y);
-    Edt1d(f, &d, &v, &z);
-    for (int x = 0; x < w; ++x) out.at(x, y) = float(std::min(d[x], far));
-  }
-  return out;
-}
 
 // (c') The observed surface as a height map over the support plane, one
 // cell per voxel: a point is under the surface when it is no higher than the
@@ -245,64 +167,6 @@ class SeenRadius {
 };
 
 }  // namespace
-
-Image<float> SignedDistancePx(const MaskImage& mask) {
-  Image<float> to_in, to_out;  // independent: one per thread
-  ParallelFor(2, [&](int i) { (i == 0 ? to_in : to_out) = SquaredDistanceTo(mask, i == 0); });
-  Image<float> sd(mask.width, mask.height, 1, 0.f);
-  for (size_t i = 0; i < sd.data.size(); ++i)
-    sd.data[i] = mask.data[i] ? -std::sqrt(to_out.data[i]) + 0.5f : std::sqrt(to_in.data[i]) - 0.5f;
-  return sd;
-}
-
-TrustedPlanes::TrustedPlanes(const DepthImage& depth, const MaskImage& trusted, int u0, int v0,
-                             int u1, int v1)
-    : u0_(std::clamp(u0, 0, depth.width)),
-      v0_(std::clamp(v0, 0, depth.height)),
-      w_(std::max(u0_, std::min(u1, depth.width)) - u0_ + 1),
-      h_(std::max(v0_, std::min(v1, depth.height)) - v0_ + 1),
-      sums_(size_t(w_) * h_) {
-  Require(trusted.SameSize(depth.width, depth.height), "hull prior",
-          "trusted mask and depth differ in size");
-  for (int y = 0; y + 1 < h_; ++y) {
-    Moments row{};
-    const int v = v0_ + y;
-    for (int x = 0; x + 1 < w_; ++x) {
-      const int u = u0_ + x;
-      const double z = depth.at(u, v);
-      if (trusted.at(u, v) && z > 0) {
-        const std::array<double, 9> m = {
-            1, double(u), double(v), double(u) * u, double(u) * v, double(v) * v, z, u * z, v * z};
-        for (int k = 0; k < 9; ++k) row[k] += m[k];
-      }
-      const Moments& above = At(x + 1, y);
-      Moments& here = sums_[size_t(y + 1) * w_ + x + 1];
-      for (int k = 0; k < 9; ++k) here[k] = above[k] + row[k];
-    }
-  }
-}
-
-double TrustedPlanes::DepthAt(int u, int v, int r, double fallback, double max_step) const {
-  // Table corners of the window (the table's row and column 0 are zeros).
-  const int x0 = std::clamp(u - r - u0_, 0, w_ - 1), y0 = std::clamp(v - r - v0_, 0, h_ - 1);
-  const int x1 = std::clamp(u + r + 1 - u0_, 0, w_ - 1),
-            y1 = std::clamp(v + r + 1 - v0_, 0, h_ - 1);
-  Moments m;
-  for (int k = 0; k < 9; ++k) m[k] = At(x1, y1)[k] - At(x0, y1)[k] - At(x1, y0)[k] + At(x0, y0)[k];
-  const double n = m[0];
-  if (n < 6) return fallback;
-  // Moments about (u, v): the intercept is the depth at the pixel.
-  const double su = m[1] - u * n, sv = m[2] - v * n;
-  const double suu = m[3] - 2 * u * m[1] + double(u) * u * n;
-  const double suv = m[4] - u * m[2] - v * m[1] + double(u) * v * n;
-  const double svv = m[5] - 2 * v * m[2] + double(v) * v * n;
-  const double sz = m[6], suz = m[7] - u * m[6], svz = m[8] - v * m[6];
-  Eigen::Matrix3d A;
-  A << n, su, sv, su, suu, suv, sv, suv, svv;
-  if (A.determinant() < 1e-6 * std::pow(A.trace(), 3)) return fallback;
-  const double z = A.ldlt().solve(Eigen::Vector3d(sz, suz, svz))(0);
-  return std::clamp(z, fallback - max_step, fallback + max_step);
-}
 
 ViewHull::ViewHull(const RgbdFrame& f, const MaskImage& silhouette, const MaskImage& depth_mask,
                    const HullGeometry& g, const HullOptions& o)

@@ -10,7 +10,6 @@
 // distances = their intersection) and meshed by marching cubes, so it is
 // closed by construction.
 #include <Eigen/Geometry>
-#include <array>
 #include <string>
 
 #include "hippo/types/frame.h"
@@ -78,108 +77,63 @@ enum class HullBack {
 const char* ToString(HullBack b);
 HullBack HullBackFromString(const std::string& s);  // throws InputError
 
+// The back that was built (result.json's hull_back): the symmetry, or the
+// solid of revolution, or the columns; kNone when no hull was built.
+enum class BuiltBack { kNone, kHalfTurn, kMirror, kInversion, kRevolution, kColumns };
+// "", "half_turn", "mirror", "inversion", "revolution", "columns".
+const char* ToString(BuiltBack b);
+BuiltBack BuiltBackFromString(const std::string& s);
+
+// Defaults and the measurements behind them: docs/dreamer-tuning.md.
 struct HullOptions {
   int resolution = 64;           // grid cells along the longest side
   int silhouette_dilate_px = 1;  // tolerance of the silhouette test [px]
   // How far in front of the measured depth a point may lie and still be
-  // inside: for the point itself, and for its mirror image (the test that
-  // builds the unseen back). The mirror test is the fragile one: a back point
-  // is kept only if its image lands behind the observed front, so any error
-  // of the axis or the depth eats the back. Measured (CD x1e3, direct/mirror
-  // 4/4 mm -> 1/8 mm): synthetic loop16 frame 0 sugar 3.84 -> 1.38, mustard
-  // 50.1 -> 40.2, drill 102 -> 92, demo box 4.07 -> 1.70; real YCB-V gelatin
-  // 9.9 -> 4.7, foam brick 4.0 -> 2.9, chef can 4.9 -> 3.1, occluded meat can
-  // 257 -> 274 (the one worse). Larger mirror tolerances grow the boxes.
+  // inside [m]: the point itself, and its symmetric image (the test that
+  // builds the unseen back; any axis or depth error eats the back, hence wider).
   double depth_tol_m = 0.001;
-  // Depth bound at a silhouette pixel without trusted depth (the eroded rim,
-  // holes): the plane fitted to the trusted depths within this many px,
-  // extrapolated to the pixel, at most rim_max_step_m from the nearest
-  // trusted depth (0 px: that depth itself, which lets the hull grow a lip
-  // in front of a face that recedes towards the rim). Measured on the real
-  // YCB-V frames, extent in the model's axes against models_info (worst
-  // axis), 0 -> 10 px: gelatin 13 -> 6 %, foam brick 17 -> 10 %, pitcher
-  // 9 -> 8 %, the rest unchanged; 22 single-frame cases' CD within 0.1.
-  // From 16 px the side-on mustard bottle's axis push stops short (CD 3.5
-  // -> 5.8): the window reaches across its shoulders.
+  double mirror_tol_m = 0.008;
+  // Depth bound of a silhouette pixel without trusted depth (the eroded rim,
+  // holes): the plane of the trusted depths within this many px, extrapolated
+  // (0: the nearest trusted depth, which grows a lip in front of a receding
+  // face), at most rim_max_step_m [m] from the nearest trusted depth.
   int rim_extrapolate_px = 10;
   double rim_max_step_m = 0.02;
-  double mirror_tol_m = 0.008;
-  // Occlusion-aware silhouette: outside the mask, a voxel hidden behind
-  // another object (a nearer measurement above the plane) is not carved.
-  // Off by default: on the real YCB-V frames it helped the occluded sugar
-  // box (CD 22 -> 10) but grew flaps on free-standing objects (can 5 -> 60).
+  // Outside the mask, a voxel hidden behind a nearer measurement above the
+  // plane (by occluder_gap_m [m]) is not carved. Off: it grows flaps on
+  // free-standing objects.
   bool occlusion_aware = false;
-  double occluder_gap_m = 0.02;  // a measurement this much nearer than X occludes it [m]
-  // Pieces of the hull mesh with less area than this fraction of the largest
-  // piece's are dropped (0: keep all). An object is one piece; a voxel island
-  // that passed every one-view test is an artefact of the single view (seen
-  // on the real chef can: a 2 cm blob above the lid made the height 14 % too
-  // large).
+  double occluder_gap_m = 0.02;
+  // Hull pieces with less area than this fraction of the largest are dropped
+  // (0: keep all): an object is one piece; islands are one-view artefacts.
   double min_component_fraction = 0.01;
-  // HullGeometry::revolution is taken only when the seen points of a
-  // height slice lie on one circle about the axis: the median over slices
-  // of 1 - p10/p95 of their distances to it is at most this.
+  // HullGeometry::revolution only when a slice's seen points lie on one
+  // circle: median over slices of 1 - p10/p95 of their axis distances ≤ this.
   double max_out_of_round = 0.11;
   HullBack back = HullBack::kAuto;
-  // Measured share of the columns inside the symmetric hull (frame 0 of the
-  // synthetic orbits; real YCB-V frames): where the half turn gave the lower
-  // CD 0.96-1.00 (sugar, cracker, can, gelatin; real gelatin, brick, chef
-  // can, pitcher 0.91, occluded sugar box 0.74), where the columns did
-  // 0.38-0.67 (banana, scissors, drill, meat can; real mug, meat can).
+  // kAuto: the symmetric back when its hull keeps at least this share of the
+  // columns hull (the symmetry agrees with what was seen), else the columns.
   double min_columns_kept = 0.7;
-  // Depth of the symmetry axis (PushAxisBack), for either symmetry. The
-  // seen front bounds the footprint's depth from below only, so an axis
-  // placed from it can be too near the camera. Then the symmetric images of
-  // some seen points land in front of the measured surface, in observed free
-  // space. When more than axis_push_trigger of them do, the axis is pushed
-  // back in steps of axis_push_step_m to the first depth where at most
-  // axis_push_target do, provided that at most axis_push_max_outside of the
-  // images fall off the silhouette there. Failing that (no push clears the
-  // images, or the first that does throws many off the silhouette), the push
-  // on the way with the fewest contradicting images (in front plus off) is
-  // taken if under axis_push_trigger are in front and axis_push_max_outside
-  // off; else the axis stays. Measured (CD x1e3, frame 0): the mustard
-  // bottle seen side-on, loop16 41.4 -> 3.5 and orbit 34.1 -> 2.6 (pushed
-  // 15 mm: the cap's image had landed in front of the cap, and the cap was
-  // carved off); the orbit meat can 9.8 -> 3.4 (17.5 mm); the YCB-V pitcher
-  // rendered side-on, mirror pushed 35 mm by the fallback (its lid's and
-  // handle's images keep 2 % in front until the axis is far too deep): CD
-  // 8.6, against 74.7 for the half turn. The boxes, cans, the drill
-  // and the real YCB-V frames have under 2 % in front, or (the mug, the real
-  // pitcher's half turn) too many images off the silhouette, and stay.
+  // PushAxisBack: one view bounds the footprint's depth from below only.
+  // When more than axis_push_trigger of the symmetric images land in front
+  // of the measured surface, the axis moves back in steps of
+  // axis_push_step_m [m] to the first depth where at most axis_push_target
+  // do, if at most axis_push_max_outside fall off the silhouette there; else
+  // to the least contradicted depth on the way (or stays), by up to
+  // axis_push_ratio times the footprint width (0: no push).
   double axis_push_step_m = 0.0025;
   double axis_push_trigger = 0.02;
   double axis_push_target = 0.005;
   double axis_push_max_outside = 0.1;
-  // Where the half turn fails (no push clears its images from in front of
-  // the view, or more than axis_push_max_outside of them fall off the
-  // silhouette), the shape prior takes the mirror (HullGeometry::mirror)
-  // instead when the share of its images that contradict the view (in front
-  // plus off the silhouette, after its own push) is at most this times the
-  // half turn's. Measured (CD x1e3, frame 0; no other case of the 22 in
-  // the notes changes): the real YCB-V pitcher 10.8 -> 2.9 (sorted sides
-  // 145x217x246 -> 142x165x237 mm, true 142x147x246), the orbit banana
-  // 3.2 -> 1.6.
+  double axis_push_ratio = 1.0;
+  // Where the half turn fails, the mirror (HullGeometry::mirror) is taken
+  // when its share of contradicting images (in front plus off) is at most
+  // this times the half turn's.
   double mirror_if_better = 0.5;
-  // A rectangular footprint (not a mirror) takes the central inversion
-  // (HullGeometry::invert) instead of the half turn when the inversion
-  // explains the view as the half turn must: after its own push at most
-  // axis_push_trigger of its images in front of the view and at most
-  // axis_push_max_outside off the silhouette, and at most invert_slack more
-  // of them contradicting the view (in front plus off) than the half turn's
-  // (a box with a narrow cap: 7.5 % against 0; the bottom's images land
-  // beside the cap). On a true box both symmetries hold. Where the seen faces stand
-  // off square to the plane (the real YCB-V gelatin box's large face, by 4
-  // degrees) the half turn mirrors the tilt into a wedge, and its images
-  // mostly land behind the object, where no check sees them. Measured (CD
-  // x1e3, frame 0): a 40x90x120 mm box skewed 0/3/6/9 degrees at three
-  // turns, 12 loop16 views: the inversion never worse, at 6 degrees
-  // 7.5/6.9/6.1 -> 3.0/2.4/1.7; of the 22 cases the 8 boxes: loop16 sugar
-  // 1.37 -> 0.80 (with noise 2.10 -> 1.52), orbit sugar 2.25 -> 1.74, orbit
-  // gelatin 3.21 -> 3.01, real gelatin 4.70 -> 3.78, real foam brick 2.75
-  // -> 2.43, orbit cracker 1.34 -> 1.39; the occluded real sugar box (37 %
-  // of its images off the silhouette) and the box skewed 9 degrees along
-  // the view (4.5 % off) keep the half turn.
+  // A rectangular footprint takes the central inversion (HullGeometry::invert)
+  // when it explains the view by the half turn's standard (trigger, max
+  // outside) with at most invert_slack more contradicting images: it keeps a
+  // box's faces parallel where the seen faces stand off square to the plane.
   bool invert_boxes = true;
   double invert_slack = 0.03;
   void Check() const;
@@ -247,30 +201,5 @@ struct HullStats {
 // empty). `stats`, if given, receives the choice of back.
 Mesh SymmetricHullMesh(const ViewHull& view, const HullGeometry& geometry,
                        const HullOptions& options, HullStats* stats = nullptr);
-
-// Exact Euclidean distance transform (Felzenszwalb & Huttenlocher) of a mask:
-// signed distance in pixels to the mask boundary, negative inside.
-Image<float> SignedDistancePx(const MaskImage& mask);
-
-// Least-squares planes z = a + b u + c v through the trusted depths (mask on,
-// depth > 0) of any square window, in O(1) per window from summed-area
-// tables of the nine moments. ViewHull extrapolates the depth bound of the
-// eroded rim with it.
-class TrustedPlanes {
- public:
-  // Only the pixels of the box [u0, u1) x [v0, v1) count (default: all).
-  TrustedPlanes(const DepthImage& depth, const MaskImage& trusted, int u0 = 0, int v0 = 0,
-                int u1 = 1 << 30, int v1 = 1 << 30);
-  // The plane of the trusted pixels within r px of (u, v) (a square window),
-  // evaluated at (u, v); `fallback` when they are fewer than 6 or on a line.
-  // The result is at most max_step from `fallback`.
-  double DepthAt(int u, int v, int r, double fallback, double max_step) const;
-
- private:
-  using Moments = std::array<double, 9>;
-  const Moments& At(int x, int y) const { return sums_[size_t(y) * w_ + x]; }  // table coords
-  int u0_, v0_, w_, h_;  // the box's corner; the tables' size (box + 1)
-  std::vector<Moments> sums_;
-};
 
 }  // namespace hippo

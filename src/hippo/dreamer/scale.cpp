@@ -9,10 +9,14 @@
 #include <map>
 
 #include "hippo/types/camera.h"
+#include "hippo/util/enum_names.h"
 #include "hippo/util/error.h"
 #include "hippo/util/parallel.h"
 
 namespace hippo {
+
+HIPPO_ENUM_NAMES(AlignMethod, "scale: method", {AlignMethod::kObbIcp, "obb-icp"},
+                 {AlignMethod::kSimilarity, "similarity"})
 
 namespace reg = open3d::pipelines::registration;
 

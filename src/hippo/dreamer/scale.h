@@ -2,8 +2,9 @@
 // Scale recovery (paper Eq. 1) and alignment of an up-to-scale prior to the
 // measured partial cloud.
 #include <Eigen/Geometry>
+#include <string>
 
-#include "hippo/dreamer/cloud_ops.h"
+#include "hippo/geometry/cloud_ops.h"
 #include "hippo/types/mesh.h"
 
 namespace hippo {
@@ -12,6 +13,8 @@ enum class AlignMethod {
   kObbIcp,     // the paper: s = g_max / r_max (Eq. 1), centroids, then point-to-point ICP
   kSimilarity, // Umeyama similarity on pixel correspondences, then point-to-plane ICP
 };
+const char* ToString(AlignMethod m);  // "obb-icp", "similarity"
+AlignMethod AlignMethodFromString(const std::string& s);
 
 struct ScaleOptions {
   AlignMethod method = AlignMethod::kObbIcp;

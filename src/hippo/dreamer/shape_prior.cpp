@@ -3,43 +3,29 @@
 #include <algorithm>
 #include <cmath>
 
-#include "hippo/dreamer/cloud_ops.h"
+#include "hippo/geometry/cloud_ops.h"
 #include "hippo/dreamer/hull_prior.h"
-#include "hippo/dreamer/mesher.h"
+#include "hippo/geometry/mesher.h"
+#include "hippo/util/enum_names.h"
 #include "hippo/util/error.h"
 
 namespace hippo {
 
-const char* ToString(PriorVariant v) {
-  switch (v) {
-    case PriorVariant::kRaw:
-      return "raw";
-    case PriorVariant::kMirrorRect:
-      return "mirror-rect";
-    case PriorVariant::kMirrorAuto:
-      return "mirror-auto";
-    case PriorVariant::kHull:
-      return "hull";
-  }
-  return "?";
-}
-
-PriorVariant PriorVariantFromString(const std::string& s) {
-  if (s == "raw") return PriorVariant::kRaw;
-  if (s == "mirror-rect") return PriorVariant::kMirrorRect;
-  if (s == "mirror-auto") return PriorVariant::kMirrorAuto;
-  if (s == "hull") return PriorVariant::kHull;
-  throw InputError("shape prior: unknown variant '" + s +
-                   "' (hull, mirror-auto, mirror-rect, raw)");
-}
+HIPPO_ENUM_NAMES(PriorVariant, "shape prior: variant", {PriorVariant::kHull, "hull"},
+                 {PriorVariant::kMirrorAuto, "mirror-auto"},
+                 {PriorVariant::kMirrorRect, "mirror-rect"}, {PriorVariant::kRaw, "raw"})
+HIPPO_ENUM_NAMES(Footprint, "shape prior: footprint", {Footprint::kNone, ""},
+                 {Footprint::kContour, "contour"}, {Footprint::kRect, "rect"},
+                 {Footprint::kCircle, "circle"})
+HIPPO_ENUM_NAMES(AxisMethod, "shape prior: axis", {AxisMethod::kContour, "contour"},
+                 {AxisMethod::kFit, "fit"}, {AxisMethod::kBest, "best"})
 
 void ShapePriorOptions::Check() const {
   Require(min_depth_ratio >= 0 && min_depth_ratio <= 2, "shape prior",
           "min_depth_ratio must be in [0, 2]");
   Require(free_space_tol_m >= 0 && bottom_spacing_m > 0, "shape prior", "bad tolerances");
   Require(normal_neighbours >= 3, "shape prior", "normal_neighbours must be >= 3");
-  Require(axis_push_ratio >= 0 && axis_push_ratio <= 4, "shape prior",
-          "axis_push_ratio must be in [0, 4]");
+  hull.Check();
 }
 
 namespace {
@@ -129,7 +115,7 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
   // Footprint centre (2-D, plane coordinates).
   Rect2 rect = MinAreaRect(foot);
   Eigen::Vector2d centre = rect.center;
-  res.footprint = "rect";
+  res.footprint = Footprint::kRect;
   double front = 1e300, e2_lo = 1e300, e2_hi = -1e300;
   for (const auto& q : foot)
     front = std::min(front, q.x()), e2_lo = std::min(e2_lo, q.y()), e2_hi = std::max(e2_hi, q.y());
@@ -149,7 +135,7 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
       return v[v.size() / 2];
     };
     centre = Eigen::Vector2d(0.5 * (median(left) + median(right)), 0.5 * (e2_lo + e2_hi));
-    res.footprint = "contour";
+    res.footprint = Footprint::kContour;
   } else if (o.variant == PriorVariant::kMirrorAuto || o.variant == PriorVariant::kHull) {
     Eigen::Vector2d cc;
     double r, circ_res;
@@ -157,14 +143,14 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
     if (FitCircle(sides, &cc, &r, &circ_res) && circ_res < rect_res &&
         r < 1.5 * std::max(rect.size.x(), rect.size.y())) {
       centre = cc;
-      res.footprint = "circle";
+      res.footprint = Footprint::kCircle;
     }
   }
-  if (res.footprint != "circle" && o.variant != PriorVariant::kRaw) {
+  if (res.footprint != Footprint::kCircle && o.variant != PriorVariant::kRaw) {
     // Depth behind a face seen head-on is unobserved: assume at least
     // min_depth_ratio × width, pushing the centre away from the camera.
     const double width =
-        res.footprint == "rect" ? std::max(rect.size.x(), rect.size.y()) : e2_hi - e2_lo;
+        res.footprint == Footprint::kRect ? std::max(rect.size.x(), rect.size.y()) : e2_hi - e2_lo;
     const double want = o.min_depth_ratio * width;
     centre.x() = std::max(centre.x(), front + 0.5 * want);
   }
@@ -185,15 +171,13 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
     g.up = up;
     g.d = d;
     g.axis_point = base_centre;
-    g.revolution = res.footprint == "circle";
-    HullOptions ho;
-    ho.resolution = o.hull_resolution;
-    ho.back = o.hull_back;
+    g.revolution = res.footprint == Footprint::kCircle;
+    const HullOptions& ho = o.hull;
     g.away = e1;
     const ViewHull view(frame, silhouette, depth_mask, g, ho);
     const double width = std::max({rect.size.x(), rect.size.y(), e2_hi - e2_lo});
-    const double max_push = o.axis_push_ratio * width;
-    if (o.hull_back == HullBack::kMirror) g.mirror = true;
+    const double max_push = ho.axis_push_ratio * width;
+    if (ho.back == HullBack::kMirror) g.mirror = true;
     AxisPush push = PushAxisBack(view, g, max_push, ho);
     // The half turn fails when no depth of its axis explains the view: its
     // images stay in front of what was seen, or many fall off the
@@ -203,7 +187,7 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
     const bool half_turn_fails =
         push.check.in_front > ho.axis_push_trigger || push.check.outside > ho.axis_push_max_outside;
     auto wrong = [](const SymmetryCheck& c) { return c.in_front + c.outside; };
-    if (o.hull_back == HullBack::kAuto && half_turn_fails) {
+    if (ho.back == HullBack::kAuto && half_turn_fails) {
       HullGeometry m = g;
       m.mirror = true;
       const AxisPush pm = PushAxisBack(view, m, max_push, ho);
@@ -213,9 +197,9 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
     // half turn must (HullOptions::invert_boxes): it maps each seen face
     // onto the opposite one, parallel, also where the seen faces stand a
     // few degrees off square to the plane.
-    const bool box = res.footprint == "rect" && !g.mirror;
-    if ((o.hull_back == HullBack::kAuto && box && ho.invert_boxes) ||
-        o.hull_back == HullBack::kInversion) {
+    const bool box = res.footprint == Footprint::kRect && !g.mirror;
+    if ((ho.back == HullBack::kAuto && box && ho.invert_boxes) ||
+        ho.back == HullBack::kInversion) {
       HullGeometry iv = g;
       iv.invert = true;
       iv.height = top;
@@ -223,7 +207,7 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
       const bool explains = pi.check.in_front <= ho.axis_push_trigger &&
                             pi.check.outside <= ho.axis_push_max_outside &&
                             wrong(pi.check) <= wrong(push.check) + ho.invert_slack;
-      if (o.hull_back == HullBack::kInversion || explains) g = iv, push = pi;
+      if (ho.back == HullBack::kInversion || explains) g = iv, push = pi;
     }
     g.axis_point = push.axis_point;
     res.axis_push_m = push.push_m;
@@ -242,11 +226,11 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
     }
     HullStats stats;
     res.mesh = SymmetricHullMesh(view, g, ho, &stats);
-    res.hull_back = stats.columns      ? "columns"
-                    : stats.revolution ? "revolution"
-                    : g.mirror         ? "mirror"
-                    : g.invert         ? "inversion"
-                                       : "half_turn";
+    res.hull_back = stats.columns      ? BuiltBack::kColumns
+                    : stats.revolution ? BuiltBack::kRevolution
+                    : g.mirror         ? BuiltBack::kMirror
+                    : g.invert         ? BuiltBack::kInversion
+                                       : BuiltBack::kHalfTurn;
     res.cloud.points_ = res.mesh.vertices_;
     res.cloud.colors_ = res.mesh.vertex_colors_;
     if (!res.mesh.vertices_.empty()) {

@@ -1,15 +1,16 @@
 #pragma once
-// The weight-free shape prior (the `builtin` backend of the dreamer): it
+// The weight-free shape prior (the dreamer's `builtin` backend): it
 // completes the unseen side of an object from one RGB-D view with geometry
-// alone, standing in for Wonder3D + MASt3R (paper §III-A).
-//
-// Household objects stand on a support plane and are mostly symmetric under
-// a half turn about the vertical axis through their footprint centre (boxes,
-// cans, bottles, jars). So: find the plane (its normal is "up"), estimate the
-// footprint centre, rotate the observed points by 180° about that axis
-// (positions, normals and colours: the back gets the front's texture as a
-// plausible guess), delete rotated points that would lie in observed free
-// space (in front of the measured depth), close the bottom on the plane.
+// alone, standing in for Wonder3D + MASt3R (paper §III-A). It finds the
+// support plane (its normal is "up"), reads the footprint (rectangle, circle
+// or the silhouette rim) to place a vertical symmetry axis, and by default
+// (PriorVariant::kHull) builds the silhouette hull of hull_prior.h: the solid
+// behind the measured surface, inside the silhouette, above the plane, whose
+// unseen back is the seen side's symmetric image (half turn, mirror, central
+// inversion, revolution) or the columns under the seen surface. The mirror
+// variants (kMirrorRect, kMirrorAuto) instead turn the seen points by 180°
+// about the axis and carve what lands in observed free space; kRaw is the
+// partial cloud alone (a baseline).
 #include <Eigen/Geometry>
 #include <optional>
 #include <string>
@@ -29,35 +30,35 @@ enum class PriorVariant {
 const char* ToString(PriorVariant v);
 PriorVariant PriorVariantFromString(const std::string& s);
 
+// How the footprint was read: kRect the minimum-area rectangle, kCircle a
+// circle fit, kContour the silhouette rim's midpoints; kNone: no prior built.
+enum class Footprint { kNone, kContour, kRect, kCircle };
+const char* ToString(Footprint f);  // "", "contour", "rect", "circle"
+Footprint FootprintFromString(const std::string& s);
+
 // How the symmetry axis is placed (mirror-auto and hull; mirror-rect always
 // uses the rectangle).
 enum class AxisMethod {
   kContour,  // midpoint of the silhouette-rim points (any convex shape)
   kFit,      // minimum-area rectangle or circle fit, whichever fits the sides better
-  kBest,     // hull: kFit, and kContour where the kFit hull comes out empty.
-             // Measured (CD x1e3, 7 real YCB-V objects): kFit median 10.9,
-             // kContour 25.6, but kFit alone leaves a lying drill with no hull.
+  kBest,     // hull: kFit, and kContour where the kFit hull comes out empty
 };
+const char* ToString(AxisMethod m);  // "contour", "fit", "best"
+AxisMethod AxisMethodFromString(const std::string& s);
 
 struct ShapePriorOptions {
   AxisMethod axis = AxisMethod::kBest;
   PriorVariant variant = PriorVariant::kHull;
-  int hull_resolution = 64;              // kHull: grid cells along the longest side
-  HullBack hull_back = HullBack::kAuto;  // kHull: the unseen back (hull_prior.h)
   // The unseen depth of the footprint is at least this fraction of its width
   // (a face seen head-on says nothing about the depth behind it).
   double min_depth_ratio = 0.5;
-  // kHull: the axis may then be pushed further back, by up to this times
-  // the footprint width, until the symmetry (half turn, mirror, inversion) no longer
-  // throws seen points in front of the view (PushAxisBack in hull_prior.h);
-  // 0 turns the push off (the choice between half turn and mirror stays).
-  double axis_push_ratio = 1.0;
   double free_space_tol_m = 0.01;   // carve rotated points this far in front of the depth [m]
   double bottom_spacing_m = 0.003;  // grid spacing of the closing bottom [m]
   int normal_neighbours = 20;
   // Lowest observed point higher than this above the plane: the object does
   // not stand on the plane, its base is taken at that point [m].
   double base_gap_m = 0.02;
+  HullOptions hull;  // kHull: the silhouette hull (resolution, the back, the axis push)
   void Check() const;
 };
 
@@ -68,8 +69,8 @@ struct ShapePriorResult {
   Eigen::Vector3d up_cam = Eigen::Vector3d::UnitZ();
   bool used_plane = false;   // false: up = image up, base at the lowest point
   bool raised_base = false;  // the object rests above the plane (see base_gap_m)
-  std::string footprint;     // how the axis was placed: "contour", "rect" or "circle"
-  std::string hull_back;     // kHull: "half_turn", "mirror", "inversion", "revolution", "columns"
+  Footprint footprint = Footprint::kNone;  // how the axis was placed
+  BuiltBack hull_back = BuiltBack::kNone;  // kHull: the back that was built
   int carved = 0;            // rotated points removed by the free-space test
   double axis_push_m = 0;    // kHull: how far the axis was pushed back [m]
 };

@@ -6,7 +6,7 @@
 
 #include <nanoflann.hpp>
 
-#include "hippo/eval/surface_sampling.h"
+#include "hippo/geometry/surface_sampling.h"
 #include "hippo/util/error.h"
 #include "hippo/util/kdtree.h"
 
@@ -91,7 +91,7 @@ MeshMetrics ComparePointSamples(const std::vector<Eigen::Vector3d>& pred,
   summarise(d_pred, &mean_p, &sq_p, &r.precision);
   summarise(d_gt, &mean_g, &sq_g, &r.recall);
   r.chamfer_x1e3 = (sq_p + sq_g) * 1e3;
-  r.mean_sym_dist_mm = 0.5 * (mean_p + mean_g) * 1e3;
+  r.mean_sym_dist_m = 0.5 * (mean_p + mean_g);
   const double pr = r.precision + r.recall;
   r.fscore = pr > 0 ? 2.0 * r.precision * r.recall / pr : 0.0;
   return r;

@@ -23,7 +23,7 @@ struct MeshMetricsOptions {
 
 struct MeshMetrics {
   double chamfer_x1e3 = 0;      // CD on bounding-sphere-normalised samples, x 10^3
-  double mean_sym_dist_mm = 0;  // (mean pred->GT + mean GT->pred nearest distance) / 2 [mm]
+  double mean_sym_dist_m = 0;  // (mean pred->GT + mean GT->pred nearest distance) / 2 [m]
   double fscore = 0;            // 2PR / (P + R), 0 when P = R = 0
   double precision = 0;         // fraction of pred samples closer than the threshold to GT samples
   double recall = 0;            // fraction of GT samples closer than the threshold to pred samples

@@ -8,7 +8,7 @@
 
 #include <nanoflann.hpp>
 
-#include "hippo/eval/surface_sampling.h"
+#include "hippo/geometry/surface_sampling.h"
 #include "hippo/util/error.h"
 #include "hippo/util/kdtree.h"
 
@@ -113,11 +113,12 @@ double VocAuc(const std::vector<double>& errors, size_t n_frames, double max_thr
 }
 
 std::vector<Eigen::Isometry3d> AlignToFirstFrame(std::vector<Eigen::Isometry3d> pred,
-                                                 const Eigen::Isometry3d& gt0) {
+                                                 const Eigen::Isometry3d& gt_first, size_t first) {
   if (pred.empty()) return pred;
-  // pred_k * pred_0^-1 * gt_0: the right factor maps GT model coordinates into the tracker's
-  // arbitrary model frame, fixed so that frame 0 agrees with GT (BundleSDF, DESIGN.md §4).
-  const Eigen::Isometry3d pred_model_from_gt_model = pred.front().inverse() * gt0;
+  Require(first < pred.size(), "eval", "the first aligned frame is past the predictions");
+  // pred_k * pred_f^-1 * gt_f: the right factor maps GT model coordinates into the tracker's
+  // arbitrary object frame, fixed so that frame f agrees with GT (BundleSDF, DESIGN.md §4).
+  const Eigen::Isometry3d pred_model_from_gt_model = pred[first].inverse() * gt_first;
   for (auto& p : pred) p = p * pred_model_from_gt_model;
   return pred;
 }

@@ -67,11 +67,12 @@ class PoseErrorModel {
 // max_threshold is not finite and > 0.
 double VocAuc(const std::vector<double>& errors, size_t n_frames, double max_threshold = 0.1);
 
-// BundleSDF protocol for model-free trackers, whose model frame is arbitrary: re-express every
-// predicted pose in the GT model frame fixed by frame 0, pred_k := pred_k * pred_0^-1 * gt_0.
-// Afterwards pred_0 == gt_0, and a constant object-frame offset (pred_k = gt_k * X) vanishes.
-// An empty `pred` is returned unchanged.
-std::vector<Eigen::Isometry3d> AlignToFirstFrame(std::vector<Eigen::Isometry3d> pred_cam_from_model,
-                                                 const Eigen::Isometry3d& gt0_cam_from_model);
+// BundleSDF protocol for model-free trackers, whose object frame is arbitrary: re-express every
+// predicted pose in the GT model frame fixed by the first frame f (the first with a result),
+// pred_k := pred_k * pred_f^-1 * gt_f. Afterwards pred_f == gt_f, and a constant object-frame
+// offset (pred_k = gt_k * X) vanishes. An empty `pred` is returned unchanged.
+std::vector<Eigen::Isometry3d> AlignToFirstFrame(std::vector<Eigen::Isometry3d> pred_cam_from_obj,
+                                                 const Eigen::Isometry3d& gt_first_cam_from_model,
+                                                 size_t first = 0);
 
 }  // namespace hippo

@@ -17,12 +17,6 @@ void PoseEvalOptions::Check() const {
 }
 
 namespace {
-double Mean(const std::vector<double>& v) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  double s = 0;
-  for (double x : v) s += x;
-  return s / v.size();
-}
 nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 }  // namespace
 
@@ -46,7 +40,7 @@ PoseEvalResult EvaluatePoses(const GtMap& gt, const std::vector<PoseResult>& res
       gt_poses.push_back(g.cam_from_model);
       auto it = best.find(im_id);
       has.push_back(it != best.end());
-      pred.push_back(it != best.end() ? it->second->cam_from_model : Eigen::Isometry3d::Identity());
+      pred.push_back(it != best.end() ? it->second->cam_from_obj : Eigen::Isometry3d::Identity());
       break;  // one instance per image (the first), as in the pipeline
     }
   }
@@ -55,8 +49,7 @@ PoseEvalResult EvaluatePoses(const GtMap& gt, const std::vector<PoseResult>& res
     const auto first = std::find(has.begin(), has.end(), true);
     if (first != has.end()) {
       const size_t k0 = size_t(first - has.begin());
-      const Eigen::Isometry3d fix = pred[k0].inverse() * gt_poses[k0];
-      for (auto& p : pred) p = p * fix;
+      pred = AlignToFirstFrame(std::move(pred), gt_poses[k0], k0);
     }
   }
   PoseEvalResult res;

@@ -296,6 +296,14 @@ std::optional<int> BopScene::GtIndex(int im_id, int obj_id) const {
   return std::nullopt;
 }
 
+std::vector<std::pair<int, int>> BopScene::FramesShowing(int obj_id) const {
+  std::vector<std::pair<int, int>> out;
+  for (int im : ImageIds())
+    if (auto k = GtIndex(im, obj_id)) out.emplace_back(im, *k);
+  Require(!out.empty(), dir_.string(), "object " + std::to_string(obj_id) + " is in no GT frame");
+  return out;
+}
+
 std::optional<fs::path> BopScene::FindModel(int obj_id) const {
   for (const fs::path& base : {dir_ / "models", dir_.parent_path() / "models",
                                dir_.parent_path().parent_path() / "models"}) {

@@ -76,6 +76,9 @@ class BopScene {
   MaskImage LoadMask(int im_id, int gt_index, bool visible = true) const;
   // Index of obj_id in scene_gt[im_id], or nullopt when absent.
   std::optional<int> GtIndex(int im_id, int obj_id) const;
+  // (im_id, GT index) of every image whose GT lists obj_id, in image order;
+  // throws InputError naming the scene when there is none.
+  std::vector<std::pair<int, int>> FramesShowing(int obj_id) const;
   // models/obj_XXXXXX.ply beside the scene, or in the dataset root above it.
   std::optional<std::filesystem::path> FindModel(int obj_id) const;
 

@@ -65,7 +65,7 @@ std::vector<PoseResult> ReadResultsCsv(const fs::path& path) {
     r.im_id = int(ParseNumber(f[1], where, "im_id"));
     r.obj_id = int(ParseNumber(f[2], where, "obj_id"));
     r.score = ParseNumber(f[3], where, "score");
-    r.cam_from_model = PoseFromBop(ParseNumbers(f[4], 9, where, "R"), ParseNumbers(f[5], 3, where, "t"));
+    r.cam_from_obj = PoseFromBop(ParseNumbers(f[4], 9, where, "R"), ParseNumbers(f[5], 3, where, "t"));
     r.time_s = ParseNumber(f[6], where, "time");
     out.push_back(r);
   }
@@ -77,10 +77,10 @@ void WriteResultsCsv(const fs::path& path, const std::vector<PoseResult>& result
   o.precision(17);
   o << "scene_id,im_id,obj_id,score,R,t,time\n";
   for (const PoseResult& r : results) {
-    Require(r.cam_from_model.matrix().allFinite(), path.string(),
+    Require(r.cam_from_obj.matrix().allFinite(), path.string(),
             "pose of image " + std::to_string(r.im_id) + " is not finite");
     std::vector<double> R, t;
-    PoseToBop(r.cam_from_model, &R, &t);
+    PoseToBop(r.cam_from_obj, &R, &t);
     o << r.scene_id << ',' << r.im_id << ',' << r.obj_id << ',' << r.score << ',';
     for (int i = 0; i < 9; ++i) o << (i ? " " : "") << R[i];
     o << ',';

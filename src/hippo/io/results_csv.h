@@ -10,7 +10,9 @@ namespace hippo {
 struct PoseResult {
   int scene_id = 0, im_id = 0, obj_id = 0;
   double score = 1.0;
-  Eigen::Isometry3d cam_from_model = Eigen::Isometry3d::Identity();  // metres
+  // In the estimator's object frame: the model's when tracking a given model, the
+  // dreamer's when model-free (DESIGN.md §4 aligns it to the GT before ADD) [m].
+  Eigen::Isometry3d cam_from_obj = Eigen::Isometry3d::Identity();
   double time_s = -1;  // -1 = not measured (BOP convention)
 };
 

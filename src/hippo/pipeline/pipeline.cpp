@@ -96,7 +96,7 @@ void Pipeline::StartJob() {
     }
     job->keyframes = *done;
     job->result = UpdateMesh(*prior, job->keyframes, uo);
-    if (job->result.ok) job->refiner = std::make_shared<const Refiner>(job->result.mesh, ro);
+    if (job->result.ok()) job->refiner = std::make_shared<const Refiner>(job->result.mesh, ro);
   });
 }
 
@@ -105,7 +105,7 @@ void Pipeline::SwapIn(double* wait_ms) {
   job_->done.get();
   if (wait_ms) *wait_ms += MsSince(t);
   keyframes_ = std::move(job_->keyframes);
-  if (job_->result.ok) {
+  if (job_->result.ok()) {
     tracker_->SwapRefiner(job_->refiner);
     MeshVersion v;
     v.version = int(versions_.size());

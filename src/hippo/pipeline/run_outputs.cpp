@@ -26,7 +26,7 @@ nlohmann::json WriteRunOutputs(const std::filesystem::path& dir, const BopScene&
                                const nlohmann::json& extra_options) {
   namespace fs = std::filesystem;
   WriteResultsCsv(dir / "poses.csv", run.poses);
-  nlohmann::json options = {{"obj_id", o.obj_id}, {"mask", o.mask}, {"min_mask_px", o.min_mask_px},
+  nlohmann::json options = {{"obj_id", o.obj_id}, {"mask", o.MaskName()}, {"min_mask_px", o.min_mask_px},
                             {"pipeline", o.pipeline.ToJson()}, {"report_every", out.report_every}};
   for (auto it = extra_options.begin(); it != extra_options.end(); ++it) options[it.key()] = it.value();
   WriteJsonFile(dir / "options.json", options);
@@ -37,7 +37,7 @@ nlohmann::json WriteRunOutputs(const std::filesystem::path& dir, const BopScene&
   std::vector<int> im_of_index;
   Eigen::Isometry3d start_pose = Eigen::Isometry3d::Identity();  // cam_from_obj of the start frame
   for (const auto& f : run.frames) {
-    if (f.status == "not_started") continue;
+    if (!f.started) continue;
     if (im_of_index.empty()) start_pose = f.result.cam_from_obj;
     im_of_index.push_back(f.im_id);
   }
@@ -53,15 +53,15 @@ nlohmann::json WriteRunOutputs(const std::filesystem::path& dir, const BopScene&
   std::vector<double> track_ms, wait_ms;
   int keyframes = 0, lost = 0, tracked = 0;
   for (const auto& f : run.frames) {
-    frames.push_back({{"im_id", f.im_id}, {"status", f.status}, {"score", f.result.score},
+    frames.push_back({{"im_id", f.im_id}, {"status", f.StatusName()}, {"score", f.result.score},
                       {"track_ms", f.result.track_ms}, {"wait_ms", f.result.wait_ms}, {"load_ms", f.load_ms},
                       {"mask_ms", f.mask_ms}, {"mask_px", f.mask_px}, {"keyframe", f.result.keyframe},
                       {"viewpoint", f.result.viewpoint}, {"mesh_version", f.result.mesh_version}});
-    if (f.status == "not_started") continue;
+    if (!f.started) continue;
     track_ms.push_back(f.result.track_ms);
     wait_ms.push_back(f.result.wait_ms);
     keyframes += f.result.keyframe;
-    lost += f.status == "lost";
+    lost += f.result.status == TrackStatus::kLost;
     tracked += f.has_pose;
   }
   nlohmann::json updates = nlohmann::json::array();
@@ -77,7 +77,7 @@ nlohmann::json WriteRunOutputs(const std::filesystem::path& dir, const BopScene&
 
   // Summary (+ accuracy when GT exists).
   const double med = track_ms.empty() ? 0 : Median(track_ms);
-  nlohmann::json s = {{"status", run.status}, {"message", run.message}, {"start_im_id", run.start_im_id},
+  nlohmann::json s = {{"status", ToString(run.status)}, {"message", run.message}, {"start_im_id", run.start_im_id},
                       {"frames", run.frames.size()}, {"frames_with_pose", tracked}, {"frames_lost", lost},
                       {"keyframes", keyframes}, {"mesh_updates", int(run.versions.size()) - 1},
                       {"track_ms_median", med}, {"track_fps", med > 0 ? 1000 / med : 0},
@@ -117,8 +117,8 @@ nlohmann::json WriteRunOutputs(const std::filesystem::path& dir, const BopScene&
     in.title = "hippo track: scene " + std::to_string(scene.scene_id()) + ", object " + std::to_string(o.obj_id);
     in.summary = s;
     for (const auto& f : run.frames) {
-      if (f.status == "not_started") continue;
-      ReportFrame rf{f.im_id, f.status, f.result.score, f.result.track_ms, f.result.wait_ms, f.result.keyframe,
+      if (!f.started) continue;
+      ReportFrame rf{f.im_id, f.StatusName(), f.result.score, f.result.track_ms, f.result.wait_ms, f.result.keyframe,
                      f.result.mesh_version, NAN, NAN};
       for (const auto& e : errors)
         if (e.im_id == f.im_id && e.has_result) rf.add_m = e.add_m, rf.adds_m = e.adds_m;
@@ -129,13 +129,13 @@ nlohmann::json WriteRunOutputs(const std::filesystem::path& dir, const BopScene&
     in.view_rotation = start_pose.linear();
     int n = 0;
     for (const auto& f : run.frames) {
-      if (f.status == "not_started") continue;
+      if (!f.started) continue;
       const bool every = out.report_every > 0 && n++ % out.report_every == 0;
       if (!(f.result.keyframe || every) || !f.has_pose) continue;
       const Mesh& mesh = *run.versions.at(f.result.mesh_version).mesh;
       char cap[200];
       std::snprintf(cap, sizeof cap, "image %d%s: %s, score %.2f, mesh v%d", f.im_id,
-                    f.result.keyframe ? " (keyframe)" : "", f.status.c_str(), f.result.score, f.result.mesh_version);
+                    f.result.keyframe ? " (keyframe)" : "", f.StatusName(), f.result.score, f.result.mesh_version);
       in.panels.push_back({f.im_id, cap, SixPanels(scene.LoadFrame(f.im_id), mesh, f.result.cam_from_obj)});
     }
     WriteReport(dir / "report", in);

@@ -4,14 +4,33 @@
 #include <thread>
 
 #include "hippo/io/image_io.h"
+#include "hippo/geometry/masks.h"
 #include "hippo/segment/segment.h"
+#include "hippo/util/enum_names.h"
 #include "hippo/util/error.h"
 #include "hippo/util/timer.h"
 
 namespace hippo {
 
+HIPPO_ENUM_NAMES(MaskSource, "mask source", {MaskSource::kDataset, "gt"},
+                 {MaskSource::kTabletop, "tabletop"}, {MaskSource::kFolder, "folder"})
+HIPPO_ENUM_NAMES(RunStatus, "run status", {RunStatus::kOk, "ok"}, {RunStatus::kPartial, "partial"},
+                 {RunStatus::kObjectNeverSeen, "object_never_seen"},
+                 {RunStatus::kDreamFailed, "dream_failed"},
+                 {RunStatus::kPriorFailed, "prior_failed"})
+
+void RunSceneOptions::SetMask(const std::string& v) {
+  mask = v == "gt" ? MaskSource::kDataset : v == "tabletop" ? MaskSource::kTabletop : MaskSource::kFolder;
+  mask_dir = mask == MaskSource::kFolder ? v : "";
+}
+
+std::string RunSceneOptions::MaskName() const {
+  return mask == MaskSource::kFolder ? mask_dir : ToString(mask);
+}
+
 void RunSceneOptions::Check() const {
-  Require(!mask.empty(), "run", "mask source is empty (gt | tabletop | folder)");
+  Require(mask != MaskSource::kFolder || !mask_dir.empty(), "run",
+          "mask source is empty (gt | tabletop | folder)");
   Require(min_mask_px >= 1, "run", "min_mask_px must be >= 1");
   Require(camera_fps >= 0 && camera_fps <= 1000, "run",
           "camera_fps must be in [0, 1000] (0: as fast as possible)");
@@ -21,12 +40,12 @@ void RunSceneOptions::Check() const {
 MaskImage SceneMask(const BopScene& scene, int im_id, const RgbdFrame& frame,
                     const RunSceneOptions& o, const Eigen::Vector2d* prompt_px) {
   const int w = frame.camera.width, h = frame.camera.height;
-  if (o.mask == "gt") {
+  if (o.mask == MaskSource::kDataset) {
     const auto k = scene.GtIndex(im_id, o.obj_id);
     if (!k) return MaskImage(w, h, 1, 0);
     return scene.LoadMask(im_id, *k, true);
   }
-  if (o.mask == "tabletop") {
+  if (o.mask == MaskSource::kTabletop) {
     Prompt prompt;
     if (prompt_px)
       prompt.pixel =
@@ -34,7 +53,7 @@ MaskImage SceneMask(const BopScene& scene, int im_id, const RgbdFrame& frame,
     const TabletopResult t = SegmentTabletop(frame, prompt);
     return t.mask.empty() ? MaskImage(w, h, 1, 0) : t.mask;
   }
-  const std::filesystem::path file = std::filesystem::path(o.mask) / BopImageName(im_id);
+  const std::filesystem::path file = std::filesystem::path(o.mask_dir) / BopImageName(im_id);
   if (!std::filesystem::exists(file)) return MaskImage(w, h, 1, 0);
   MaskImage m = ReadMaskImage(file);
   Require(m.SameSize(w, h), file.string(), "mask size differs from the frame");
@@ -44,8 +63,8 @@ MaskImage SceneMask(const BopScene& scene, int im_id, const RgbdFrame& frame,
 RunSceneResult RunScene(const BopScene& scene, const RunSceneOptions& o,
                         const std::function<void(int, int)>& progress) {
   o.Check();
-  if (o.mask != "gt" && o.mask != "tabletop")
-    Require(std::filesystem::is_directory(o.mask), o.mask, "mask folder does not exist");
+  if (o.mask == MaskSource::kFolder)
+    Require(std::filesystem::is_directory(o.mask_dir), o.mask_dir, "mask folder does not exist");
   RunSceneResult res;
   Pipeline pipe(o.pipeline);
   const std::vector<int> ids = scene.ImageIds();
@@ -68,8 +87,7 @@ RunSceneResult RunScene(const BopScene& scene, const RunSceneOptions& o,
     rec.mask_px = CountMask(mask);
     const bool seen = rec.mask_px >= o.min_mask_px;
     if (!pipe.started()) {
-      rec.status = "not_started";
-      if (seen && res.status != "prior_failed") {
+      if (seen && res.status != RunStatus::kPriorFailed) {
         DreamerResult d = pipe.Start(frame, mask);
         if (d.ok()) {
           res.start_im_id = im;
@@ -81,7 +99,7 @@ RunSceneResult RunScene(const BopScene& scene, const RunSceneOptions& o,
           res.dream_attempts.push_back("im " + std::to_string(im) + ": " + ToString(d.status) +
                                        ": " + d.message);
           if (d.status == DreamStatus::kPriorFailed) {
-            res.status = "prior_failed";
+            res.status = RunStatus::kPriorFailed;
             res.message = d.message;
           }
         }
@@ -90,7 +108,7 @@ RunSceneResult RunScene(const BopScene& scene, const RunSceneOptions& o,
       rec.result = pipe.Track(frame, seen ? &mask : nullptr);
     }
     if (pipe.started()) {
-      rec.status = ToString(rec.result.status);
+      rec.started = true;
       rec.has_pose = rec.result.status != TrackStatus::kLost;
       if (rec.has_pose) {
         PoseResult p;
@@ -98,7 +116,7 @@ RunSceneResult RunScene(const BopScene& scene, const RunSceneOptions& o,
         p.im_id = im;
         p.obj_id = o.obj_id;
         p.score = rec.result.score;
-        p.cam_from_model = rec.result.cam_from_obj;
+        p.cam_from_obj = rec.result.cam_from_obj;
         p.time_s = (rec.result.track_ms + rec.result.wait_ms + rec.mask_ms) / 1000.0;
         res.poses.push_back(p);
         // The next tabletop prompt: the object's centre, projected.
@@ -112,19 +130,19 @@ RunSceneResult RunScene(const BopScene& scene, const RunSceneOptions& o,
   pipe.Finish();
   res.versions = pipe.versions();
   if (!pipe.started()) {
-    if (res.status != "prior_failed") {
-      res.status = res.dream_attempts.empty() ? "object_never_seen" : "dream_failed";
+    if (res.status != RunStatus::kPriorFailed) {
+      res.status = res.dream_attempts.empty() ? RunStatus::kObjectNeverSeen : RunStatus::kDreamFailed;
       res.message = res.dream_attempts.empty()
-                        ? "no frame shows the object (mask source: " + o.mask + ")"
+                        ? "no frame shows the object (mask source: " + o.MaskName() + ")"
                         : res.dream_attempts.back();
     }
     return res;
   }
   int lost = 0;
   for (const auto& f : res.frames)
-    if (f.status == "lost") ++lost;
+    if (f.started && f.result.status == TrackStatus::kLost) ++lost;
   if (lost > 0) {
-    res.status = "partial";
+    res.status = RunStatus::kPartial;
     res.message = std::to_string(lost) + " frames after the start have no pose (track lost)";
   }
   return res;

@@ -13,9 +13,22 @@
 
 namespace hippo {
 
+// Where each frame's object mask comes from.
+enum class MaskSource {
+  kDataset,   // "gt": the scene's mask_visib of obj_id
+  kTabletop,  // "tabletop": the tabletop segmenter, prompted by the tracked pose
+  kFolder,    // "folder": <mask_dir>/<im_id:06d>.png
+};
+const char* ToString(MaskSource s);
+MaskSource MaskSourceFromString(const std::string& s);
+
 struct RunSceneOptions {
   int obj_id = 1;
-  std::string mask = "gt";  // gt (mask_visib) | tabletop | a folder of <im_id:06d>.png
+  MaskSource mask = MaskSource::kDataset;
+  std::string mask_dir;  // kFolder
+  // The CLI's --mask value: "gt", "tabletop" or a folder (sets mask_dir).
+  void SetMask(const std::string& gt_tabletop_or_folder);
+  std::string MaskName() const;  // the same back: "gt", "tabletop" or mask_dir
   int min_mask_px = 100;    // smaller masks count as "object not seen"
   // > 0: frames are handed over no faster than a camera at this rate [Hz].
   // 0 replays as fast as tracking runs, which makes a mesh update span many
@@ -27,18 +40,28 @@ struct RunSceneOptions {
 
 struct SceneFrameRecord {
   int im_id = 0;
-  std::string status;     // not_started | tracking | uncertain | lost
+  bool started = false;   // the pipeline had started (else result is empty)
   bool has_pose = false;  // a pose was written for this frame
-  FrameResult result;
+  FrameResult result;     // result.status: the tracker's, once started
+  // "not_started", or the tracker's status (timings.json, the report).
+  const char* StatusName() const { return started ? ToString(result.status) : "not_started"; }
   int mask_px = 0;
   double load_ms = 0, mask_ms = 0;
 };
 
+enum class RunStatus {
+  kOk,              // every frame from the start on has a pose
+  kPartial,         // some frames after the start were lost
+  kObjectNeverSeen, // no poses at all: no mask showed the object
+  kDreamFailed,     // ... the dreamer failed on every frame that did
+  kPriorFailed,     // ... the external prior failed
+};
+const char* ToString(RunStatus s);
+RunStatus RunStatusFromString(const std::string& s);
+
 struct RunSceneResult {
-  // ok: every frame from the start on has a pose; partial: some were lost;
-  // object_never_seen / dream_failed / prior_failed: no poses at all.
-  std::string status = "ok";
-  std::string message;
+  RunStatus status = RunStatus::kOk;
+  std::string message;  // why, when status != kOk
   int start_im_id = -1;
   DreamerResult dream;                      // of the start frame (clouds cleared)
   std::vector<std::string> dream_attempts;  // why earlier frames did not start

@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "hippo/io/image_io.h"
-#include "hippo/synth/rasterizer.h"
+#include "hippo/geometry/rasterizer.h"
 #include "hippo/util/error.h"
 #include "hippo/util/files.h"
 

@@ -1,8 +1,7 @@
 #pragma once
-// Object masks (DESIGN.md §1, `segment` stage): from the dataset (BOP
-// mask_visib), from a mask image file, or from the weight-free tabletop
-// segmenter; then cleaned (edge erosion, depth-outlier rejection) because
-// depth at mask edges mixes object and background (paper §III-A).
+// Object masks (DESIGN.md §1, `segment` stage): the weight-free tabletop
+// segmenter. Dataset masks and mask files are read by the pipeline; the mask
+// cleanup every stage applies is geometry/masks.h.
 #include <Eigen/Core>
 #include <optional>
 #include <string>
@@ -33,12 +32,15 @@ struct TabletopOptions {
 
 enum class SegmentStatus { kOk, kNoPlane, kNoCluster };
 const char* ToString(SegmentStatus s);
+SegmentStatus SegmentStatusFromString(const std::string& s);
 
 struct TabletopResult {
   SegmentStatus status = SegmentStatus::kNoCluster;
+  std::string message;  // why, when status != kOk
   MaskImage mask;
   Eigen::Vector4d plane = Eigen::Vector4d::Zero();  // n·x + d = 0, camera frame, n towards camera
   int num_clusters = 0;
+  bool ok() const { return status == SegmentStatus::kOk; }
 };
 
 // RANSAC support plane, remove it, cluster the rest (connected components of
@@ -46,24 +48,5 @@ struct TabletopResult {
 // the organised cloud) and choose the cluster under the prompt.
 TabletopResult SegmentTabletop(const RgbdFrame& frame, const Prompt& prompt,
                                const TabletopOptions& options = {});
-
-struct MaskCleanupOptions {
-  int erode_px = 2;                // erode the mask edge by this many pixels
-  double outlier_mad = 4.0;        // drop depth further than this many MADs from the median
-  double outlier_min_m = 0.03;     // ... but never closer than this [m]
-  void Check() const;
-};
-
-// Erodes the mask and removes pixels without depth or with outlying depth.
-MaskImage CleanMask(const RgbdFrame& frame, const MaskImage& mask,
-                    const MaskCleanupOptions& options = {});
-
-// Robust support-plane estimate from the depth in a ring around the mask
-// (RANSAC), n towards the camera. nullopt when too few table points exist.
-std::optional<Eigen::Vector4d> EstimateSupportPlane(const RgbdFrame& frame, const MaskImage& mask,
-                                                    int ring_px = 40, double threshold_m = 0.006);
-
-int CountMask(const MaskImage& mask);
-bool MaskTouchesBorder(const MaskImage& mask);
 
 }  // namespace hippo

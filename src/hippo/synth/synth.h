@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <string>
 
-#include "hippo/synth/rasterizer.h"
+#include "hippo/geometry/rasterizer.h"
 #include "hippo/synth/sensor_noise.h"
 #include "hippo/synth/trajectory.h"
 #include "hippo/types/mesh.h"

@@ -5,12 +5,20 @@
 #include <cmath>
 #include <limits>
 
-#include "hippo/dreamer/hull_prior.h"
+#include "hippo/geometry/distance_transform.h"
 #include "hippo/io/mesh_io.h"
+#include "hippo/util/enum_names.h"
 #include "hippo/util/error.h"
 #include "hippo/util/parallel.h"
 
 namespace hippo {
+
+HIPPO_ENUM_NAMES(RefineStatus, "refine status", {RefineStatus::kOk, "ok"},
+                 {RefineStatus::kTooFewCorrespondences, "too_few_correspondences"},
+                 {RefineStatus::kDegenerateSystem, "degenerate_system"},
+                 {RefineStatus::kPoseNotFinite, "pose_not_finite"},
+                 {RefineStatus::kCropOutsideImage, "crop_outside_image"},
+                 {RefineStatus::kObjectNotVisible, "object_not_visible"}, )
 
 void RefineOptions::Check() const {
   crop.Check();
@@ -156,7 +164,7 @@ RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& in
   RefineResult res;
   res.cam_from_obj = init;
   if (!init.matrix().allFinite()) {
-    res.status = "pose_not_finite";
+    res.status = RefineStatus::kPoseNotFinite;
     return res;
   }
   Eigen::Isometry3d T = init;
@@ -183,7 +191,7 @@ RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& in
       // The window is fixed by the input pose; only its sampling changes.
       crop = MakeCrop(frame.camera, init, center_, radius_, co);
       if (!crop.valid) {
-        res.status = "crop_outside_image";
+        res.status = RefineStatus::kCropOutsideImage;
         return res;
       }
       WarpToCrop(frame, crop, mask, &obs);
@@ -224,7 +232,8 @@ RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& in
     const int n_pair = sum.n_pair, n_in = sum.n_in, inter = sum.inter, uni = sum.uni;
     fit.rendered_px = sum.rendered;
     if (fit.rendered_px < 30) {
-      res.status = "object_not_visible";
+      res.status = RefineStatus::kObjectNotVisible;
+      res.message = std::to_string(fit.rendered_px) + " rendered crop pixels";
       res.fit = fit;
       return res;
     }
@@ -402,7 +411,9 @@ RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& in
       for (const NormalEquations& b : sil_ne) ne.Add(b);
     }
     if (used < 20) {
-      res.status = "too_few_correspondences";
+      res.status = RefineStatus::kTooFewCorrespondences;
+      res.message = "iteration " + std::to_string(it + 1) + ": " + std::to_string(used) +
+                    " correspondences";
       break;
     }
     // Damping keeps weakly constrained directions still (a face seen head-on
@@ -417,7 +428,8 @@ RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& in
     H.diagonal().tail<3>().array() += trans_floor;
     const Eigen::Matrix<double, 6, 1> delta = -H.ldlt().solve(g);
     if (!delta.allFinite()) {
-      res.status = "degenerate_system";
+      res.status = RefineStatus::kDegenerateSystem;
+      res.message = "iteration " + std::to_string(it + 1);
       break;
     }
     Eigen::Vector3d omega = delta.head<3>();
@@ -437,7 +449,6 @@ RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& in
     res.cam_from_obj = T;
     res.iterations = it + 1;
   }
-  res.valid = true;
   return res;
 }
 

@@ -51,12 +51,27 @@ struct FitScore {
   double score = 0;         // depth_inlier · (0.5 + 0.5 ncc⁺) · (iou if a mask is given)
 };
 
+// The first three have a pose (the iterations may have stopped early: the
+// pose is the last good step's); the others none.
+enum class RefineStatus {
+  kOk,
+  kTooFewCorrespondences,  // an iteration found < 20 associations: stopped there
+  kDegenerateSystem,       // an iteration's normal equations had no finite solution
+  kPoseNotFinite,          // the start pose has NaN or inf
+  kCropOutsideImage,       // the object's crop is behind the camera or off the image
+  kObjectNotVisible,       // the render covers < 30 crop pixels
+};
+const char* ToString(RefineStatus s);
+RefineStatus RefineStatusFromString(const std::string& s);
+
 struct RefineResult {
-  bool valid = false;  // false: the object is not in view (status says why)
-  std::string status = "ok";
+  RefineStatus status = RefineStatus::kOk;
+  std::string message;  // why, when status != kOk
   Eigen::Isometry3d cam_from_obj = Eigen::Isometry3d::Identity();
   FitScore fit;  // at the pose of the last render
   int iterations = 0;
+  bool ok() const { return status == RefineStatus::kOk; }
+  bool has_pose() const { return status <= RefineStatus::kDegenerateSystem; }
 };
 
 class Refiner {

@@ -3,11 +3,18 @@
 #include <algorithm>
 #include <cmath>
 
+#include "hippo/util/enum_names.h"
 #include "hippo/util/error.h"
 #include "hippo/util/parallel.h"
 #include "hippo/util/timer.h"
 
 namespace hippo {
+
+HIPPO_ENUM_NAMES(RegisterStatus, "register status", {RegisterStatus::kOk, "ok"},
+                 {RegisterStatus::kEmptyMask, "empty_mask"},
+                 {RegisterStatus::kTooLittleDepthInMask, "too_little_depth_in_mask"},
+                 {RegisterStatus::kNoHypothesisInView, "no_hypothesis_in_view"},
+                 {RegisterStatus::kRefinementFailed, "refinement_failed"}, )
 
 void RegisterOptions::Check() const {
   Require(icosphere_subdivisions >= 0 && icosphere_subdivisions <= 3, "register",
@@ -61,7 +68,9 @@ RegisterResult Register(const Refiner& refiner, const RgbdFrame& frame, const Ma
       if (frame.depth.at(x, y) > 0) z.push_back(frame.depth.at(x, y));
     }
   if (z.size() < 30) {
-    res.status = z.empty() && x1 < 0 ? "empty_mask" : "too_little_depth_in_mask";
+    res.status = z.empty() && x1 < 0 ? RegisterStatus::kEmptyMask
+                                     : RegisterStatus::kTooLittleDepthInMask;
+    res.message = std::to_string(z.size()) + " masked pixels with depth";
     return res;
   }
   std::nth_element(z.begin(), z.begin() + z.size() / 2, z.end());
@@ -92,10 +101,10 @@ RegisterResult Register(const Refiner& refiner, const RgbdFrame& frame, const Ma
     coarse_res[i] = refiner.Refine(frame, T, &mask, coarse);
   });
   for (const RefineResult& r : coarse_res)
-    if (r.valid) cands.push_back({r.cam_from_obj, r.fit.score});
+    if (r.has_pose()) cands.push_back({r.cam_from_obj, r.fit.score});
   res.coarse_ms = MsSince(t_coarse);
   if (cands.empty()) {
-    res.status = "no_hypothesis_in_view";
+    res.status = RegisterStatus::kNoHypothesisInView;
     return res;
   }
   std::stable_sort(cands.begin(), cands.end(),
@@ -111,20 +120,21 @@ RegisterResult Register(const Refiner& refiner, const RgbdFrame& frame, const Ma
   ParallelFor(int(cands.size()), [&](int i) {
     fine_res[i] = refiner.Refine(frame, cands[i].pose, &mask, fine);
     // Score the refined pose itself (a 0-iteration pass renders it once).
-    if (fine_res[i].valid)
+    if (fine_res[i].has_pose())
       scored[i] = refiner.Refine(frame, fine_res[i].cam_from_obj, &mask, score_only);
   });
   double best = -1;
+  bool found = false;
   for (size_t i = 0; i < cands.size(); ++i) {
-    if (scored[i].valid && scored[i].fit.score > best) {
+    if (fine_res[i].has_pose() && scored[i].has_pose() && scored[i].fit.score > best) {
       best = scored[i].fit.score;
       res.cam_from_obj = fine_res[i].cam_from_obj;
       res.fit = scored[i].fit;
-      res.valid = true;
+      found = true;
     }
   }
   res.fine_ms = MsSince(t_fine);
-  if (!res.valid) res.status = "refinement_failed";
+  if (!found) res.status = RegisterStatus::kRefinementFailed;
   return res;
 }
 

@@ -27,14 +27,25 @@ struct RegisterOptions {
   void Check() const;
 };
 
+enum class RegisterStatus {
+  kOk,
+  kEmptyMask,
+  kTooLittleDepthInMask,  // < 30 masked pixels with depth
+  kNoHypothesisInView,    // no hypothesis rendered into the crop
+  kRefinementFailed,      // no refined hypothesis could be scored
+};
+const char* ToString(RegisterStatus s);
+RegisterStatus RegisterStatusFromString(const std::string& s);
+
 struct RegisterResult {
-  bool valid = false;
-  std::string status = "ok";
+  RegisterStatus status = RegisterStatus::kOk;
+  std::string message;  // why, when status != kOk
   Eigen::Isometry3d cam_from_obj = Eigen::Isometry3d::Identity();
   FitScore fit;
   int hypotheses = 0;
   double coarse_ms = 0;  // every hypothesis, small crop
   double fine_ms = 0;    // the kept ones, full crop, and their scores
+  bool ok() const { return status == RegisterStatus::kOk; }
 };
 
 // `mask` is required (it gives the translation and the silhouette term).

@@ -1,6 +1,7 @@
 #include "hippo/track/tracker.h"
 
-#include "hippo/segment/segment.h"
+#include "hippo/geometry/masks.h"
+#include "hippo/util/enum_names.h"
 #include "hippo/util/error.h"
 
 namespace hippo {
@@ -40,17 +41,8 @@ double Tracker::PoseDistance(const Eigen::Isometry3d& a, const Eigen::Isometry3d
   return (a * c - b * c).norm() + refiner_->radius() * angle;
 }
 
-const char* ToString(TrackStatus s) {
-  switch (s) {
-    case TrackStatus::kTracking:
-      return "tracking";
-    case TrackStatus::kUncertain:
-      return "uncertain";
-    case TrackStatus::kLost:
-      return "lost";
-  }
-  return "?";
-}
+HIPPO_ENUM_NAMES(TrackStatus, "track status", {TrackStatus::kTracking, "tracking"},
+                 {TrackStatus::kUncertain, "uncertain"}, {TrackStatus::kLost, "lost"})
 
 void TrackerOptions::Check() const {
   refine.Check();
@@ -77,7 +69,7 @@ void Tracker::Reset(const Eigen::Isometry3d& cam_from_obj) {
 
 RegisterResult Tracker::Start(const RgbdFrame& frame, const MaskImage& mask) {
   const RegisterResult r = Register(*refiner_, frame, mask, options_.reg);
-  if (r.valid) {
+  if (r.ok()) {
     pose_ = r.cam_from_obj;
     ForgetMotion();
     ForgetPredictionErrors();
@@ -115,7 +107,7 @@ TrackResult Tracker::Track(const RgbdFrame& frame, const MaskImage* mask) {
       CountMask(*mask) > 30) {
     // Lost: start again from the segmenter's mask.
     const RegisterResult g = Register(*refiner_, frame, *mask, options_.reg);
-    if (g.valid && g.fit.score >= options_.recover_score) {
+    if (g.ok() && g.fit.score >= options_.recover_score) {
       pose_ = g.cam_from_obj;
       ForgetMotion();
       status_ = TrackStatus::kTracking;
@@ -136,9 +128,12 @@ TrackResult Tracker::Track(const RgbdFrame& frame, const MaskImage* mask) {
               : previous;
   const RefineResult r = refiner_->Refine(frame, start, mask);
   out.fit = r.fit;
-  out.score = r.valid ? r.fit.score : 0.0;
+  if (!r.ok())
+    out.message = std::string("refiner: ") + ToString(r.status) +
+                  (r.message.empty() ? "" : " (" + r.message + ")");
+  out.score = r.has_pose() ? r.fit.score : 0.0;
   // Keep the old pose when the refinement had nothing to work with.
-  const bool updated = r.valid && r.cam_from_obj.matrix().allFinite();
+  const bool updated = r.has_pose() && r.cam_from_obj.matrix().allFinite();
   if (updated) pose_ = Orthonormalized(r.cam_from_obj);
   out.cam_from_obj = pose_;
   // The motion is trusted only between two well-fitting frames on the same

@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <memory>
 #include <mutex>
+#include <string>
 
 #include "hippo/track/refiner.h"
 #include "hippo/track/register.h"
@@ -13,6 +14,7 @@ namespace hippo {
 
 enum class TrackStatus { kTracking, kUncertain, kLost };
 const char* ToString(TrackStatus s);
+TrackStatus TrackStatusFromString(const std::string& s);
 
 struct TrackerOptions {
   RefineOptions refine;              // iterations = 2 when tracking
@@ -21,18 +23,11 @@ struct TrackerOptions {
   int bad_frames_to_lose = 3;        // consecutive bad frames before kLost
   bool reregister_when_lost = true;  // lost + a mask given: global registration
   // Start each refinement from the previous pose moved on by this share of
-  // the last frame-to-frame motion (camera frame; KISS-ICP's constant-velocity
-  // model, damped), while that guess has been the better one: the tracker
-  // keeps a decaying mean of how far the moved and the unmoved previous pose
-  // each were from the refined pose, and moves while that is less than half
-  // the other. On the smooth orbits the moved pose is 0.07 mm off against
-  // 2.4 mm; on the synthetic hand shake, whose frame-to-frame motion is new
-  // every frame, 15 mm against 13 mm, and it keeps the previous pose. Half,
-  // not all of it: in a direction the mesh pins poorly (the dreamer's
-  // mustard bottle) a full velocity carries any drift on undamped, and 2 of
-  // 3 end-to-end runs lost the track (ADD AUC 61 against 89-91). The motion
-  // is known after two tracked frames in a row on the same mesh; lost,
-  // uncertain and re-registered frames forget it. 0 turns the guess off.
+  // the last frame-to-frame motion (KISS-ICP's constant-velocity model,
+  // damped: a full velocity carries drift on where the mesh pins the pose
+  // poorly), while that guess has been the better one (decaying means of both
+  // guesses' distance to the refined pose). Lost, uncertain and re-registered
+  // frames forget the motion; 0 turns it off. Figures: docs/tracker-tuning.md.
   double velocity_gain = 0.5;
   RegisterOptions reg;
   void Check() const;
@@ -42,6 +37,7 @@ struct TrackResult {
   Eigen::Isometry3d cam_from_obj = Eigen::Isometry3d::Identity();
   double score = 0;
   TrackStatus status = TrackStatus::kLost;
+  std::string message;  // the refiner's status when it stopped early or gave no pose
   FitScore fit;
 };
 
@@ -61,7 +57,7 @@ class Tracker {
   // which then also pays for the refiner's mesh preparation).
   void SwapRefiner(std::shared_ptr<const Refiner> refiner);
   const TrackerOptions& options() const { return options_; }
-  const Eigen::Isometry3d& pose() const { return pose_; }
+  const Eigen::Isometry3d& cam_from_obj() const { return pose_; }  // the last tracked pose
   TrackStatus status() const { return status_; }
 
  private:

@@ -3,21 +3,20 @@
 #include <algorithm>
 #include <chrono>
 
-#include "hippo/synth/rasterizer.h"
+#include "hippo/geometry/rasterizer.h"
 #include "hippo/update/fps.h"
+#include "hippo/util/enum_names.h"
 #include "hippo/util/error.h"
 #include "hippo/util/kdtree.h"
 #include "hippo/util/timer.h"
 
 namespace hippo {
 
-const char* ToString(ReplaceMode m) { return m == ReplaceMode::kNearest ? "nearest" : "carve"; }
-
-ReplaceMode ReplaceModeFromString(const std::string& s) {
-  if (s == "nearest") return ReplaceMode::kNearest;
-  if (s == "carve") return ReplaceMode::kCarve;
-  throw InputError("update: replace mode must be nearest or carve, got '" + s + "'");
-}
+HIPPO_ENUM_NAMES(ReplaceMode, "update: replace mode", {ReplaceMode::kNearest, "nearest"},
+                 {ReplaceMode::kCarve, "carve"})
+HIPPO_ENUM_NAMES(UpdateStatus, "update status", {UpdateStatus::kOk, "ok"},
+                 {UpdateStatus::kNoMeasuredPoints, "no_measured_points"},
+                 {UpdateStatus::kMeshingFailed, "meshing_failed"})
 
 void UpdateOptions::Check() const {
   Require(max_points >= 100, "update", "max_points must be >= 100");
@@ -83,7 +82,8 @@ UpdateResult UpdateMesh(const PointCloud& prior, const std::vector<std::shared_p
     for (size_t i = 0; i < kf->points.points_.size(); ++i) Append(&measured, kf->points, i);
   r.measured_points = measured.points_.size();
   if (measured.points_.empty()) {
-    r.status = "no_measured_points";
+    r.status = UpdateStatus::kNoMeasuredPoints;
+    r.message = std::to_string(keyframes.size()) + " keyframes hold no measured point";
     return r;
   }
   if (measured.points_.size() > o.max_points) {
@@ -141,10 +141,9 @@ UpdateResult UpdateMesh(const PointCloud& prior, const std::vector<std::shared_p
   r.mesh = MeshFromPoints(out, o.meshing, o.mode == ReplaceMode::kCarve ? r.sampled_points : out.points_.size());
   r.timings_ms["mesh"] = MsSince(t);
   if (r.mesh.triangles_.empty()) {
-    r.status = "meshing_failed";
-    return r;
+    r.status = UpdateStatus::kMeshingFailed;
+    r.message = "no triangles from " + std::to_string(out.points_.size()) + " points";
   }
-  r.ok = true;
   return r;
 }
 

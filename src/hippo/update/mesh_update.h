@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "hippo/dreamer/cloud_ops.h"
-#include "hippo/dreamer/mesher.h"
-#include "hippo/segment/segment.h"
+#include "hippo/geometry/cloud_ops.h"
+#include "hippo/geometry/mesher.h"
+#include "hippo/geometry/masks.h"
 #include "hippo/types/frame.h"
 #include "hippo/types/mesh.h"
 
@@ -29,8 +29,8 @@ const char* ToString(ReplaceMode m);
 ReplaceMode ReplaceModeFromString(const std::string& s);
 
 struct UpdateOptions {
-  // kCarve measured better on YCB loop16 (bench recon, CD×10³ at 16 frames:
-  // sugar 0.19 vs 0.48, mustard 4.1 vs 4.8, drill 3.6 vs 40.6).
+  // kCarve: lower CD than the paper's kNearest on every YCB loop16 object
+  // (docs/tracker-tuning.md).
   ReplaceMode mode = ReplaceMode::kCarve;
   size_t max_points = 30000;        // FPS the measured cloud down to this (paper: 30,000)
   int stride = 2;                   // back-project every stride-th pixel of a keyframe
@@ -65,15 +65,20 @@ struct Keyframe {
 Keyframe MakeKeyframe(const RgbdFrame& frame, const MaskImage& mask, const Eigen::Isometry3d& cam_from_obj,
                       int frame_index, const UpdateOptions& options);
 
+enum class UpdateStatus { kOk, kNoMeasuredPoints, kMeshingFailed };
+const char* ToString(UpdateStatus s);
+UpdateStatus UpdateStatusFromString(const std::string& s);
+
 struct UpdateResult {
-  bool ok = false;
-  std::string status = "ok";
+  UpdateStatus status = UpdateStatus::kOk;
+  std::string message;            // why, when status != kOk
   Mesh mesh;                      // object frame, metres, vertex colours
   PointCloud cloud;               // the updated cloud that was meshed
   size_t measured_points = 0;     // before FPS
   size_t sampled_points = 0;      // after FPS
   size_t prior_kept = 0;          // prior points in the updated cloud
   std::map<std::string, double> timings_ms;
+  bool ok() const { return status == UpdateStatus::kOk; }
 };
 
 // prior: the dreamer's complete oriented cloud in the object frame.

@@ -13,4 +13,12 @@ inline double Median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+// The arithmetic mean; NaN when empty.
+inline double Mean(const std::vector<double>& v) {
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  double s = 0;
+  for (double x : v) s += x;
+  return s / v.size();
+}
+
 }  // namespace hippo

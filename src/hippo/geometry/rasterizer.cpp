@@ -1,4 +1,4 @@
-#include "hippo/synth/rasterizer.h"
+#include "hippo/geometry/rasterizer.h"
 
 #include <algorithm>
 #include <cmath>

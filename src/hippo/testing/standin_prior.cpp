@@ -1,13 +1,13 @@
-#include "hippo/dreamer/standin_prior.h"
+#include "hippo/testing/standin_prior.h"
 
 #include <open3d/geometry/KDTreeFlann.h>
 
 #include <random>
 
-#include "hippo/eval/surface_sampling.h"
+#include "hippo/geometry/surface_sampling.h"
 #include "hippo/io/image_io.h"
 #include "hippo/io/mesh_io.h"
-#include "hippo/synth/rasterizer.h"
+#include "hippo/geometry/rasterizer.h"
 #include "hippo/util/error.h"
 #include "hippo/util/json_file.h"
 

@@ -1,4 +1,4 @@
-#include "hippo/dreamer/cloud_ops.h"
+#include "hippo/geometry/cloud_ops.h"
 
 #include <open3d/geometry/PointCloud.h>
 #include <open3d/geometry/TriangleMesh.h>
@@ -8,11 +8,16 @@
 #include <cmath>
 #include <limits>
 
+#include "hippo/util/enum_names.h"
 #include "hippo/util/error.h"
 #include "hippo/util/kdtree.h"
 #include "hippo/util/parallel.h"
 
 namespace hippo {
+
+HIPPO_ENUM_NAMES(SorMode, "sor: mode", {SorMode::kEq2, "eq2"},
+                 {SorMode::kMeanDistance, "mean-distance"})
+HIPPO_ENUM_NAMES(ObbMethod, "obb", {ObbMethod::kPca, "pca"}, {ObbMethod::kMinVolume, "min-volume"})
 
 void SorOptions::Check() const {
   Require(neighbours >= 2 && neighbours <= 200, "SOR", "neighbours must be in [2, 200]");

@@ -1,4 +1,4 @@
-#include "hippo/dreamer/mesher.h"
+#include "hippo/geometry/mesher.h"
 
 #include <open3d/geometry/KDTreeSearchParam.h>
 #include <open3d/pipelines/integration/UniformTSDFVolume.h>
@@ -12,10 +12,14 @@
 #include <numeric>
 #include <vector>
 
+#include "hippo/util/enum_names.h"
 #include "hippo/util/error.h"
 #include "hippo/util/kdtree.h"
 
 namespace hippo {
+
+HIPPO_ENUM_NAMES(MeshMethod, "meshing: method", {MeshMethod::kSdf, "sdf"},
+                 {MeshMethod::kPoisson, "poisson"})
 
 void MeshingOptions::Check() const {
   Require(resolution >= 8 && resolution <= 512, "meshing", "resolution must be in [8, 512]");

@@ -1,6 +1,7 @@
 // SOR (Eq. 2 and classic), OBBs, 2-D hull / rectangle and the signed
 // distance transform of the hull prior, on synthetic point sets.
-#include "hippo/dreamer/cloud_ops.h"
+#include "hippo/geometry/cloud_ops.h"
+#include "hippo/geometry/distance_transform.h"
 
 #include <gtest/gtest.h>
 

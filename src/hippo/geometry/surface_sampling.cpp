@@ -1,4 +1,4 @@
-#include "hippo/eval/surface_sampling.h"
+#include "hippo/geometry/surface_sampling.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "hippo/track/register_baseline.h"
+#include "hippo/testing/register_baseline.h"
 
 #include <open3d/geometry/KDTreeSearchParam.h>
 #include <open3d/pipelines/registration/CorrespondenceChecker.h>
@@ -7,7 +7,7 @@
 #include <open3d/pipelines/registration/TransformationEstimation.h>
 #include <open3d/utility/Random.h>
 
-#include "hippo/dreamer/cloud_ops.h"
+#include "hippo/geometry/cloud_ops.h"
 
 namespace hippo {
 
@@ -18,7 +18,11 @@ FpfhRegisterResult RegisterFpfhRansac(const Mesh& mesh, const RgbdFrame& frame,
   FpfhRegisterResult res;
   const auto source = VertexCloud(mesh).VoxelDownSample(voxel_m);
   const auto target = BackprojectMasked(frame, mask).VoxelDownSample(voxel_m);
-  if (source->points_.size() < 10 || target->points_.size() < 10) return res;
+  if (source->points_.size() < 10 || target->points_.size() < 10) {
+    res.status = RegisterStatus::kTooLittleDepthInMask;
+    res.message = std::to_string(target->points_.size()) + " observed voxels";
+    return res;
+  }
   // The recipe of Open3D's global registration tutorial: normals at 2 voxels,
   // FPFH at 5, matches and ICP at 1.5 voxels.
   source->NormalizeNormals();
@@ -36,7 +40,6 @@ FpfhRegisterResult RegisterFpfhRansac(const Mesh& mesh, const RgbdFrame& frame,
   const auto icp = reg::RegistrationICP(*source, *target, d, ransac.transformation_,
                                         reg::TransformationEstimationPointToPlane(),
                                         reg::ICPConvergenceCriteria(1e-6, 1e-6, 30));
-  res.valid = true;
   res.cam_from_obj.matrix() = icp.transformation_;
   res.fitness = icp.fitness_;
   return res;

@@ -3,6 +3,7 @@
 // masked depth, the SOR filter of Eq. 2 and oriented bounding boxes for the
 // scale of Eq. 1.
 #include <Eigen/Geometry>
+#include <string>
 #include <vector>
 
 #include "hippo/types/frame.h"
@@ -21,6 +22,8 @@ enum class SorMode {
   kEq2,  // the paper's Eq. 2: ‖p − μ_N(p)‖ > k σ (distance to the neighbours' centroid)
   kMeanDistance,  // classic SOR (PCL, Open3D): mean distance to the N neighbours > mean + k std
 };
+const char* ToString(SorMode m);  // "eq2", "mean-distance"
+SorMode SorModeFromString(const std::string& s);
 
 struct SorOptions {
   bool enabled = true;
@@ -54,6 +57,8 @@ enum class ObbMethod {
   kMinVolume,  // for each PCA axis as "height", the minimum-area rectangle of
                // the projection (rotating calipers); the smallest volume wins
 };
+const char* ToString(ObbMethod m);  // "pca", "min-volume"
+ObbMethod ObbMethodFromString(const std::string& s);
 
 // Throws InputError on fewer than 4 points.
 Obb ComputeObb(const std::vector<Eigen::Vector3d>& points,

@@ -1,8 +1,8 @@
-// Tests of the CPU rasteriser (src/hippo/synth/rasterizer.h) against analytic geometry:
+// Tests of the CPU rasteriser (src/hippo/geometry/rasterizer.h) against analytic geometry:
 // exact depth at pixel centres, perspective-correct depth and texture coordinates, the
 // z-buffer, Coverage(), near-plane clipping, texturing/shading, and a differential check
 // against Open3D's distance queries on a real YCB scan. Suite: RasterizerTest.
-#include "hippo/synth/rasterizer.h"
+#include "hippo/geometry/rasterizer.h"
 
 #include <cmath>
 #include <cstdio>
@@ -14,7 +14,7 @@
 #include "../test_data.h"
 #include "hippo/io/mesh_io.h"
 #include "hippo/util/error.h"
-#include "synth_test_util.h"
+#include "../synth/synth_test_util.h"
 
 namespace hippo {
 namespace {

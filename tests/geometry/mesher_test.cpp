@@ -1,6 +1,6 @@
 // Meshing an oriented sphere cloud: both methods reproduce the sphere; the
 // SDF mesh is closed and manifold.
-#include "hippo/dreamer/mesher.h"
+#include "hippo/geometry/mesher.h"
 
 #include <gtest/gtest.h>
 
@@ -41,7 +41,7 @@ TEST(MesherSphere, SdfIsAccurateAndClosed) {
   const Mesh m = MeshFromPoints(SphereCloud(6000, kCentre), o);
   ASSERT_GT(m.triangles_.size(), 100u);
   const MeshMetrics mm = CompareMeshes(m, Reference(kCentre));
-  std::cout << "[ measured ] sdf: CD x1e3 " << mm.chamfer_x1e3 << ", mean dist " << mm.mean_sym_dist_mm
+  std::cout << "[ measured ] sdf: CD x1e3 " << mm.chamfer_x1e3 << ", mean dist " << mm.mean_sym_dist_m * 1e3
             << " mm, " << m.triangles_.size() << " triangles\n";
   EXPECT_LT(mm.chamfer_x1e3, 1.0);
   EXPECT_TRUE(m.IsEdgeManifold(/*allow_boundary_edges=*/false));
@@ -60,7 +60,7 @@ TEST(MesherSphere, PoissonIsAccurate) {
   const Mesh m = MeshFromPoints(SphereCloud(6000, kCentre), o);
   ASSERT_GT(m.triangles_.size(), 100u);
   const MeshMetrics mm = CompareMeshes(m, Reference(kCentre));
-  std::cout << "[ measured ] poisson: CD x1e3 " << mm.chamfer_x1e3 << ", mean dist " << mm.mean_sym_dist_mm
+  std::cout << "[ measured ] poisson: CD x1e3 " << mm.chamfer_x1e3 << ", mean dist " << mm.mean_sym_dist_m * 1e3
             << " mm, " << m.triangles_.size() << " triangles, edge-manifold(no boundary) "
             << m.IsEdgeManifold(false) << "\n";
   EXPECT_LT(mm.chamfer_x1e3, 1.0);

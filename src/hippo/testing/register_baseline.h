@@ -6,14 +6,18 @@
 #include <Eigen/Geometry>
 
 #include "hippo/types/frame.h"
+#include "hippo/track/register.h"
 #include "hippo/types/mesh.h"
 
 namespace hippo {
 
 struct FpfhRegisterResult {
-  bool valid = false;  // false: too few points in the mask
+  // kOk, or kTooLittleDepthInMask when the mask holds too few points.
+  RegisterStatus status = RegisterStatus::kOk;
+  std::string message;  // why, when status != kOk
   Eigen::Isometry3d cam_from_obj = Eigen::Isometry3d::Identity();
   double fitness = 0;  // Open3D's inlier fraction of the final ICP
+  bool ok() const { return status == RegisterStatus::kOk; }
 };
 
 // `voxel_m`: downsampling of both clouds; feature and match radii scale with it.

@@ -7,12 +7,15 @@
 //    (UniformTSDFVolume::ExtractTriangleMesh). Tens of milliseconds.
 //  - kPoisson: Open3D's screened Poisson, the reference (≈ 0.2–2 s here).
 #include <limits>
+#include <string>
 
 #include "hippo/types/mesh.h"
 
 namespace hippo {
 
 enum class MeshMethod { kSdf, kPoisson };
+const char* ToString(MeshMethod m);  // "sdf", "poisson"
+MeshMethod MeshMethodFromString(const std::string& s);
 
 struct MeshingOptions {
   MeshMethod method = MeshMethod::kSdf;

@@ -2,7 +2,7 @@
 // pieces go, the object stays whole.
 #include <gtest/gtest.h>
 
-#include "hippo/dreamer/mesher.h"
+#include "hippo/geometry/mesher.h"
 
 namespace hippo {
 namespace {
