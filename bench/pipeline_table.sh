@@ -11,8 +11,13 @@ CAMERA_FPS=${CAMERA_FPS:-0}
 source "$(dirname "$0")/orbit_scenes.sh"
 for name in "${NAMES[@]}"; do
   for v in $VIEWS; do
-    [[ -f $OUT/$name/v$v/summary.json ]] || "$H" track --quiet --camera-fps "$CAMERA_FPS" --scene "$OUT/$name/scene" --viewpoints "$v" \
-        --report-every 50 --out "$OUT/$name/v$v" >/dev/null || true
+    # A failed run stays in the table: its exit code is kept beside the outputs.
+    if [[ ! -f $OUT/$name/v$v.exit ]]; then
+      code=0
+      "$H" track --quiet --camera-fps "$CAMERA_FPS" --scene "$OUT/$name/scene" --viewpoints "$v" \
+          --report-every 50 --out "$OUT/$name/v$v" >/dev/null 2>"$OUT/$name/v$v.stderr" || code=$?
+      echo "$code" >"$OUT/$name/v$v.exit"
+    fi
   done
 done
 /usr/bin/python3 - "$OUT" $VIEWS <<'PY'
@@ -23,7 +28,13 @@ print("|---|---|---|---|---|---|---|---|---|---|---|---|")
 for name in sorted(os.listdir(out)):
     for v in views:
         d = os.path.join(out, name, "v" + v)
-        if not os.path.exists(os.path.join(d, "summary.json")): continue
+        if not os.path.exists(d + ".exit"): continue
+        code = open(d + ".exit").read().strip()
+        if not os.path.exists(os.path.join(d, "summary.json")):
+            err = open(d + ".stderr").read().strip().splitlines() if os.path.exists(d + ".stderr") else []
+            print("| %s | %s | - | - | - | - | - | - | - | - | - | exit %s: %s |" % (
+                name, v, code, (err[-1] if err else "no output")[:120].replace("|", "/")))
+            continue
         s = json.load(open(os.path.join(d, "summary.json")))
         t = json.load(open(os.path.join(d, "timings.json")))
         frames = [f for f in t["frames"] if f["status"] != "not_started"]
@@ -37,5 +48,6 @@ for name in sorted(os.listdir(out)):
         print("| %s | %s | %.2f | %.2f | %.2f | %.2f | %.0f | %.0f | %.0f | %d | %.0f | %s |" % (
             name, v, s.get("add_auc", float("nan")), s.get("adds_auc", float("nan")),
             s.get("cd_x1e3_prior", float("nan")), s.get("cd_x1e3_final", float("nan")),
-            fps(ms), fps(idle), fps(during), s["mesh_updates"], s["peak_rss_mib"], s["status"]))
+            fps(ms), fps(idle), fps(during), s["mesh_updates"], s["peak_rss_mib"],
+            s["status"] + ("" if code == "0" else " (exit %s)" % code)))
 PY

@@ -92,7 +92,9 @@ void BindDreamer(py::module_& m) {
       .def(
           "patched",
           [](const DreamerOptions& o, const std::string& json_patch) {
-            return o.Patched(nlohmann::json::parse(json_patch), "patch");
+            const nlohmann::json j = nlohmann::json::parse(json_patch, nullptr, false);
+            if (j.is_discarded()) Bad("json_patch", "is not valid JSON");
+            return o.Patched(j, "json_patch");
           },
           py::arg("json_patch"), "a copy with the keys of a JSON patch of to_json() replaced");
 

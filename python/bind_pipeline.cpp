@@ -111,11 +111,13 @@ void BindPipeline(py::module_& m) {
                              [](const FrameResult& r) { return PoseTo(r.cam_from_obj); })
       .def_readonly("score", &FrameResult::score)
       .def_readonly("status", &FrameResult::status)
+      .def_readonly("message", &FrameResult::message)
       .def_readonly("fit", &FrameResult::fit)
       .def_readonly("keyframe", &FrameResult::keyframe)
       .def_readonly("viewpoint", &FrameResult::viewpoint)
       .def_readonly("mesh_version", &FrameResult::mesh_version)
       .def_readonly("track_ms", &FrameResult::track_ms)
+      .def_readonly("threads", &FrameResult::threads)
       .def_readonly("wait_ms", &FrameResult::wait_ms);
   py::class_<MeshVersion>(m, "MeshVersion")
       .def_readonly("version", &MeshVersion::version)

@@ -49,6 +49,7 @@ void BindTrack(py::module_& m) {
       .def_readwrite("bad_frames_to_lose", &TrackerOptions::bad_frames_to_lose)
       .def_readwrite("reregister_when_lost", &TrackerOptions::reregister_when_lost)
       .def_readwrite("velocity_gain", &TrackerOptions::velocity_gain)
+      .def_readwrite("threads", &TrackerOptions::threads)
       .def_readwrite("reg", &TrackerOptions::reg);
 
   py::enum_<TrackStatus>(m, "TrackStatus")
@@ -62,6 +63,7 @@ void BindTrack(py::module_& m) {
       .def_readonly("mask_iou", &FitScore::mask_iou)
       .def_readonly("score", &FitScore::score);
   py::enum_<RefineStatus>(m, "RefineStatus")
+      .value("not_run", RefineStatus::kNotRun)
       .value("ok", RefineStatus::kOk)
       .value("too_few_correspondences", RefineStatus::kTooFewCorrespondences)
       .value("degenerate_system", RefineStatus::kDegenerateSystem)
@@ -77,6 +79,7 @@ void BindTrack(py::module_& m) {
       .def_readonly("fit", &RefineResult::fit)
       .def_readonly("iterations", &RefineResult::iterations);
   py::enum_<RegisterStatus>(m, "RegisterStatus")
+      .value("not_run", RegisterStatus::kNotRun)
       .value("ok", RegisterStatus::kOk)
       .value("empty_mask", RegisterStatus::kEmptyMask)
       .value("too_little_depth_in_mask", RegisterStatus::kTooLittleDepthInMask)

@@ -27,6 +27,7 @@ void BindUpdate(py::module_& m) {
       .def_readwrite("carve_support_m", &UpdateOptions::carve_support_m)
       .def_readwrite("meshing", &UpdateOptions::meshing);
   py::enum_<UpdateStatus>(m, "UpdateStatus")
+      .value("not_run", UpdateStatus::kNotRun)
       .value("ok", UpdateStatus::kOk)
       .value("no_measured_points", UpdateStatus::kNoMeasuredPoints)
       .value("meshing_failed", UpdateStatus::kMeshingFailed);

@@ -21,7 +21,7 @@ for dir in "$src"/*/; do
     continue
   fi
   while IFS=: read -r file line text; do
-    to=$(sed -E 's/.*#include "hippo\/([^/]+)\/.*/\1/' <<<"$text")
+    to=$(sed -E 's/.*#include ["<]hippo\/([^/]+)\/.*/\1/' <<<"$text")
     [[ $to == "$from" ]] && continue
     if [[ -z ${layer[$to]+x} ]]; then
       echo "$file:$line: includes hippo/$to/, a folder with no layer"
@@ -30,7 +30,7 @@ for dir in "$src"/*/; do
       echo "$file:$line: $from (layer ${layer[$from]}) includes $to (layer ${layer[$to]}): ${text#"${text%%[![:space:]]*}"}"
       bad=1
     fi
-  done < <(grep -Hn '#include "hippo/' "$dir"*.h "$dir"*.cpp 2>/dev/null || true)
+  done < <(grep -HnE '#include ["<]hippo/' "$dir"*.h "$dir"*.cpp 2>/dev/null || true)
   if grep -Hn '#include "' "$dir"*.h "$dir"*.cpp 2>/dev/null | grep -v '#include "hippo/'; then
     echo "check_layers: include library headers as \"hippo/<folder>/<file>.h\""
     bad=1

@@ -39,7 +39,7 @@ struct Loop16 {
 Loop16 MakeLoop16(const std::string& mesh_path, const fs::path& dir) {
   const Mesh model = mesh_path.empty() ? MakeDemoObject() : ReadMesh(mesh_path);
   SynthOptions so;
-  so.trajectory.kind = "loop16";
+  so.trajectory.kind = TrajectoryKind::kLoop16;
   SynthesizeScene(model, so, dir);
   Loop16 l{BopScene::Open(dir), model, {}};
   l.ids = l.scene.ImageIds();

@@ -20,7 +20,7 @@ void AddDemo(CLI::App& app) {
   cmd->callback([out, frames] {
     const fs::path dir = *out;
     SynthOptions so;
-    so.trajectory.kind = "orbit";
+    so.trajectory.kind = TrajectoryKind::kOrbit;
     so.trajectory.num_frames = *frames;
     so.depth_noise.enabled = so.color_noise.enabled = true;
     std::cerr << "demo: rendering " << *frames << " noisy RGB-D frames of the demo object into "

@@ -54,7 +54,7 @@ int RunTrackToDir(const std::string& scene_dir, RunSceneOptions o, const std::st
   s["loop_s"] = more["loop_s"];
   out.Commit();
   nlohmann::json brief;
-  for (const char* k : {"status", "message", "frames", "frames_with_pose", "frames_lost",
+  for (const char* k : {"status", "message", "frames", "frames_with_pose", "frames_lost", "frames_unreadable",
                         "keyframes", "mesh_updates", "track_fps", "first_mesh_ms", "add_auc",
                         "adds_auc", "cd_x1e3_prior", "cd_x1e3_final", "peak_rss_mib", "loop_s"})
     if (s.contains(k)) brief[k] = s[k];
@@ -94,6 +94,9 @@ void AddTrack(CLI::App& app) {
   cmd->add_option("--update-mode", a->mode, "nearest (paper) | carve")
       ->check(CLI::IsMember({"nearest", "carve"}));
   cmd->add_flag("--no-update", a->no_update, "keep the dreamer's mesh");
+  cmd->add_option("--threads", a->o.pipeline.tracker.threads,
+                  "tracker threads per frame (0: one or all, whichever has cost less lately)")
+      ->capture_default_str();
   cmd->add_option("--velocity-gain", a->o.pipeline.tracker.velocity_gain,
                   "share of the last frame-to-frame motion each frame starts from (0: off)")
       ->capture_default_str();
@@ -108,6 +111,8 @@ void AddTrack(CLI::App& app) {
   cmd->add_option("--report-every", a->oo.report_every, "report panels every k-th frame")
       ->capture_default_str();
   cmd->add_flag("--quiet", a->quiet, "no progress bar");
+  cmd->add_flag("--strict", a->o.strict,
+                "stop (exit 2) at an unreadable frame instead of skipping it (frame_unreadable)");
   cmd->add_flag("!--no-report", a->oo.report, "skip report/");
   AddDreamerConfig(cmd, &a->config);
   cmd->add_option("--out", a->out, "output folder")->required();
@@ -118,10 +123,11 @@ void AddTrack(CLI::App& app) {
     a->o.pipeline.dreamer = WithDreamerConfig(a->o.pipeline.dreamer, a->config);
     a->o.pipeline.update.mode = ReplaceModeFromString(a->mode);
     a->o.pipeline.updates = !a->no_update;
-    Require(a->prior != "external" || !a->prior_cmd.empty(), "--prior-cmd",
+    const DreamerOptions& d = a->o.pipeline.dreamer;  // after the flags and the config
+    Require(d.backend != PriorBackend::kExternal || !d.external.command.empty(), "--prior-cmd",
             "needed with --prior external");
     const int code = RunTrackToDir(a->scene, a->o, a->model, a->out, a->oo, a->quiet,
-                                   {{"scene", a->scene}, {"prior_cmd", a->prior_cmd}});
+                                   {{"scene", a->scene}, {"prior_cmd", d.external.command}});
     if (code != 0) throw ExitCode{code};
   });
 }

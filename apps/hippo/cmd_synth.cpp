@@ -13,7 +13,7 @@ namespace hippo::cli {
 void AddSynth(CLI::App& app) {
   auto* cmd = app.add_subcommand("synth", "render a BOP-format RGB-D test scene of a mesh");
   struct Args {
-    std::string mesh, out, units = "auto";
+    std::string mesh, out, units = "auto", trajectory = "orbit";
     bool noise = false;
     SynthOptions o;
   };
@@ -23,7 +23,7 @@ void AddSynth(CLI::App& app) {
   cmd->add_option("--units", args->units, "mesh units: auto (PLY mm, OBJ m), mm, m")
       ->check(CLI::IsMember({"auto", "mm", "m"}));
   cmd->add_option("--out", args->out, "output scene folder")->required();
-  cmd->add_option("--trajectory", o.trajectory.kind, "loop16 | orbit | handheld")
+  cmd->add_option("--trajectory", args->trajectory, "loop16 | orbit | handheld")
       ->capture_default_str();
   cmd->add_option("--frames", o.trajectory.num_frames, "frames (orbit, handheld)")->capture_default_str();
   cmd->add_option("--distance", o.trajectory.distance_m, "camera distance [m]; 0 = fit the object");
@@ -40,6 +40,7 @@ void AddSynth(CLI::App& app) {
   cmd->add_option("--threads", o.threads, "render threads")->capture_default_str();
   cmd->callback([args] {
     SynthOptions opt = args->o;
+    opt.trajectory.kind = TrajectoryKindFromString(args->trajectory);
     opt.depth_noise.enabled = opt.color_noise.enabled = args->noise;
     Mesh mesh;
     if (args->mesh.empty()) {

@@ -36,6 +36,9 @@ void AddTrackOnly(CLI::App& app) {
   cmd->add_option("--crop", a->o.tracker.refine.crop.size, "crop side [px]")->capture_default_str();
   cmd->add_flag("--color,!--no-color", a->o.tracker.refine.use_color,
                 "photometric term (default on)");
+  cmd->add_option("--threads", a->o.tracker.threads,
+                  "tracker threads per frame (0: one or all, whichever has cost less lately)")
+      ->capture_default_str();
   cmd->add_option("--velocity-gain", a->o.tracker.velocity_gain,
                   "share of the last frame-to-frame motion each frame starts from (0: off)")
       ->capture_default_str();
@@ -62,12 +65,13 @@ void AddTrackOnly(CLI::App& app) {
     WriteResultsCsv(out.path() / "poses.csv", r.poses);
     std::vector<std::string> status;
     for (const TrackStatus s : r.status) status.push_back(ToString(s));
-    WriteJsonFile(out.path() / "timings.json", {{"per_frame_ms", r.ms}, {"status", status}});
+    WriteJsonFile(out.path() / "timings.json", {{"per_frame_ms", r.ms}, {"threads", r.threads}, {"status", status}});
     WriteJsonFile(out.path() / "options.json", {{"obj_id", a->o.obj_id},
                                                 {"iterations", a->o.tracker.refine.iterations},
                                                 {"crop", a->o.tracker.refine.crop.size},
                                                 {"use_color", a->o.tracker.refine.use_color},
                                                 {"velocity_gain", a->o.tracker.velocity_gain},
+                                                {"threads", a->o.tracker.threads},
                                                 {"gt_mask", a->o.use_gt_mask},
                                                 {"model", model->string()}});
     out.Commit();

@@ -204,5 +204,47 @@ TEST(CliTrack, BadInputNamesIt) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// An output folder that cannot be made is bad input (exit 2) naming it.
+TEST(CliTrack, UnwritableOutNamesIt) {
+  for (const std::string cmd : {"track --quiet --scene " + TrackScene().string(),
+                                "dream --im-id 0 --scene " + TrackScene().string()}) {
+    const CliRun r = test::Hippo(cmd + " --out /proc/hippo_cannot_write/out");
+    EXPECT_EQ(r.code, 2) << cmd << ": " << r.out;
+    EXPECT_NE(r.out.find("/proc/hippo_cannot_write/out"), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("internal error"), std::string::npos) << r.out;
+  }
+}
+
+// A torn depth file mid-sequence is skipped with a status; --strict stops.
+TEST(CliTrack, UnreadableFrameIsSkippedUnlessStrict) {
+  const fs::path root = test::TempDir("cli_track_torn");
+  const fs::path scene = root / "scene";
+  fs::copy(TrackScene(), scene, fs::copy_options::recursive);
+  const fs::path torn = scene / "depth" / BopImageName(12);
+  const std::string bytes = ReadTextFile(torn);
+  WriteFileAtomic(torn, bytes.substr(0, bytes.size() / 3));
+  const fs::path out = root / "out";
+  const CliRun r = test::Hippo("track --quiet --scene " + scene.string() + " --out " + out.string());
+  EXPECT_EQ(r.code, 4) << r.out;
+  const auto s = Summary(out);
+  EXPECT_EQ(s["status"], "partial");
+  EXPECT_EQ(s["frames_unreadable"], 1);
+  EXPECT_NE(s["message"].get<std::string>().find(torn.string()), std::string::npos) << s.dump();
+  const auto poses = ReadResultsCsv(out / "poses.csv");
+  EXPECT_GE(poses.size(), 30u);  // tracking went on past the torn frame
+  for (const auto& p : poses) EXPECT_NE(p.im_id, 12);
+  EXPECT_EQ(poses.back().im_id, 39);
+  const auto frames = nlohmann::json::parse(ReadTextFile(out / "timings.json"))["frames"];
+  EXPECT_EQ(frames[12]["status"], "frame_unreadable");
+  EXPECT_NE(frames[12]["message"].get<std::string>().find(torn.string()), std::string::npos);
+  EXPECT_NE(frames[13]["status"], "frame_unreadable");
+  const fs::path strict = root / "strict";
+  const CliRun rs = test::Hippo("track --quiet --strict --scene " + scene.string() + " --out " +
+                                strict.string());
+  EXPECT_EQ(rs.code, 2) << rs.out;
+  EXPECT_NE(rs.out.find(torn.string()), std::string::npos) << rs.out;
+  EXPECT_FALSE(fs::exists(strict));
+}
+
 }  // namespace
 }  // namespace hippo

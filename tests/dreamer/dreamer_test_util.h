@@ -44,7 +44,7 @@ inline SceneFrame LoadSceneFrame(const std::filesystem::path& dir, const Mesh& m
 inline SceneFrame RenderLoop16(const Mesh& model, const std::string& name) {
   const auto dir = TempDir(name) / "scene";
   SynthOptions o;
-  o.trajectory.kind = "loop16";
+  o.trajectory.kind = TrajectoryKind::kLoop16;
   SynthesizeScene(model, o, dir);
   return LoadSceneFrame(dir, model);
 }

@@ -16,7 +16,7 @@ const std::filesystem::path& Orbit() {
   static const std::filesystem::path dir = [] {
     const auto d = test::TempDir("pipeline_orbit") / "scene";
     SynthOptions o;
-    o.trajectory.kind = "orbit";
+    o.trajectory.kind = TrajectoryKind::kOrbit;
     o.trajectory.num_frames = 90;
     o.depth_noise.enabled = true;
     o.color_noise.enabled = true;
@@ -71,16 +71,9 @@ TEST(Pipeline, AsyncSwapsNeverWait) {
   o.pipeline.swap_after_frames = -1;
   const RunSceneResult r = RunScene(scene, o);
   EXPECT_EQ(r.status, RunStatus::kOk);
-  // wait_ms then only times taking a finished result: microseconds, unless
-  // the OS preempts the thread in that window (seen once under ctest -j2 with
-  // the tracker's and the update's threads on 2 cores). A real wait would be
-  // the rest of an update, tens of ms and more, so allow one scheduler slice.
-  int above_1ms = 0;
-  for (const auto& f : r.frames) {
-    EXPECT_LT(f.result.wait_ms, 20.0) << f.im_id;
-    above_1ms += f.result.wait_ms >= 1.0;
-  }
-  EXPECT_LE(above_1ms, 1);
+  // A swap takes only finished updates (how long taking one lasts is a
+  // benchmark's business: `hippo track` reports wait_ms per frame).
+  for (const auto& f : r.frames) EXPECT_FALSE(f.result.waited) << f.im_id;
   EXPECT_GE(r.versions.size(), 2u);
 }
 

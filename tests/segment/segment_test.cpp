@@ -44,7 +44,7 @@ struct Shot {
 Shot Render(const std::string& name, bool noise) {
   const fs::path dir = test::TempDir(name) / "scene";
   SynthOptions o;
-  o.trajectory.kind = "orbit";
+  o.trajectory.kind = TrajectoryKind::kOrbit;
   o.trajectory.num_frames = 2;
   o.depth_noise.enabled = noise;
   o.color_noise.enabled = noise;

@@ -38,7 +38,7 @@ std::string ReadBytes(const fs::path& p) {
 
 SynthOptions OrbitOptions(int frames) {
   SynthOptions o;
-  o.trajectory.kind = "orbit";
+  o.trajectory.kind = TrajectoryKind::kOrbit;
   o.trajectory.num_frames = frames;
   return o;
 }
@@ -202,7 +202,7 @@ TEST_F(SynthOrbitTest, ModelFileReloadsAndMatchesTheMesh) {
 TEST(SynthTest, Loop16IsSixteenViewsEvenlySpacedInAzimuth) {
   const fs::path dir = test::TempDir("synth_loop16") / "scene";
   SynthOptions o;
-  o.trajectory.kind = "loop16";
+  o.trajectory.kind = TrajectoryKind::kLoop16;
   o.trajectory.num_frames = 5;  // ignored by loop16
   const SynthResult res = SynthesizeScene(MakeDemoObject(), o, dir);
   EXPECT_EQ(res.num_frames, 16);
@@ -383,7 +383,8 @@ TEST(SynthTest, BadOptionsThrowFromCheck) {
   };
   expect_bad([](SynthOptions& o) { o.depth_scale = -0.1; }, "negative depth_scale");
   expect_bad([](SynthOptions& o) { o.depth_scale = 0; }, "zero depth_scale");
-  expect_bad([](SynthOptions& o) { o.trajectory.kind = "spiral"; }, "unknown trajectory kind");
+  test::ExpectInputErrorContaining([] { TrajectoryKindFromString("spiral"); },
+                                   {"trajectory", "'spiral'", "loop16, orbit, handheld"});
   expect_bad([](SynthOptions& o) { o.up_axis = "w"; }, "up_axis w");
   expect_bad([](SynthOptions& o) { o.width = -5; }, "negative width");
   expect_bad([](SynthOptions& o) { o.obj_id = 0; }, "obj_id 0");

@@ -76,7 +76,7 @@ double MeanAddAfterRefine(bool noise, int iterations, double* worst_mm, bool dem
     const Eigen::Isometry3d gt = scene.gt().at(k)[0].cam_from_model;
     const MaskImage mask = scene.LoadMask(k, 0, true);  // the segmenter's job in the pipeline
     const RefineResult r = refiner.Refine(f, Perturb(gt, refiner.center(), 10, 0.02, &rng), &mask);
-    EXPECT_TRUE(r.ok()) << ToString(r.status);
+    EXPECT_TRUE(r.has_pose()) << ToString(r.status);
     const double add = err.Add(r.cam_from_obj, gt) * 1e3;
     sum += add;
     *worst_mm = std::max(*worst_mm, add);
@@ -231,24 +231,51 @@ TEST(TrackTracker, RecoversAfterTenOccludedFrames) {
   EXPECT_LE(recovered_at, 42);
 }
 
+// A noisy scene of the demo object, `frames` frames on `trajectory`, made once.
+const std::filesystem::path& DemoTrackScene(const std::string& trajectory, int frames) {
+  static std::map<std::pair<std::string, int>, std::filesystem::path> scenes;
+  std::filesystem::path& dir = scenes[{trajectory, frames}];
+  if (dir.empty()) {
+    dir = test::TempDir("track_demo_" + trajectory + "_" + std::to_string(frames)) / "scene";
+    SynthOptions so;
+    so.trajectory.kind = TrajectoryKindFromString(trajectory);
+    so.trajectory.num_frames = frames;
+    so.trajectory.seed = 3;
+    so.depth_noise.enabled = so.color_noise.enabled = true;
+    SynthesizeScene(MakeDemoObject(), so, dir);
+  }
+  return dir;
+}
+
+// The tracker's team size (one thread, two, or chosen per frame) changes the
+// time, never a pose: every loop sums its per-block partials in block order.
+TEST(TrackTracker, SamePosesOnAnyTeamSize) {
+  const BopScene scene = BopScene::Open(DemoTrackScene("orbit", 40));
+  const Mesh model = MakeDemoObject();
+  std::vector<SequenceResult> runs;
+  for (const int threads : {1, 2, 0}) {
+    SequenceOptions o;
+    o.use_gt_mask = true;
+    o.tracker.threads = threads;
+    runs.push_back(TrackSceneFromGt(scene, model, o));
+  }
+  ASSERT_EQ(runs[0].poses.size(), 40u);
+  for (const SequenceResult& r : runs) {
+    ASSERT_EQ(r.poses.size(), runs[0].poses.size());
+    for (size_t i = 0; i < r.poses.size(); ++i)
+      ASSERT_TRUE(r.poses[i].cam_from_obj.matrix() == runs[0].poses[i].cam_from_obj.matrix()) << i;
+  }
+  for (const int t : runs[0].threads) EXPECT_EQ(t, 1);
+  for (const int t : runs[1].threads) EXPECT_EQ(t, 2);
+}
+
 // Mean ADD [mm] of the demo object tracked from the first GT pose through a
 // noisy scene of `frames` frames on `trajectory`, and the largest departure of
 // a tracked rotation from orthonormality.
 double MeanAddOfDemoTrack(const std::string& trajectory, int frames, bool constant_velocity,
                           double* worst_orthonormality) {
-  static std::map<std::pair<std::string, int>, std::filesystem::path> scenes;
-  std::filesystem::path& dir = scenes[{trajectory, frames}];
   const Mesh model = MakeDemoObject();
-  if (dir.empty()) {
-    dir = test::TempDir("track_demo_" + trajectory + "_" + std::to_string(frames)) / "scene";
-    SynthOptions so;
-    so.trajectory.kind = trajectory;
-    so.trajectory.num_frames = frames;
-    so.trajectory.seed = 3;
-    so.depth_noise.enabled = so.color_noise.enabled = true;
-    SynthesizeScene(model, so, dir);
-  }
-  const BopScene scene = BopScene::Open(dir);
+  const BopScene scene = BopScene::Open(DemoTrackScene(trajectory, frames));
   SequenceOptions o;
   o.use_gt_mask = true;
   o.tracker.velocity_gain = constant_velocity ? TrackerOptions().velocity_gain : 0.0;

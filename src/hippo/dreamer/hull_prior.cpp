@@ -353,7 +353,7 @@ AxisPush PushAxisBack(const ViewHull& view, const HullGeometry& g, double max_pu
 }
 
 Mesh SymmetricHullMesh(const ViewHull& view, const HullGeometry& g, const HullOptions& o,
-                       HullStats* stats) {
+                       BuiltBack* built) {
   o.Check();
   Require(!g.Inverts() || g.height > 0, "hull prior", "the inversion needs the top's height > 0");
   const double side = (g.hi - g.lo).maxCoeff();
@@ -416,7 +416,12 @@ Mesh SymmetricHullMesh(const ViewHull& view, const HullGeometry& g, const HullOp
       o.back == HullBack::kColumns ||
       (o.back == HullBack::kAuto && in_cols > 0 && in_both < o.min_columns_kept * in_cols);
   const int inside = use_columns ? in_cols : in_half;
-  if (stats) *stats = {use_columns, seen_radius.has_value()};
+  if (built)
+    *built = use_columns                  ? BuiltBack::kColumns
+             : seen_radius.has_value()    ? BuiltBack::kRevolution
+             : g.mirror                   ? BuiltBack::kMirror
+             : g.invert                   ? BuiltBack::kInversion
+                                          : BuiltBack::kHalfTurn;
   open3d::pipelines::integration::UniformTSDFVolume vol(
       res * voxel, res, trunc, open3d::pipelines::integration::TSDFVolumeColorType::RGB8, origin);
   const std::vector<float>& sdf = use_columns ? s_cols : s_half;

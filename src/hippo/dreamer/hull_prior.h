@@ -192,14 +192,10 @@ struct AxisPush {
 AxisPush PushAxisBack(const ViewHull& view, const HullGeometry& geometry, double max_push_m,
                       const HullOptions& options);
 
-struct HullStats {
-  bool columns = false;     // the columns back was chosen
-  bool revolution = false;  // the symmetric back was the solid of revolution
-};
 
 // Returns a coloured mesh in the camera frame (empty when the hull is
-// empty). `stats`, if given, receives the choice of back.
+// empty). `built`, if given, receives the back that was built.
 Mesh SymmetricHullMesh(const ViewHull& view, const HullGeometry& geometry,
-                       const HullOptions& options, HullStats* stats = nullptr);
+                       const HullOptions& options, BuiltBack* built = nullptr);
 
 }  // namespace hippo

@@ -55,6 +55,7 @@ void RequireKnownKeys(const nlohmann::json& patch, const nlohmann::json& known,
   for (const auto& [key, value] : patch.items()) {
     const std::string at = path.empty() ? key : path + "." + key;
     Require(known.contains(key), where, "unknown option '" + at + "'");
+    Require(!value.is_null(), where, "'" + at + "' is null (leave a key out to keep its value)");
     if (known[key].is_object()) RequireKnownKeys(value, known[key], where, at);
   }
 }

@@ -224,13 +224,7 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
       g.lo = g.lo.cwiseMin(p).cwiseMin(m).cwiseMin(b),
       g.hi = g.hi.cwiseMax(p).cwiseMax(m).cwiseMax(b);
     }
-    HullStats stats;
-    res.mesh = SymmetricHullMesh(view, g, ho, &stats);
-    res.hull_back = stats.columns      ? BuiltBack::kColumns
-                    : stats.revolution ? BuiltBack::kRevolution
-                    : g.mirror         ? BuiltBack::kMirror
-                    : g.invert         ? BuiltBack::kInversion
-                                       : BuiltBack::kHalfTurn;
+    res.mesh = SymmetricHullMesh(view, g, ho, &res.hull_back);
     res.cloud.points_ = res.mesh.vertices_;
     res.cloud.colors_ = res.mesh.vertex_colors_;
     if (!res.mesh.vertices_.empty()) {

@@ -30,7 +30,8 @@ nlohmann::json PipelineOptions::ToJson() const {
         {"recover_score", tracker.recover_score},
         {"bad_frames_to_lose", tracker.bad_frames_to_lose},
         {"reregister_when_lost", tracker.reregister_when_lost},
-        {"velocity_gain", tracker.velocity_gain}}},
+        {"velocity_gain", tracker.velocity_gain},
+        {"threads", tracker.threads}}},
       {"viewpoints", {{"count", viewpoints.count}, {"tolerance_deg", viewpoints.tolerance_deg}}},
       {"update",
        {{"enabled", updates},
@@ -127,9 +128,11 @@ FrameResult Pipeline::TrackOnly(const RgbdFrame& frame, const MaskImage* mask) {
   const auto t = SteadyClock::now();
   const TrackResult tr = tracker_->Track(frame, mask);
   out.track_ms = MsSince(t);
+  out.threads = tracker_->last_threads();
   out.cam_from_obj = tr.cam_from_obj;
   out.score = tr.score;
   out.status = tr.status;
+  out.message = tr.message;
   out.fit = tr.fit;
   out.mesh_version = versions_.back().version;
   return out;
@@ -139,17 +142,20 @@ FrameResult Pipeline::Track(const RgbdFrame& frame, const MaskImage* mask) {
   Require(started(), "pipeline", "Track() called before a successful Start()");
   // A finished update goes in before this frame is tracked.
   double wait_ms = 0;
+  bool waited = false;
   if (job_) {
-    const bool due =
-        options_.swap_after_frames >= 0
-            ? next_frame_ >= job_->started_frame + options_.swap_after_frames
-            : job_->done.wait_for(std::chrono::seconds(0)) == std::future_status::ready;
+    const bool ready = job_->done.wait_for(std::chrono::seconds(0)) == std::future_status::ready;
+    const bool due = options_.swap_after_frames >= 0
+                         ? next_frame_ >= job_->started_frame + options_.swap_after_frames
+                         : ready;
+    waited = due && !ready;
     if (due) SwapIn(&wait_ms);
   }
   if (!job_ && !pending_.empty() && pending_.size() + keyframes_.size() > 1) StartJob();
 
   FrameResult out = TrackOnly(frame, mask);
   out.wait_ms = wait_ms;
+  out.waited = waited;
 
   // Viewpoint sphere (§III-C): only a confident track adds measurements.
   if (options_.updates && out.status == TrackStatus::kTracking) {

@@ -39,12 +39,15 @@ struct FrameResult {
   Eigen::Isometry3d cam_from_obj = Eigen::Isometry3d::Identity();
   double score = 0;
   TrackStatus status = TrackStatus::kLost;
+  std::string message;          // the tracker's (why the refiner stopped early or gave no pose)
   FitScore fit;
   bool keyframe = false;        // this frame was taken for a mesh update
   int viewpoint = -1;           // its viewpoint on the sphere
   int mesh_version = 0;         // the mesh the tracker used (0 = the dreamer's)
   double track_ms = 0;          // tracker time
+  int threads = 0;              // the tracker's team this frame (TrackerOptions::threads)
   double wait_ms = 0;           // time spent waiting for an update to swap in
+  bool waited = false;          // the swap had to wait for an unfinished update
 };
 
 // One mesh the tracker used, and how it came about.

@@ -53,8 +53,8 @@ nlohmann::json WriteRunOutputs(const std::filesystem::path& dir, const BopScene&
   std::vector<double> track_ms, wait_ms;
   int keyframes = 0, lost = 0, tracked = 0;
   for (const auto& f : run.frames) {
-    frames.push_back({{"im_id", f.im_id}, {"status", f.StatusName()}, {"score", f.result.score},
-                      {"track_ms", f.result.track_ms}, {"wait_ms", f.result.wait_ms}, {"load_ms", f.load_ms},
+    frames.push_back({{"im_id", f.im_id}, {"status", f.StatusName()}, {"message", f.message}, {"score", f.result.score},
+                      {"track_ms", f.result.track_ms}, {"threads", f.result.threads}, {"wait_ms", f.result.wait_ms}, {"waited", f.result.waited}, {"load_ms", f.load_ms},
                       {"mask_ms", f.mask_ms}, {"mask_px", f.mask_px}, {"keyframe", f.result.keyframe},
                       {"viewpoint", f.result.viewpoint}, {"mesh_version", f.result.mesh_version}});
     if (!f.started) continue;
@@ -79,6 +79,7 @@ nlohmann::json WriteRunOutputs(const std::filesystem::path& dir, const BopScene&
   const double med = track_ms.empty() ? 0 : Median(track_ms);
   nlohmann::json s = {{"status", ToString(run.status)}, {"message", run.message}, {"start_im_id", run.start_im_id},
                       {"frames", run.frames.size()}, {"frames_with_pose", tracked}, {"frames_lost", lost},
+                      {"frames_unreadable", run.unreadable},
                       {"keyframes", keyframes}, {"mesh_updates", int(run.versions.size()) - 1},
                       {"track_ms_median", med}, {"track_fps", med > 0 ? 1000 / med : 0},
                       {"wait_ms_total", std::accumulate(wait_ms.begin(), wait_ms.end(), 0.0)},

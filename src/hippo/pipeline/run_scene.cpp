@@ -20,8 +20,10 @@ HIPPO_ENUM_NAMES(RunStatus, "run status", {RunStatus::kOk, "ok"}, {RunStatus::kP
                  {RunStatus::kPriorFailed, "prior_failed"})
 
 void RunSceneOptions::SetMask(const std::string& v) {
-  mask = v == "gt" ? MaskSource::kDataset : v == "tabletop" ? MaskSource::kTabletop : MaskSource::kFolder;
-  mask_dir = mask == MaskSource::kFolder ? v : "";
+  // Any value but the source names is a folder.
+  const bool named = v == ToString(MaskSource::kDataset) || v == ToString(MaskSource::kTabletop);
+  mask = named ? MaskSourceFromString(v) : MaskSource::kFolder;
+  mask_dir = named ? "" : v;
 }
 
 std::string RunSceneOptions::MaskName() const {
@@ -79,11 +81,24 @@ RunSceneResult RunScene(const BopScene& scene, const RunSceneOptions& o,
     SceneFrameRecord rec;
     rec.im_id = im;
     auto t = std::chrono::steady_clock::now();
-    const RgbdFrame frame = scene.LoadFrame(im);
-    rec.load_ms = MsSince(t);
-    t = std::chrono::steady_clock::now();
-    const MaskImage mask = SceneMask(scene, im, frame, o, have_prompt ? &prompt : nullptr);
-    rec.mask_ms = MsSince(t);
+    RgbdFrame frame;
+    MaskImage mask;
+    try {
+      frame = scene.LoadFrame(im);
+      rec.load_ms = MsSince(t);
+      t = std::chrono::steady_clock::now();
+      mask = SceneMask(scene, im, frame, o, have_prompt ? &prompt : nullptr);
+      rec.mask_ms = MsSince(t);
+    } catch (const InputError& e) {
+      // A camera driver's torn or missing file: skip the frame, not the run.
+      if (o.strict) throw;
+      rec.unreadable = true;
+      rec.message = e.what();
+      ++res.unreadable;
+      res.frames.push_back(std::move(rec));
+      if (progress) progress(int(n + 1), int(ids.size()));
+      continue;
+    }
     rec.mask_px = CountMask(mask);
     const bool seen = rec.mask_px >= o.min_mask_px;
     if (!pipe.started()) {
@@ -139,11 +154,19 @@ RunSceneResult RunScene(const BopScene& scene, const RunSceneOptions& o,
     return res;
   }
   int lost = 0;
-  for (const auto& f : res.frames)
+  const SceneFrameRecord* first_unreadable = nullptr;
+  for (const auto& f : res.frames) {
     if (f.started && f.result.status == TrackStatus::kLost) ++lost;
-  if (lost > 0) {
+    if (f.unreadable && !first_unreadable) first_unreadable = &f;
+  }
+  std::vector<std::string> why;
+  if (lost > 0) why.push_back(std::to_string(lost) + " frames after the start have no pose (track lost)");
+  if (first_unreadable)
+    why.push_back(std::to_string(res.unreadable) + " frames could not be read and were skipped (first: " +
+                  first_unreadable->message + ")");
+  if (!why.empty()) {
     res.status = RunStatus::kPartial;
-    res.message = std::to_string(lost) + " frames after the start have no pose (track lost)";
+    res.message = why[0] + (why.size() > 1 ? "; " + why[1] : "");
   }
   return res;
 }

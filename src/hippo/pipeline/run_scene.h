@@ -34,24 +34,31 @@ struct RunSceneOptions {
   // 0 replays as fast as tracking runs, which makes a mesh update span many
   // more frames than it would live (≈ 60 instead of ≈ 8 at 30 Hz).
   double camera_fps = 0;
+  // A frame (or its mask file) that cannot be read: false skips it (status
+  // frame_unreadable, the run goes on and ends partial); true throws at once.
+  bool strict = false;
   PipelineOptions pipeline;
   void Check() const;
 };
 
 struct SceneFrameRecord {
   int im_id = 0;
-  bool started = false;   // the pipeline had started (else result is empty)
+  bool unreadable = false;  // the frame or its mask could not be read (message says why)
+  std::string message;
+  bool started = false;   // the pipeline had started and tracked it (else result is empty)
   bool has_pose = false;  // a pose was written for this frame
   FrameResult result;     // result.status: the tracker's, once started
   // "not_started", or the tracker's status (timings.json, the report).
-  const char* StatusName() const { return started ? ToString(result.status) : "not_started"; }
+  const char* StatusName() const {
+    return unreadable ? "frame_unreadable" : started ? ToString(result.status) : "not_started";
+  }
   int mask_px = 0;
   double load_ms = 0, mask_ms = 0;
 };
 
 enum class RunStatus {
   kOk,              // every frame from the start on has a pose
-  kPartial,         // some frames after the start were lost
+  kPartial,         // some frames after the start were lost or could not be read
   kObjectNeverSeen, // no poses at all: no mask showed the object
   kDreamFailed,     // ... the dreamer failed on every frame that did
   kPriorFailed,     // ... the external prior failed
@@ -65,6 +72,7 @@ struct RunSceneResult {
   int start_im_id = -1;
   DreamerResult dream;                      // of the start frame (clouds cleared)
   std::vector<std::string> dream_attempts;  // why earlier frames did not start
+  int unreadable = 0;                       // frames skipped: SceneFrameRecord::unreadable
   std::vector<SceneFrameRecord> frames;
   std::vector<PoseResult> poses;  // BOP results, frames with a pose
   std::vector<MeshVersion> versions;

@@ -40,6 +40,7 @@ TabletopResult SegmentTabletop(const RgbdFrame& f, const Prompt& prompt, const T
   const auto plane = FitPlaneRansac(pts, o.plane_threshold_m, o.ransac_iterations, nullptr);
   if (!plane) {
     res.status = SegmentStatus::kNoPlane;
+    res.message = std::to_string(pts.size()) + " depth points, no RANSAC plane";
     return res;
   }
   res.plane = *plane;
@@ -106,6 +107,7 @@ TabletopResult SegmentTabletop(const RgbdFrame& f, const Prompt& prompt, const T
   }
   if (best < 0) {
     res.status = SegmentStatus::kNoCluster;
+    res.message = std::to_string(clusters.size()) + " clusters off the plane, none under the prompt";
     return res;
   }
   for (int p : clusters[best]) res.mask.data[p] = 255;

@@ -85,7 +85,7 @@ SynthResult SynthesizeScene(const Mesh& model, const SynthOptions& in, const fs:
   Require(!model.vertices_.empty() && !model.triangles_.empty(), "synth",
           "the model mesh is empty (no vertices or no faces)");
   SynthOptions o = in;
-  const bool loop = o.trajectory.kind == "loop16";
+  const bool loop = o.trajectory.kind == TrajectoryKind::kLoop16;
   if (o.width == 0) o.width = loop ? 512 : 640;
   if (o.height == 0) o.height = loop ? 512 : 480;
   if (o.focal_px == 0) o.focal_px = 0.96 * o.width;

@@ -3,13 +3,15 @@
 #include <cmath>
 #include <random>
 
+#include "hippo/util/enum_names.h"
 #include "hippo/util/error.h"
 
 namespace hippo {
 
+HIPPO_ENUM_NAMES(TrajectoryKind, "trajectory", {TrajectoryKind::kLoop16, "loop16"},
+                 {TrajectoryKind::kOrbit, "orbit"}, {TrajectoryKind::kHandheld, "handheld"})
+
 void TrajectoryOptions::Check() const {
-  Require(kind == "loop16" || kind == "orbit" || kind == "handheld", "trajectory",
-          "unknown kind '" + kind + "' (loop16, orbit, handheld)");
   Require(num_frames > 0 && num_frames <= 100000, "trajectory", "num_frames must be in [1, 100000]");
   Require(std::isfinite(distance_m) && distance_m > 0.05, "trajectory", "distance must be > 0.05 m");
   Require(elevation_deg > -89 && elevation_deg < 89, "trajectory", "elevation must be in (-89, 89) deg");
@@ -35,7 +37,7 @@ std::vector<Eigen::Isometry3d> MakeTrajectory(const TrajectoryOptions& o,
                                               const Eigen::Vector3d& target) {
   o.Check();
   const double deg = M_PI / 180.0;
-  const bool loop = o.kind == "loop16";
+  const bool loop = o.kind == TrajectoryKind::kLoop16;
   const int n = loop ? 16 : o.num_frames;
   std::mt19937 rng(o.seed);
   std::normal_distribution<double> gauss(0.0, 1.0);
@@ -57,7 +59,7 @@ std::vector<Eigen::Isometry3d> MakeTrajectory(const TrajectoryOptions& o,
                                         std::sin(el));
     Eigen::Vector3d look = target;
     double roll = 0;
-    if (o.kind == "handheld") {
+    if (o.kind == TrajectoryKind::kHandheld) {
       for (int i = 0; i < 3; ++i) {
         jp[i] = a * jp[i] + b * gauss(rng);
         jt[i] = a * jt[i] + b * gauss(rng);

@@ -7,11 +7,17 @@
 
 namespace hippo {
 
+enum class TrajectoryKind {
+  kLoop16,    // the paper's reconstruction protocol: 16 evenly spaced views on a loop
+              // at a fixed elevation
+  kOrbit,     // a smooth 360° orbit with varying elevation and distance
+  kHandheld,  // the orbit plus seeded low-pass jitter
+};
+const char* ToString(TrajectoryKind k);  // "loop16", "orbit", "handheld"
+TrajectoryKind TrajectoryKindFromString(const std::string& s);
+
 struct TrajectoryOptions {
-  // loop16: the paper's reconstruction protocol (16 evenly spaced views on a
-  //   loop at a fixed elevation); orbit: a smooth 360° orbit with varying
-  //   elevation and distance; handheld: orbit plus seeded low-pass jitter.
-  std::string kind = "orbit";
+  TrajectoryKind kind = TrajectoryKind::kOrbit;
   int num_frames = 120;          // orbit/handheld; loop16 always has 16
   double distance_m = 0.6;       // mean camera distance to the target [m]
   double elevation_deg = 30;     // loop16 elevation; orbit mean elevation [deg]

@@ -20,7 +20,8 @@ FpfhRegisterResult RegisterFpfhRansac(const Mesh& mesh, const RgbdFrame& frame,
   const auto target = BackprojectMasked(frame, mask).VoxelDownSample(voxel_m);
   if (source->points_.size() < 10 || target->points_.size() < 10) {
     res.status = RegisterStatus::kTooLittleDepthInMask;
-    res.message = std::to_string(target->points_.size()) + " observed voxels";
+    res.message = std::to_string(target->points_.size()) + " observed and " +
+                  std::to_string(source->points_.size()) + " model voxels";
     return res;
   }
   // The recipe of Open3D's global registration tutorial: normals at 2 voxels,
@@ -41,6 +42,7 @@ FpfhRegisterResult RegisterFpfhRansac(const Mesh& mesh, const RgbdFrame& frame,
                                         reg::TransformationEstimationPointToPlane(),
                                         reg::ICPConvergenceCriteria(1e-6, 1e-6, 30));
   res.cam_from_obj.matrix() = icp.transformation_;
+  res.status = RegisterStatus::kOk;
   res.fitness = icp.fitness_;
   return res;
 }

@@ -12,8 +12,8 @@
 namespace hippo {
 
 struct FpfhRegisterResult {
-  // kOk, or kTooLittleDepthInMask when the mask holds too few points.
-  RegisterStatus status = RegisterStatus::kOk;
+  // kOk, or kTooLittleDepthInMask when the mask or the model holds too few points.
+  RegisterStatus status = RegisterStatus::kNotRun;
   std::string message;  // why, when status != kOk
   Eigen::Isometry3d cam_from_obj = Eigen::Isometry3d::Identity();
   double fitness = 0;  // Open3D's inlier fraction of the final ICP

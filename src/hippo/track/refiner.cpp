@@ -13,7 +13,8 @@
 
 namespace hippo {
 
-HIPPO_ENUM_NAMES(RefineStatus, "refine status", {RefineStatus::kOk, "ok"},
+HIPPO_ENUM_NAMES(RefineStatus, "refine status", {RefineStatus::kNotRun, "not_run"},
+                 {RefineStatus::kOk, "ok"},
                  {RefineStatus::kTooFewCorrespondences, "too_few_correspondences"},
                  {RefineStatus::kDegenerateSystem, "degenerate_system"},
                  {RefineStatus::kPoseNotFinite, "pose_not_finite"},
@@ -449,6 +450,7 @@ RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& in
     res.cam_from_obj = T;
     res.iterations = it + 1;
   }
+  if (res.status == RefineStatus::kNotRun) res.status = RefineStatus::kOk;
   return res;
 }
 

@@ -30,12 +30,9 @@ struct RefineOptions {
   double inlier_m = 0.01;          // score: a pixel within this depth difference is an inlier [m]
   double silhouette_weight = 1.0;  // contour-to-mask-boundary term, used when a mask is given
   // In the last iteration the silhouette term slides the object only (no
-  // rotation) unless this is set. The outline's pull on rotation depends on
-  // the mesh's extent in directions no camera has seen yet (a prior's guessed
-  // box depth): with it, tracking the dreamer's sugar box turned the pose by
-  // 35° in 30 frames once the box's narrow side came into view, and the track
-  // was lost and re-registered flipped. Earlier iterations keep the full term,
-  // which is what brings a 10° perturbation in.
+  // rotation) unless this is set: the outline's pull on rotation depends on
+  // the mesh's extent where no camera has looked yet (a prior's guessed
+  // depth). Earlier iterations keep the full term (docs/tracker-tuning.md).
   bool silhouette_rotation_last = false;
   int coarse_crop_max = 96;     // crops up to this size render a decimated mesh [px]
   int coarse_triangles = 2000;  // triangle budget of that mesh
@@ -51,9 +48,11 @@ struct FitScore {
   double score = 0;         // depth_inlier · (0.5 + 0.5 ncc⁺) · (iou if a mask is given)
 };
 
-// The first three have a pose (the iterations may have stopped early: the
-// pose is the last good step's); the others none.
+// kOk, kTooFewCorrespondences and kDegenerateSystem have a pose (the
+// iterations may have stopped early: the pose is the last good step's); the
+// others none.
 enum class RefineStatus {
+  kNotRun,  // a result no refinement filled in
   kOk,
   kTooFewCorrespondences,  // an iteration found < 20 associations: stopped there
   kDegenerateSystem,       // an iteration's normal equations had no finite solution
@@ -65,13 +64,16 @@ const char* ToString(RefineStatus s);
 RefineStatus RefineStatusFromString(const std::string& s);
 
 struct RefineResult {
-  RefineStatus status = RefineStatus::kOk;
+  RefineStatus status = RefineStatus::kNotRun;
   std::string message;  // why, when status != kOk
   Eigen::Isometry3d cam_from_obj = Eigen::Isometry3d::Identity();
   FitScore fit;  // at the pose of the last render
   int iterations = 0;
   bool ok() const { return status == RefineStatus::kOk; }
-  bool has_pose() const { return status <= RefineStatus::kDegenerateSystem; }
+  bool has_pose() const {
+    return status == RefineStatus::kOk || status == RefineStatus::kTooFewCorrespondences ||
+           status == RefineStatus::kDegenerateSystem;
+  }
 };
 
 class Refiner {

@@ -10,7 +10,8 @@
 
 namespace hippo {
 
-HIPPO_ENUM_NAMES(RegisterStatus, "register status", {RegisterStatus::kOk, "ok"},
+HIPPO_ENUM_NAMES(RegisterStatus, "register status", {RegisterStatus::kNotRun, "not_run"},
+                 {RegisterStatus::kOk, "ok"},
                  {RegisterStatus::kEmptyMask, "empty_mask"},
                  {RegisterStatus::kTooLittleDepthInMask, "too_little_depth_in_mask"},
                  {RegisterStatus::kNoHypothesisInView, "no_hypothesis_in_view"},
@@ -105,6 +106,7 @@ RegisterResult Register(const Refiner& refiner, const RgbdFrame& frame, const Ma
   res.coarse_ms = MsSince(t_coarse);
   if (cands.empty()) {
     res.status = RegisterStatus::kNoHypothesisInView;
+    res.message = std::to_string(rotations.size()) + " hypotheses, none rendered into the crop";
     return res;
   }
   std::stable_sort(cands.begin(), cands.end(),
@@ -126,7 +128,7 @@ RegisterResult Register(const Refiner& refiner, const RgbdFrame& frame, const Ma
   double best = -1;
   bool found = false;
   for (size_t i = 0; i < cands.size(); ++i) {
-    if (fine_res[i].has_pose() && scored[i].has_pose() && scored[i].fit.score > best) {
+    if (scored[i].has_pose() && scored[i].fit.score > best) {
       best = scored[i].fit.score;
       res.cam_from_obj = fine_res[i].cam_from_obj;
       res.fit = scored[i].fit;
@@ -134,7 +136,8 @@ RegisterResult Register(const Refiner& refiner, const RgbdFrame& frame, const Ma
     }
   }
   res.fine_ms = MsSince(t_fine);
-  if (!found) res.status = RegisterStatus::kRefinementFailed;
+  res.status = found ? RegisterStatus::kOk : RegisterStatus::kRefinementFailed;
+  if (!found) res.message = std::to_string(cands.size()) + " refined hypotheses, none scored";
   return res;
 }
 

@@ -19,15 +19,15 @@ struct RegisterOptions {
   int keep = 12;  // hypotheses refined at full resolution
   int fine_iterations = 5;
   // The silhouette also turns the pose in the last iteration (see
-  // RefineOptions::silhouette_rotation_last). A hypothesis starts up to 30°
-  // off, where the outline is the strongest cue to rotation: without it the
-  // occluded real sugar box (YCB-V im 2) registered at ADD-S 9.99 mm, with it
-  // at 0.66 mm.
+  // RefineOptions::silhouette_rotation_last): a hypothesis starts up to 30°
+  // off, where the outline is the strongest cue to rotation
+  // (docs/tracker-tuning.md).
   bool silhouette_rotation_last = true;
   void Check() const;
 };
 
 enum class RegisterStatus {
+  kNotRun,  // a result no registration filled in
   kOk,
   kEmptyMask,
   kTooLittleDepthInMask,  // < 30 masked pixels with depth
@@ -38,7 +38,7 @@ const char* ToString(RegisterStatus s);
 RegisterStatus RegisterStatusFromString(const std::string& s);
 
 struct RegisterResult {
-  RegisterStatus status = RegisterStatus::kOk;
+  RegisterStatus status = RegisterStatus::kNotRun;
   std::string message;  // why, when status != kOk
   Eigen::Isometry3d cam_from_obj = Eigen::Isometry3d::Identity();
   FitScore fit;

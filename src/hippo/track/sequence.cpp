@@ -36,6 +36,7 @@ SequenceResult TrackSceneFromGt(const BopScene& scene, const Mesh& mesh, const S
     res.poses.push_back({scene.scene_id(), im, o.obj_id, t.score, t.cam_from_obj, ms * 1e-3});
     res.status.push_back(t.status);
     res.ms.push_back(ms);
+    res.threads.push_back(tracker.last_threads());
   }
   return res;
 }

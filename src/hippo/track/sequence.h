@@ -21,6 +21,7 @@ struct SequenceResult {
   std::vector<PoseResult> poses;     // one per frame showing the object
   std::vector<TrackStatus> status;   // tracker status per frame
   std::vector<double> ms;            // tracking time per frame (no I/O) [ms]
+  std::vector<int> threads;          // the tracker's team per frame (TrackerOptions::threads)
 };
 
 // Starts from the GT pose of the first frame that shows the object, or by

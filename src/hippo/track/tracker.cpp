@@ -1,8 +1,12 @@
 #include "hippo/track/tracker.h"
 
+#include <chrono>
+
 #include "hippo/geometry/masks.h"
 #include "hippo/util/enum_names.h"
 #include "hippo/util/error.h"
+#include "hippo/util/parallel.h"
+#include "hippo/util/timer.h"
 
 namespace hippo {
 
@@ -51,10 +55,13 @@ void TrackerOptions::Check() const {
           "need 0 <= lost_score <= recover_score <= 1");
   Require(bad_frames_to_lose >= 1, "tracker", "bad_frames_to_lose must be >= 1");
   Require(velocity_gain >= 0 && velocity_gain <= 1, "tracker", "velocity_gain must be in [0, 1]");
+  Require(threads >= 0 && threads <= 1024, "tracker", "threads must be in [0, 1024] (0: choose)");
 }
 
 Tracker::Tracker(const Mesh& mesh, const TrackerOptions& options)
-    : options_(options), refiner_(std::make_shared<Refiner>(mesh, options.refine)) {
+    : options_(options),
+      team_(options.threads),
+      refiner_(std::make_shared<Refiner>(mesh, options.refine)) {
   options_.Check();
 }
 
@@ -97,6 +104,15 @@ void Tracker::SwapRefiner(std::shared_ptr<const Refiner> refiner) {
 }
 
 TrackResult Tracker::Track(const RgbdFrame& frame, const MaskImage* mask) {
+  last_threads_ = team_.Next();
+  const TeamScope scope(last_threads_);
+  const auto t0 = std::chrono::steady_clock::now();
+  TrackResult out = TrackFrame(frame, mask);
+  team_.Report(last_threads_, MsSince(t0));
+  return out;
+}
+
+TrackResult Tracker::TrackFrame(const RgbdFrame& frame, const MaskImage* mask) {
   bool swapped = false;
   {
     std::lock_guard<std::mutex> lock(swap_mutex_);

@@ -9,6 +9,7 @@
 
 #include "hippo/track/refiner.h"
 #include "hippo/track/register.h"
+#include "hippo/util/adaptive_team.h"
 
 namespace hippo {
 
@@ -29,6 +30,10 @@ struct TrackerOptions {
   // guesses' distance to the refined pose). Lost, uncertain and re-registered
   // frames forget the motion; 0 turns it off. Figures: docs/tracker-tuning.md.
   double velocity_gain = 0.5;
+  // Threads per frame: 0 chooses each frame between one and all by their
+  // recent cost (util/adaptive_team.h: under CPU load one thread is faster);
+  // n > 0 always uses n. The poses are the same either way.
+  int threads = 0;
   RegisterOptions reg;
   void Check() const;
 };
@@ -57,11 +62,15 @@ class Tracker {
   // which then also pays for the refiner's mesh preparation).
   void SwapRefiner(std::shared_ptr<const Refiner> refiner);
   const TrackerOptions& options() const { return options_; }
+  int last_threads() const { return last_threads_; }  // the team of the last Track()
   const Eigen::Isometry3d& cam_from_obj() const { return pose_; }  // the last tracked pose
   TrackStatus status() const { return status_; }
 
  private:
+  TrackResult TrackFrame(const RgbdFrame& frame, const MaskImage* mask);
   TrackerOptions options_;
+  AdaptiveTeam team_;
+  int last_threads_ = 0;
   std::shared_ptr<const Refiner> refiner_;
   std::shared_ptr<const Refiner> pending_;
   std::mutex swap_mutex_;

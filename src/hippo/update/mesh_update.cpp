@@ -14,7 +14,7 @@ namespace hippo {
 
 HIPPO_ENUM_NAMES(ReplaceMode, "update: replace mode", {ReplaceMode::kNearest, "nearest"},
                  {ReplaceMode::kCarve, "carve"})
-HIPPO_ENUM_NAMES(UpdateStatus, "update status", {UpdateStatus::kOk, "ok"},
+HIPPO_ENUM_NAMES(UpdateStatus, "update status", {UpdateStatus::kNotRun, "not_run"}, {UpdateStatus::kOk, "ok"},
                  {UpdateStatus::kNoMeasuredPoints, "no_measured_points"},
                  {UpdateStatus::kMeshingFailed, "meshing_failed"})
 
@@ -143,7 +143,9 @@ UpdateResult UpdateMesh(const PointCloud& prior, const std::vector<std::shared_p
   if (r.mesh.triangles_.empty()) {
     r.status = UpdateStatus::kMeshingFailed;
     r.message = "no triangles from " + std::to_string(out.points_.size()) + " points";
+    return r;
   }
+  r.status = UpdateStatus::kOk;
   return r;
 }
 

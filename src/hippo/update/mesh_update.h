@@ -65,12 +65,17 @@ struct Keyframe {
 Keyframe MakeKeyframe(const RgbdFrame& frame, const MaskImage& mask, const Eigen::Isometry3d& cam_from_obj,
                       int frame_index, const UpdateOptions& options);
 
-enum class UpdateStatus { kOk, kNoMeasuredPoints, kMeshingFailed };
+enum class UpdateStatus {
+  kNotRun,  // a result no update filled in
+  kOk,
+  kNoMeasuredPoints,
+  kMeshingFailed,
+};
 const char* ToString(UpdateStatus s);
 UpdateStatus UpdateStatusFromString(const std::string& s);
 
 struct UpdateResult {
-  UpdateStatus status = UpdateStatus::kOk;
+  UpdateStatus status = UpdateStatus::kNotRun;
   std::string message;            // why, when status != kOk
   Mesh mesh;                      // object frame, metres, vertex colours
   PointCloud cloud;               // the updated cloud that was meshed

@@ -1,8 +1,8 @@
 #pragma once
 // One table of names per enum, read both ways: each stage defines
 // `const char* ToString(E)` and `E EFromString(const std::string&)` from its
-// table (in the stage's .cpp), so the CLI, options.json, the outputs and the
-// Python module all spell a value the same way.
+// table (in the stage's .cpp), so the CLI, options.json and the outputs
+// spell a value the same way (Python's enums take these names with '-' as '_').
 #include <string>
 
 #include "hippo/util/error.h"

@@ -14,6 +14,20 @@ fs::path TempSibling(const fs::path& path, const char* tag) {
   return path.parent_path() /
          ("." + path.filename().string() + tag + std::to_string(::getpid()));
 }
+
+// Creates `dir` (and its parents); throws InputError naming `name` (what the
+// user gave: the output folder, the file) when the place is not writable.
+void CreateFolder(const fs::path& dir, const fs::path& name) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  Require(!ec, name.string(), "cannot create the folder (" + ec.message() + ")");
+}
+
+void Rename(const fs::path& from, const fs::path& to) {
+  std::error_code ec;
+  fs::rename(from, to, ec);
+  Require(!ec, to.string(), "cannot move the finished output into place (" + ec.message() + ")");
+}
 }  // namespace
 
 std::string ReadTextFile(const fs::path& path) {
@@ -27,11 +41,11 @@ std::string ReadTextFile(const fs::path& path) {
 }
 
 void WriteAtomicWith(const fs::path& path, const std::function<void(const fs::path&)>& write) {
-  if (!path.parent_path().empty()) fs::create_directories(path.parent_path());
+  if (!path.parent_path().empty()) CreateFolder(path.parent_path(), path);
   const fs::path tmp = TempSibling(path, ".tmp");
   try {
     write(tmp);
-    fs::rename(tmp, path);
+    Rename(tmp, path);
   } catch (...) {
     std::error_code ec;
     fs::remove(tmp, ec);
@@ -54,7 +68,7 @@ StagedDir::StagedDir(fs::path final_path) : final_(std::move(final_path)) {
   staging_ = TempSibling(final_, ".partial");
   std::error_code ec;
   fs::remove_all(staging_, ec);
-  fs::create_directories(staging_);
+  CreateFolder(staging_, final_);
 }
 
 StagedDir::~StagedDir() {
@@ -67,7 +81,7 @@ StagedDir::~StagedDir() {
 void StagedDir::Commit() {
   std::error_code ec;
   fs::remove_all(final_, ec);
-  fs::rename(staging_, final_);
+  Rename(staging_, final_);
   committed_ = true;
 }
 

@@ -11,9 +11,30 @@
 
 namespace hippo {
 
+// How many threads ParallelFor uses when called from this thread: 0 = all
+// of OpenMP's (omp_get_max_threads()), 1 = inline on this thread. Results do
+// not depend on it (each body writes its own slot); only the time does.
+inline int& ParallelTeamSize() {
+  thread_local int team = 0;
+  return team;
+}
+
+// Sets this thread's team size for a scope (AdaptiveTeam picks it per frame).
+class TeamScope {
+ public:
+  explicit TeamScope(int team) : saved_(ParallelTeamSize()) { ParallelTeamSize() = team; }
+  ~TeamScope() { ParallelTeamSize() = saved_; }
+  TeamScope(const TeamScope&) = delete;
+  TeamScope& operator=(const TeamScope&) = delete;
+
+ private:
+  int saved_;
+};
+
 template <typename Body>
 void ParallelFor(int n, Body&& body) {
-  if (n <= 1 || omp_in_parallel()) {
+  const int team = ParallelTeamSize();
+  if (n <= 1 || team == 1 || omp_in_parallel()) {
     // Nested (e.g. a crop loop inside register's loop over hypotheses): the
     // outer loop already has every thread, a team of one would be overhead.
     for (int i = 0; i < n; ++i) body(i);
@@ -21,7 +42,7 @@ void ParallelFor(int n, Body&& body) {
   }
   std::exception_ptr error;
   std::mutex error_mutex;
-#pragma omp parallel for schedule(dynamic, 1)
+#pragma omp parallel for schedule(dynamic, 1) num_threads(team > 0 ? team : omp_get_max_threads())
   for (int i = 0; i < n; ++i) {
     try {
       body(i);
