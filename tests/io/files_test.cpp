@@ -2,6 +2,7 @@
 #include "hippo/util/files.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <fstream>
 #include <set>
@@ -70,6 +71,24 @@ TEST(Files, StagedDirCommitReplacesAnExistingFolder) {
   EXPECT_EQ(ReadTextFile(root / "out" / "new.txt"), "new");
   EXPECT_EQ(ReadTextFile(root / "out" / "keep.txt"), "new");
   EXPECT_EQ(Names(root), std::set<std::string>{"out"});  // no staging folder left
+}
+
+// A run killed with -9 leaves its staging folder (and, between Commit's two
+// renames, the old output) beside the output; the next run removes those of
+// dead processes and leaves a live process's alone.
+TEST(Files, StagedDirRemovesStaleStagingOfDeadRuns) {
+  const auto root = test::TempDir("files_staged_stale");
+  const std::string live = "1";  // init: always alive
+  for (const std::string& n :
+       std::vector<std::string>{".out.partial2147480", ".out.old2147481", ".out.tmp2147482",
+                                ".out.partial" + live, ".other.partial2147480", ".out.partialx"})
+    fs::create_directories(root / n);
+  {
+    StagedDir staged(root / "out");
+    staged.Commit();
+  }
+  EXPECT_EQ(Names(root), (std::set<std::string>{"out", ".out.partial" + live,
+                                                ".other.partial2147480", ".out.partialx"}));
 }
 
 TEST(Files, StagedDirCommitCreatesAFreshFolder) {

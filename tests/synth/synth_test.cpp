@@ -374,6 +374,22 @@ TEST(SynthTest, EmptyMeshThrowsAndLeavesNoFolder) {
   fs::remove_all(root);
 }
 
+// A flat mesh (one triangle) has no 3-D convex hull; its diameter comes from
+// the 2-D hull in its plane (qhull's refusal was an internal error, exit 1).
+TEST(SynthTest, FlatMeshGetsItsDiameter) {
+  Mesh card;
+  card.vertices_ = {{0, 0, 0}, {0.1, 0, 0}, {0, 0.05, 0}};
+  card.triangles_ = {{0, 1, 2}};
+  card.ComputeVertexNormals();
+  SynthOptions o;
+  o.trajectory.num_frames = 2;
+  o.width = 64, o.height = 48;
+  const fs::path dir = test::TempDir("synth_flat") / "scene";
+  SynthesizeScene(card, o, dir);
+  const auto info = ReadModelsInfo(dir / "models" / "models_info.json");
+  EXPECT_NEAR(info.at(1).diameter, std::hypot(0.1, 0.05), 1e-6);
+}
+
 TEST(SynthTest, BadOptionsThrowFromCheck) {
   EXPECT_NO_THROW(SynthOptions().Check());
   auto expect_bad = [](auto mutate, const char* what) {

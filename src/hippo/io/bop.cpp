@@ -278,7 +278,12 @@ RgbdFrame BopScene::LoadFrame(int im_id) const {
               " but the colour image " + rgb.string() + " is " + std::to_string(f.color.width) +
               "x" + std::to_string(f.color.height));
   f.camera = Intrinsics::FromK(cam->second.K, raw.width, raw.height);
-  f.camera.Check();
+  try {
+    f.camera.Check();
+  } catch (const InputError& e) {  // name the file the intrinsics came from
+    throw InputError((dir_ / "scene_camera.json").string() + " [" + std::to_string(im_id) +
+                     "]: " + e.what());
+  }
   f.depth = DepthFromRaw(raw, cam->second.depth_scale);
   return f;
 }

@@ -1,11 +1,14 @@
 #include "hippo/synth/synth.h"
 
+#include <Eigen/Eigenvalues>
+
 #include <chrono>
 #include <cmath>
 #include <exception>
 #include <mutex>
 #include <thread>
 
+#include "hippo/geometry/cloud_ops.h"
 #include "hippo/io/bop.h"
 #include "hippo/io/image_io.h"
 #include "hippo/io/mesh_io.h"
@@ -70,8 +73,20 @@ ModelInfo ComputeModelInfo(const Mesh& m) {
   info.min = m.GetMinBound();
   info.size = m.GetMaxBound() - info.min;
   // Diameter = largest vertex distance; it is attained on the convex hull.
-  auto [hull, idx] = m.ComputeConvexHull();
-  const auto& pts = hull->vertices_;
+  // A flat mesh (a card, one triangle) has no 3-D hull (qhull refuses it):
+  // then the 2-D hull in its plane, which holds the same extremes.
+  std::vector<Eigen::Vector3d> pts;
+  try {
+    pts = std::get<0>(m.ComputeConvexHull())->vertices_;
+  } catch (const std::exception&) {
+    const Eigen::Vector3d c = m.GetCenter();
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (const auto& v : m.vertices_) cov += (v - c) * (v - c).transpose();
+    const Eigen::Matrix3d axes = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors();
+    std::vector<Eigen::Vector2d> flat;
+    for (const auto& v : m.vertices_) flat.emplace_back((v - c).dot(axes.col(2)), (v - c).dot(axes.col(1)));
+    for (const auto& q : ConvexHull2(flat)) pts.push_back(c + q.x() * axes.col(2) + q.y() * axes.col(1));
+  }
   double d2 = 0;
   for (size_t i = 0; i < pts.size(); ++i)
     for (size_t j = i + 1; j < pts.size(); ++j) d2 = std::max(d2, (pts[i] - pts[j]).squaredNorm());

@@ -1,6 +1,9 @@
 #include "hippo/util/files.h"
 
+#include <signal.h>
 #include <unistd.h>
+
+#include <cerrno>
 
 #include <fstream>
 #include <sstream>
@@ -21,6 +24,25 @@ void CreateFolder(const fs::path& dir, const fs::path& name) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   Require(!ec, name.string(), "cannot create the folder (" + ec.message() + ")");
+}
+
+// The staging folders and temporary files (".<name>.partial<pid>",
+// ".<name>.old<pid>", ".<name>.tmp<pid>") that a killed run left beside
+// `path`: those whose process is gone are removed.
+void RemoveStaleSiblings(const fs::path& path) {
+  std::error_code ec;
+  const std::string prefix = "." + path.filename().string() + ".";
+  for (const auto& e : fs::directory_iterator(path.parent_path().empty() ? "." : path.parent_path(), ec)) {
+    const std::string n = e.path().filename().string();
+    if (n.compare(0, prefix.size(), prefix) != 0) continue;
+    for (const char* tag : {"partial", "old", "tmp"}) {
+      const std::string head = prefix + tag;
+      if (n.compare(0, head.size(), head) != 0 || n.size() == head.size()) continue;
+      const std::string pid = n.substr(head.size());
+      if (pid.find_first_not_of("0123456789") != std::string::npos) continue;
+      if (::kill(::pid_t(std::stol(pid)), 0) != 0 && errno == ESRCH) fs::remove_all(e.path(), ec);
+    }
+  }
 }
 
 void Rename(const fs::path& from, const fs::path& to) {
@@ -66,6 +88,7 @@ void WriteFileAtomic(const fs::path& path, const std::string& content) {
 StagedDir::StagedDir(fs::path final_path) : final_(std::move(final_path)) {
   if (final_.has_filename() == false) final_ = final_.parent_path();
   staging_ = TempSibling(final_, ".partial");
+  RemoveStaleSiblings(final_);
   std::error_code ec;
   fs::remove_all(staging_, ec);
   CreateFolder(staging_, final_);
@@ -79,9 +102,14 @@ StagedDir::~StagedDir() {
 }
 
 void StagedDir::Commit() {
+  // Two renames, each atomic: a kill between them leaves final_ absent, never
+  // half deleted (removing the old folder in place would be neither).
   std::error_code ec;
-  fs::remove_all(final_, ec);
+  const fs::path old = TempSibling(final_, ".old");
+  fs::remove_all(old, ec);
+  if (fs::exists(final_)) Rename(final_, old);
   Rename(staging_, final_);
+  fs::remove_all(old, ec);
   committed_ = true;
 }
 
