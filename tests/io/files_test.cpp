@@ -81,14 +81,16 @@ TEST(Files, StagedDirRemovesStaleStagingOfDeadRuns) {
   const std::string live = "1";  // init: always alive
   for (const std::string& n :
        std::vector<std::string>{".out.partial2147480", ".out.old2147481", ".out.tmp2147482",
-                                ".out.partial" + live, ".other.partial2147480", ".out.partialx"})
+                                ".out.partial" + live, ".other.partial2147480", ".out.partialx",
+                                ".out.partial99999999999999999999"})
     fs::create_directories(root / n);
   {
     StagedDir staged(root / "out");
     staged.Commit();
   }
-  EXPECT_EQ(Names(root), (std::set<std::string>{"out", ".out.partial" + live,
-                                                ".other.partial2147480", ".out.partialx"}));
+  EXPECT_EQ(Names(root),
+            (std::set<std::string>{"out", ".out.partial" + live, ".other.partial2147480",
+                                   ".out.partialx", ".out.partial99999999999999999999"}));
 }
 
 TEST(Files, StagedDirCommitCreatesAFreshFolder) {

@@ -39,7 +39,7 @@ void RemoveStaleSiblings(const fs::path& path) {
       const std::string head = prefix + tag;
       if (n.compare(0, head.size(), head) != 0 || n.size() == head.size()) continue;
       const std::string pid = n.substr(head.size());
-      if (pid.find_first_not_of("0123456789") != std::string::npos) continue;
+      if (pid.size() > 9 || pid.find_first_not_of("0123456789") != std::string::npos) continue;
       if (::kill(::pid_t(std::stol(pid)), 0) != 0 && errno == ESRCH) fs::remove_all(e.path(), ec);
     }
   }
