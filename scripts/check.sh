@@ -7,6 +7,9 @@
 #       updates and swaps, registration's parallel hypotheses, the tracker's adaptive team, on
 #       OMP_NUM_THREADS=1 for the tests (libgomp is not TSan-instrumented, so OpenMP's own barriers
 #       would be reported; the std::thread update worker against the tracker is what TSan checks).
+#       TrackTracker.SamePosesOnAnyTeamSize is left out: it asks for a team of two, and TSan then
+#       reports the reads of a parallel loop against the writes after libgomp's join (seen: a false
+#       positive, the barrier is not instrumented).
 # Any sanitizer report fails the run (halt_on_error / exitcode), so "passed" means zero reports.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -31,5 +34,5 @@ fi
 if [[ $kind == tsan || $kind == both ]]; then
   sanitized_build build-tsan "-fsanitize=thread"
   TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 OMP_NUM_THREADS=1 \
-    ctest --test-dir build-tsan --output-on-failure -j2 -R '^(Pipeline|CliTrack|TrackTracker\.SamePosesOnAnyTeamSize|AdaptiveTeam|TrackRegister\.(Demo|Empty))'
+    ctest --test-dir build-tsan --output-on-failure -j2 -R '^(Pipeline|CliTrack|AdaptiveTeam|TrackRegister\.(Demo|Empty))'
 fi
