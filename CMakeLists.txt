@@ -14,6 +14,7 @@ find_package(Open3D REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PNG REQUIRED)
+find_package(JPEG REQUIRED)
 find_package(Threads REQUIRED)
 find_package(OpenMP REQUIRED)  # the register hypotheses and the tracker's crop loops
 
@@ -25,7 +26,7 @@ target_include_directories(hippo_core PUBLIC ${CMAKE_SOURCE_DIR}/src)
 # PIC: the Python module links the same library.
 set_target_properties(hippo_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(hippo_core PUBLIC Eigen3::Eigen Open3D::Open3D nlohmann_json::nlohmann_json
-                                        PRIVATE PNG::PNG Threads::Threads OpenMP::OpenMP_CXX)
+                                        PRIVATE PNG::PNG JPEG::JPEG Threads::Threads OpenMP::OpenMP_CXX)
 target_compile_options(hippo_core PRIVATE -Wall -Wextra)
 
 # Fixtures and baselines (the stand-in prior, the Open3D registration and ICP
@@ -45,7 +46,8 @@ target_compile_options(hippo PRIVATE -Wall -Wextra)
 enable_testing()
 find_package(GTest REQUIRED)
 file(GLOB_RECURSE HIPPO_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
-add_executable(hippo_tests ${HIPPO_TEST_SOURCES})
+# fuzz/targets.cpp: the seed corpora and fuzz regressions are replayed as tests.
+add_executable(hippo_tests ${HIPPO_TEST_SOURCES} ${CMAKE_SOURCE_DIR}/fuzz/targets.cpp)
 target_link_libraries(hippo_tests PRIVATE hippo_core hippo_testing GTest::gtest GTest::gtest_main)
 target_compile_definitions(hippo_tests PRIVATE HIPPO_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                                HIPPO_CLI_PATH="$<TARGET_FILE:hippo>")
@@ -55,6 +57,21 @@ gtest_discover_tests(hippo_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 # The layering of src/hippo/ (README "Code map"): a stage includes only its own
 # headers and lower layers.
 add_test(NAME layering COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check_layers.sh ${CMAKE_SOURCE_DIR}/src/hippo)
+
+# libFuzzer targets (bench/fuzz.sh configures a clang build with -DHIPPO_FUZZ=ON
+# and -fsanitize=fuzzer-no-link,address,undefined for everything).
+option(HIPPO_FUZZ "build the libFuzzer targets of fuzz/ (clang only)" OFF)
+if(HIPPO_FUZZ)
+  foreach(pair Ply:ply Obj:obj BopJson:bop_json ResultsCsv:results_csv ImageFile:image PriorOutput:prior_output)
+    string(REPLACE ":" ";" parts ${pair})
+    list(GET parts 0 target)
+    list(GET parts 1 lower)
+    add_executable(fuzz_${lower} ${CMAKE_SOURCE_DIR}/fuzz/entry.cpp ${CMAKE_SOURCE_DIR}/fuzz/targets.cpp)
+    target_compile_definitions(fuzz_${lower} PRIVATE HIPPO_FUZZ_TARGET=${target})
+    target_link_libraries(fuzz_${lower} PRIVATE hippo_core)
+    target_link_options(fuzz_${lower} PRIVATE -fsanitize=fuzzer)
+  endforeach()
+endif()
 
 # Python module `hippo` (Debian's pybind11, for /usr/bin/python3), in build/python/.
 set(PYTHON_EXECUTABLE /usr/bin/python3)

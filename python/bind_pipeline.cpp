@@ -102,6 +102,7 @@ void BindPipeline(py::module_& m) {
       .def_readwrite("update", &PipelineOptions::update)
       .def_readwrite("updates", &PipelineOptions::updates)
       .def_readwrite("swap_after_frames", &PipelineOptions::swap_after_frames)
+      .def_readwrite("update_threads", &PipelineOptions::update_threads)
       .def("check", &PipelineOptions::Check)
       .def("to_json", [](const PipelineOptions& o) { return o.ToJson().dump(); });
 

@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 packages=(
   build-essential cmake pkg-config
   libeigen3-dev libopen3d-dev libembree-dev libtbb-dev libnanoflann-dev
-  nlohmann-json3-dev libcli11-dev libstb-dev libpng-dev libjpeg-dev
+  nlohmann-json3-dev libcli11-dev libpng-dev libjpeg-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-dev pybind11-dev python3-numpy python3-pytest python3-pil
 )

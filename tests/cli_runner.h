@@ -13,10 +13,12 @@ struct CliRun {
 };
 
 // `with_stderr`: capture stderr with stdout (for error messages), else
-// stdout only (for JSON results).
-inline CliRun Hippo(const std::string& args, bool with_stderr = true) {
-  const std::string cmd =
-      std::string(HIPPO_CLI_PATH) + " " + args + (with_stderr ? " 2>&1" : " 2>/dev/null");
+// stdout only (for JSON results). `shell_prefix` runs first in the same shell
+// (e.g. "ulimit -f 100; ").
+inline CliRun Hippo(const std::string& args, bool with_stderr = true,
+                    const std::string& shell_prefix = "") {
+  const std::string cmd = shell_prefix + std::string(HIPPO_CLI_PATH) + " " + args +
+                          (with_stderr ? " 2>&1" : " 2>/dev/null");
   CliRun r;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;

@@ -103,6 +103,9 @@ void AddTrack(CLI::App& app) {
   cmd->add_option("--swap-after", a->o.pipeline.swap_after_frames,
                   "frames until an update is swapped in (-1: as soon as done)")
       ->capture_default_str();
+  cmd->add_option("--update-threads", a->o.pipeline.update_threads,
+                  "OpenMP threads of the background mesh update (0: all; 1 leaves the other cores to tracking)")
+      ->capture_default_str();
   cmd->add_option("--camera-fps", a->o.camera_fps,
                   "hand frames over no faster than this [Hz]; 0: as fast as tracking")
       ->capture_default_str();

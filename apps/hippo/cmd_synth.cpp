@@ -38,6 +38,12 @@ void AddSynth(CLI::App& app) {
   cmd->add_option("--seed", o.seed, "noise seed")->capture_default_str();
   cmd->add_option("--trajectory-seed", o.trajectory.seed, "handheld jitter seed")->capture_default_str();
   cmd->add_option("--threads", o.threads, "render threads")->capture_default_str();
+  cmd->add_option("--occluder-start", o.occluder.start_frame,
+                  "frame at which a board starts to slide across the line of sight (-1: none)")
+      ->capture_default_str();
+  cmd->add_option("--occluder-frames", o.occluder.frames,
+                  "frames its crossing takes (partial, then full for half of them, then partial)")
+      ->capture_default_str();
   cmd->callback([args] {
     SynthOptions opt = args->o;
     opt.trajectory.kind = TrajectoryKindFromString(args->trajectory);

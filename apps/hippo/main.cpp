@@ -2,12 +2,17 @@
 // Exit codes: 0 success, 1 internal error, 2 bad input or options, 3 ran
 // but produced no result (the printed status says why), 4 `track` ran but
 // lost the object for some frames.
+#include <csignal>
 #include <iostream>
 
 #include "commands.h"
 #include "hippo/util/error.h"
 
 int main(int argc, char** argv) {
+  // A file-size limit (ulimit -f) would otherwise kill the process with SIGXFSZ
+  // mid-write; ignored, the write fails with EFBIG and the writer reports the
+  // file (exit 2) and removes its partial output, as for a full disk.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"hippo: model-free, zero-shot 6D object pose estimation and tracking (HIPPo)"};
   app.require_subcommand(1);
   hippo::cli::AddDemo(app);

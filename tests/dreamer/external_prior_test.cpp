@@ -4,8 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <signal.h>
+#include <sys/resource.h>
+
 #include <chrono>
 #include <fstream>
+#include <thread>
 
 #include "../test_data.h"
 #include "hippo/dreamer/dreamer.h"
@@ -37,11 +41,13 @@ class ExternalPriorTest : public ::testing::Test {
     delete mask_;
   }
 
-  static DreamerResult Run(const std::vector<std::string>& cmd, double timeout_s = 20) {
+  static DreamerResult Run(const std::vector<std::string>& cmd, double timeout_s = 20,
+                           const fs::path& job_dir = {}) {
     DreamerOptions o;
     o.backend = PriorBackend::kExternal;
     o.external.command = cmd;
     o.external.timeout_s = timeout_s;
+    o.external.job_dir = job_dir.string();
     DreamerResult r;
     EXPECT_NO_THROW(r = Dream(*frame_, *mask_, o)) << cmd[0];
     EXPECT_EQ(r.status, DreamStatus::kPriorFailed) << cmd[0] << ": " << r.message;
@@ -117,6 +123,62 @@ TEST_F(ExternalPriorTest, JobInputIsWrittenAndKept) {
   const auto depth = ReadPng16(job / "input" / "depth.png");
   for (size_t i = 0; i < depth.data.size(); i += 97)
     ASSERT_NEAR(depth.data[i] * 1e-3, frame_->depth.data[i], 0.0006);
+}
+
+// A prior command that hangs with children (a Python server, a shell with a
+// background job): the time-out kills the whole process group, so no child
+// is left running on the robot's computer.
+TEST_F(ExternalPriorTest, TimeOutKillsTheChildrenToo) {
+  const fs::path job = test::TempDir("external_prior_children") / "job";
+  const DreamerResult r =
+      Run({"/bin/sh", "-c", "sleep 60 & echo $! > \"$0/child.pid\"; sleep 60"}, 0.5, job);
+  EXPECT_TRUE(Has(r.message, "timed out")) << r.message;
+  std::ifstream in(job / "child.pid");
+  int pid = 0;
+  ASSERT_TRUE(in >> pid) << "the command did not start its child";
+  // Dead, or a zombie waiting for its reaper (in a container init may be slow).
+  auto alive = [pid] {
+    if (::kill(pid, 0) != 0) return false;
+    std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+    std::string field;
+    for (int i = 0; i < 3 && stat >> field; ++i) {
+    }
+    return field != "Z" && field != "X";
+  };
+  for (int i = 0; i < 100 && alive(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_FALSE(alive()) << "child " << pid << " of the timed-out command is still running";
+  if (alive()) ::kill(pid, SIGKILL);
+}
+
+double PeakRssMiBNow() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss / 1024.0;
+}
+
+// A runaway command's 300 MB prior.ply (sparse: costs no disk) is refused
+// from its size before a byte is read, so memory stays bounded.
+TEST_F(ExternalPriorTest, HugeOutputIsRejectedBeforeReading) {
+  const double rss0 = PeakRssMiBNow();
+  const DreamerResult r = Run({"/bin/sh", "-c",
+                               "mkdir -p \"$0/output\" && truncate -s 300M \"$0/output/prior.ply\" && "
+                               "cp \"$0/output/prior.ply\" \"$0/output/first_view.ply\""});
+  EXPECT_TRUE(Has(r.message, "prior.ply")) << r.message;
+  EXPECT_TRUE(Has(r.message, "over the limit")) << r.message;
+  EXPECT_LT(PeakRssMiBNow() - rss0, 50.0) << "the file was read";
+}
+
+// A small PLY whose header claims two billion vertices is refused by the
+// header check, not by an allocation that fails (or succeeds) on the way.
+TEST_F(ExternalPriorTest, HeaderClaimingBillionsOfPointsIsRejected) {
+  const double rss0 = PeakRssMiBNow();
+  const DreamerResult r = Run(
+      {"/bin/sh", "-c",
+       "mkdir -p \"$0/output\" && for f in prior first_view; do printf 'ply\\nformat "
+       "binary_little_endian 1.0\\nelement vertex 2000000000\\nproperty float x\\nproperty "
+       "float y\\nproperty float z\\nend_header\\n0123456789ab' > \"$0/output/$f.ply\"; done"});
+  EXPECT_TRUE(Has(r.message, "exceeds the file size")) << r.message;
+  EXPECT_LT(PeakRssMiBNow() - rss0, 50.0);
 }
 
 }  // namespace

@@ -56,7 +56,47 @@ TEST(ScaleRecovery, SugarBoxStandinScalesWithinTwoPercent) {
                 scale, k, r.scale, 100 * err, 100 * err_nosor, 1e3 * side, 1e3 * gt_side, 100 * side_err, cd);
     EXPECT_LT(std::abs(err), 0.02) << "scale " << scale;
     EXPECT_LT(std::abs(side_err), 0.02) << "scale " << scale;
+    // The ablation, asserted: on this clean render SOR is not what holds the
+    // scale (measured: no SOR 0.2-0.5 %, with SOR 0.7-0.95 %); it must not
+    // break it either. Where SOR matters is the next test.
+    EXPECT_LT(std::abs(err_nosor), 0.02) << "scale " << scale;
   }
+}
+
+// Mixed pixels (a real sensor's depth edges land between object and
+// background): 3 % of the object's pixels pushed 0.1-0.4 m back, the outliers
+// the statistical outlier removal of Eq. 2 is there for.
+TEST(ScaleRecovery, SorRemovesMixedPixels) {
+  HIPPO_REQUIRE_SHARED("ycb_textured/004_sugar_box");
+  const SceneFrame& s = test::SugarLoop16();
+  RgbdFrame frame = s.frame;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0, 1);
+  int pushed = 0;
+  for (size_t i = 0; i < frame.depth.data.size(); ++i)
+    if (s.mask.data[i] && frame.depth.data[i] > 0 && u(rng) < 0.03)
+      frame.depth.data[i] += float(0.1 + 0.3 * u(rng)), ++pushed;
+  const double scale = 2.0;
+  DreamerOptions o = StandinOptions(s, scale, 1);
+  const DreamerResult with = Dream(frame, s.mask, o);
+  o.sor.enabled = false;
+  const DreamerResult without = Dream(frame, s.mask, o);
+  ASSERT_TRUE(with.ok()) << with.message;
+  const double err = std::abs(with.scale / scale - 1);
+  const double err_without = without.ok() ? std::abs(without.scale / scale - 1) : 1.0;
+  const double cd = test::ChamferX1e3(with.mesh, with.cam_from_obj, s);
+  const double cd_without = without.ok() ? test::ChamferX1e3(without.mesh, without.cam_from_obj, s) : 1e9;
+  const double side = ComputeObb(with.mesh.vertices_).MaxSide();
+  const double side_without = without.ok() ? ComputeObb(without.mesh.vertices_).MaxSide() : 0;
+  std::printf("[ measured ] %d mixed pixels: scale error %.2f %% with SOR, %.2f %% without; CD x1e3 %.3f / %.3f; "
+              "max OBB side %.1f / %.1f mm\n", pushed, 100 * err, 100 * err_without, cd, cd_without, 1e3 * side,
+              1e3 * side_without);
+  // Measured: scale error 0.31 % with SOR, 0.64 % without; CD x1e3 0.134 / 0.170.
+  // Eq. 1's box is already robust (the scale barely moves); SOR's gain is in
+  // the mesh, where the pushed-back points would otherwise stay.
+  EXPECT_LT(err, 0.02);
+  EXPECT_GT(err_without, err) << "SOR made no difference to the scale";
+  EXPECT_GT(cd_without, 1.1 * cd) << "SOR made no difference to the mesh: the ablation tests nothing";
 }
 
 // The similarity-fit alternative (Umeyama on pixel pairs, then

@@ -411,5 +411,51 @@ TEST(SynthTest, BadOptionsThrowFromCheck) {
   expect_bad([](SynthOptions& o) { o.trajectory.num_frames = 0; }, "zero frames");
 }
 
+// The occluder (issue 18): a board crossing the line of sight over 30 frames
+// hides the object partly, then fully for at least (3 - 1) / (3 + 1) = half
+// the crossing, then partly; the depth inside the full silhouette is then the
+// board's, at half the object's distance. Before and after, nothing hides it.
+TEST(SynthTest, OccluderHidesThenFreesTheObject) {
+  const fs::path dir = test::TempDir("synth_occluder") / "scene";
+  SynthOptions o;
+  o.trajectory.kind = TrajectoryKind::kOrbit;
+  o.trajectory.num_frames = 44;
+  o.width = 320, o.height = 240;
+  o.occluder.start_frame = 7;
+  o.occluder.frames = 30;
+  SynthesizeScene(MakeDemoObject(), o, dir);
+  const BopScene scene = BopScene::Open(dir);
+  int full = 0, partial_before = 0, partial_after = 0, first_full = -1, last_full = -1;
+  for (int k = 0; k < 44; ++k) {
+    const double f = scene.gt_info().at(k).at(0).visib_fract;
+    const bool crossing = k >= 7 && k < 37;
+    if (!crossing) EXPECT_GT(f, 0.97) << "frame " << k << " is hidden without a board";
+    if (crossing && f == 0) {
+      ++full, last_full = k;
+      if (first_full < 0) first_full = k;
+    }
+    if (crossing && f > 0 && f < 0.97) (first_full < 0 ? partial_before : partial_after)++;
+  }
+  // At least half (the bound is for the bounding sphere; the box's outline is narrower).
+  EXPECT_GE(full, 14);
+  EXPECT_LE(full, 24);
+  EXPECT_GE(partial_before, 3);
+  EXPECT_GE(partial_after, 3);
+  EXPECT_EQ(last_full - first_full + 1, full) << "the full occlusion is one span";
+  // Depth on a fully hidden frame: the board, at half the distance.
+  const int k = (first_full + last_full) / 2;
+  const Image<uint16_t> depth = ReadPng16(dir / "depth" / BopImageName(k));
+  const MaskImage mask = ReadMaskImage(dir / "mask" / BopMaskName(k, 0));
+  const Isometry3d& T = scene.gt().at(k).at(0).cam_from_model;
+  const double object_z = (T * Vector3d(0, 0, 0.07)).z();
+  double sum = 0;
+  int n = 0;
+  for (size_t i = 0; i < mask.data.size(); ++i)
+    if (mask.data[i] && depth.data[i]) sum += depth.data[i] * 1e-4, ++n;  // 0.1 mm counts
+  ASSERT_GT(n, 100);
+  EXPECT_NEAR(sum / n, 0.5 * object_z, 0.05 * object_z);
+  fs::remove_all(dir.parent_path());
+}
+
 }  // namespace
 }  // namespace hippo

@@ -163,6 +163,9 @@ TEST(TrackRefiner, AWrongUnseenDepthDoesNotTurnThePose) {
             << " deg with the silhouette rotating in the last iteration)\n";
   // Measured: 1.4° (4.6° when the silhouette rotates in the last iteration).
   EXPECT_LT(worst, 2.5);
+  // The ablation: the switch is what holds it (a test that cannot tell the
+  // two settings apart would not test the switch).
+  EXPECT_GT(worst_rotating, worst + 1.5);
 }
 
 TEST(TrackRefiner, BadInputIsAStatusOrAnError) {

@@ -19,6 +19,7 @@ void ExternalPriorOptions::Check() const {
   Require(!command.empty() && !command[0].empty(), "external prior",
           "no command given (--prior-cmd)");
   Require(timeout_s > 0, "external prior", "timeout must be > 0 s");
+  Require(max_output_mb > 0, "external prior", "max_output_mb must be > 0");
 }
 
 void WriteJobInput(const fs::path& job, const RgbdFrame& f, const MaskImage& mask) {
@@ -82,6 +83,26 @@ std::string RunWithTimeout(const std::vector<std::string>& argv, double timeout_
 
 }  // namespace
 
+ExternalPrior ReadExternalPriorOutput(const fs::path& dir, const ExternalPriorOptions& o) {
+  ExternalPrior out;
+  const fs::path prior = dir / "prior.ply", first = dir / "first_view.ply", meta = dir / "meta.json";
+  for (const fs::path& p : {prior, first, meta}) {
+    if (p == meta && !IsFile(meta)) continue;  // optional
+    Require(IsFile(p), p.string(), "the prior command wrote no " + p.filename().string());
+    const double mb = double(fs::file_size(p)) / 1e6;
+    Require(mb <= o.max_output_mb, p.string(),
+            "is " + std::to_string(int(mb)) + " MB, over the limit of " +
+                std::to_string(int(o.max_output_mb)) + " MB (max_output_mb)");
+  }
+  out.prior = ReadPointCloud(prior);
+  out.first_view = ReadPointCloud(first);
+  for (const auto* c : {&out.prior, &out.first_view})
+    for (const auto& p : c->points_)
+      Require(p.allFinite(), (c == &out.prior ? prior : first).string(), "non-finite coordinate");
+  if (IsFile(meta)) out.meta = ReadJsonFile(meta).dump();
+  return out;
+}
+
 ExternalPrior RunExternalPrior(const RgbdFrame& frame, const MaskImage& mask,
                                const ExternalPriorOptions& o) {
   o.Check();
@@ -105,16 +126,7 @@ ExternalPrior RunExternalPrior(const RgbdFrame& frame, const MaskImage& mask,
   argv.push_back(job.string());
   const std::string failure = RunWithTimeout(argv, o.timeout_s);
   Require(failure.empty(), "external prior command '" + Joined(o.command) + "'", failure);
-  ExternalPrior out;
-  const fs::path prior = job / "output" / "prior.ply", first = job / "output" / "first_view.ply";
-  Require(fs::exists(prior), prior.string(), "the prior command wrote no output/prior.ply");
-  Require(fs::exists(first), first.string(), "the prior command wrote no output/first_view.ply");
-  out.prior = ReadPointCloud(prior);
-  out.first_view = ReadPointCloud(first);
-  for (const auto* c : {&out.prior, &out.first_view})
-    for (const auto& p : c->points_) Require(p.allFinite(), prior.string(), "non-finite coordinate");
-  if (fs::exists(job / "output" / "meta.json")) out.meta = ReadJsonFile(job / "output" / "meta.json").dump();
-  return out;
+  return ReadExternalPriorOutput(job / "output", o);
 }
 
 }  // namespace hippo

@@ -17,6 +17,10 @@ struct ExternalPriorOptions {
   double timeout_s = 600;            // the command is killed after this [s]
   std::string job_dir;               // empty: a fresh temporary folder
   bool keep_job = false;             // keep a temporary job folder
+  // An output PLY larger than this is rejected before it is read, so a runaway
+  // command cannot make hippo allocate without bound (reading takes at most
+  // ~10x the file size) [MB].
+  double max_output_mb = 256;
   void Check() const;
 };
 
@@ -30,6 +34,11 @@ struct ExternalPrior {
 // missing or malformed output, naming the file or the command.
 ExternalPrior RunExternalPrior(const RgbdFrame& frame, const MaskImage& mask,
                                const ExternalPriorOptions& options);
+
+// Reads a job folder's output/ (prior.ply, first_view.ply, meta.json) with the
+// checks of RunExternalPrior. Exposed for the fuzz target and tests.
+ExternalPrior ReadExternalPriorOutput(const std::filesystem::path& output_dir,
+                                      const ExternalPriorOptions& options);
 
 // Writes the job folder's input/ (rgb.png, mask.png, depth.png in mm,
 // camera.json). Exposed for stand-in generators and tests.

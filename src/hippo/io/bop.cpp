@@ -1,5 +1,6 @@
 #include "hippo/io/bop.h"
 
+#include <cmath>
 #include <cstdio>
 
 #include "hippo/io/image_io.h"
@@ -30,6 +31,26 @@ std::vector<double> Numbers(const json& j, const char* key, size_t n, const std:
               std::to_string(n));
   for (double x : v) Require(std::isfinite(x), where, std::string(key) + " holds a non-finite value");
   return v;
+}
+
+// A whole number an int holds: nlohmann's get<int>() of 2.7e88 is an
+// undefined float-to-int cast (found by fuzzing).
+int IntValue(const json& v, const std::string& name, const std::string& where) {
+  Require(v.is_number(), where, name + " is not a number");
+  const double d = v.get<double>();
+  Require(d == std::floor(d) && std::abs(d) <= 2147483647.0, where,
+          name + " is not a whole number in int range");
+  return int(d);
+}
+
+int Int(const json& j, const char* key, const std::string& where) { return IntValue(j.at(key), key, where); }
+
+std::array<int, 4> Int4(const json& j, const char* key, const std::string& where) {
+  const json& v = j.at(key);
+  Require(v.is_array() && v.size() == 4, where, std::string(key) + " must hold 4 numbers");
+  std::array<int, 4> out{};
+  for (size_t i = 0; i < 4; ++i) out[i] = IntValue(v[i], key, where);
+  return out;
 }
 
 }  // namespace
@@ -74,7 +95,9 @@ FrameMap ReadSceneCamera(const fs::path& path) {
   const json j = ReadJsonFile(path);
   FrameMap out;
   Require(j.is_object(), path.string(), "expected an object keyed by image id");
-  for (const auto& [key, cam] : j.items()) {
+  for (const auto& item : j.items()) {  // no structured binding: lambdas below capture it
+    const std::string key = item.key();
+    const json& cam = item.value();
     const std::string where = path.string() + " [" + key + "]";
     const int id = KeyToId(key, path.string());
     WithJsonContext(where, [&] {
@@ -94,13 +117,15 @@ GtMap ReadSceneGt(const fs::path& path) {
   const json j = ReadJsonFile(path);
   GtMap out;
   Require(j.is_object(), path.string(), "expected an object keyed by image id");
-  for (const auto& [key, list] : j.items()) {
+  for (const auto& item : j.items()) {  // no structured binding: lambdas below capture it
+    const std::string key = item.key();
+    const json& list = item.value();
     const std::string where = path.string() + " [" + key + "]";
     const int id = KeyToId(key, path.string());
     WithJsonContext(where, [&] {
       for (const auto& e : list) {
         BopGt g;
-        g.obj_id = e.at("obj_id").get<int>();
+        g.obj_id = Int(e, "obj_id", where);
         g.cam_from_model = PoseFromBop(Numbers(e, "cam_R_m2c", 9, where), Numbers(e, "cam_t_m2c", 3, where));
         out[id].push_back(g);
       }
@@ -113,17 +138,19 @@ GtMap ReadSceneGt(const fs::path& path) {
 GtInfoMap ReadSceneGtInfo(const fs::path& path) {
   const json j = ReadJsonFile(path);
   GtInfoMap out;
-  for (const auto& [key, list] : j.items()) {
+  for (const auto& item : j.items()) {  // no structured binding: lambdas below capture it
+    const std::string key = item.key();
+    const json& list = item.value();
     const std::string where = path.string() + " [" + key + "]";
     const int id = KeyToId(key, path.string());
     WithJsonContext(where, [&] {
       for (const auto& e : list) {
         BopGtInfo g;
-        g.bbox_obj = e.at("bbox_obj").get<std::array<int, 4>>();
-        g.bbox_visib = e.at("bbox_visib").get<std::array<int, 4>>();
-        g.px_count_all = e.at("px_count_all").get<int>();
-        g.px_count_valid = e.at("px_count_valid").get<int>();
-        g.px_count_visib = e.at("px_count_visib").get<int>();
+        g.bbox_obj = Int4(e, "bbox_obj", where);
+        g.bbox_visib = Int4(e, "bbox_visib", where);
+        g.px_count_all = Int(e, "px_count_all", where);
+        g.px_count_valid = Int(e, "px_count_valid", where);
+        g.px_count_visib = Int(e, "px_count_visib", where);
         g.visib_fract = e.at("visib_fract").get<double>();
         out[id].push_back(g);
       }
@@ -136,7 +163,9 @@ GtInfoMap ReadSceneGtInfo(const fs::path& path) {
 std::map<int, ModelInfo> ReadModelsInfo(const fs::path& path) {
   const json j = ReadJsonFile(path);
   std::map<int, ModelInfo> out;
-  for (const auto& [key, e] : j.items()) {
+  for (const auto& item : j.items()) {  // no structured binding: lambdas below capture it
+    const std::string key = item.key();
+    const json& e = item.value();
     const std::string where = path.string() + " [" + key + "]";
     const int id = KeyToId(key, path.string());
     WithJsonContext(where, [&] {
@@ -245,8 +274,8 @@ BopScene BopScene::Open(const fs::path& dir) {
   BopScene s;
   s.dir_ = dir;
   s.cameras_ = ReadSceneCamera(dir / "scene_camera.json");
-  if (fs::exists(dir / "scene_gt.json")) s.gt_ = ReadSceneGt(dir / "scene_gt.json");
-  if (fs::exists(dir / "scene_gt_info.json")) s.gt_info_ = ReadSceneGtInfo(dir / "scene_gt_info.json");
+  if (IsFile(dir / "scene_gt.json")) s.gt_ = ReadSceneGt(dir / "scene_gt.json");
+  if (IsFile(dir / "scene_gt_info.json")) s.gt_info_ = ReadSceneGtInfo(dir / "scene_gt_info.json");
   const std::string name = fs::weakly_canonical(dir).filename().string();
   try {
     s.scene_id_ = std::stoi(name);
@@ -269,7 +298,7 @@ RgbdFrame BopScene::LoadFrame(int im_id) const {
   RgbdFrame f;
   f.im_id = im_id;
   fs::path rgb = dir_ / "rgb" / BopImageName(im_id, ".png");
-  if (!fs::exists(rgb)) rgb = dir_ / "rgb" / BopImageName(im_id, ".jpg");
+  if (!IsFile(rgb)) rgb = dir_ / "rgb" / BopImageName(im_id, ".jpg");
   f.color = ReadColorImage(rgb);
   const fs::path depth_path = dir_ / "depth" / BopImageName(im_id, ".png");
   const Image<uint16_t> raw = ReadPng16(depth_path);
@@ -313,19 +342,19 @@ std::optional<fs::path> BopScene::FindModel(int obj_id) const {
   for (const fs::path& base : {dir_ / "models", dir_.parent_path() / "models",
                                dir_.parent_path().parent_path() / "models"}) {
     const fs::path p = base / BopModelName(obj_id);
-    if (fs::exists(p)) return p;
+    if (IsFile(p)) return p;
   }
   return std::nullopt;
 }
 
 std::vector<fs::path> FindScenes(const fs::path& path) {
   Require(fs::is_directory(path), path.string(), "folder not found");
-  if (fs::exists(path / "scene_camera.json")) return {path};
+  if (IsFile(path / "scene_camera.json")) return {path};
   std::vector<fs::path> scenes;
   for (const fs::path& base : {path / "test", path}) {
     if (!fs::is_directory(base)) continue;
     for (const auto& e : fs::directory_iterator(base))
-      if (e.is_directory() && fs::exists(e.path() / "scene_camera.json")) scenes.push_back(e.path());
+      if (e.is_directory() && IsFile(e.path() / "scene_camera.json")) scenes.push_back(e.path());
     if (!scenes.empty()) break;
   }
   std::sort(scenes.begin(), scenes.end());

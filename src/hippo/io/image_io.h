@@ -1,5 +1,5 @@
 #pragma once
-// PNG/JPEG reading (stb_image) and PNG writing (libpng, 8- and 16-bit).
+// PNG/JPEG reading (libpng, libjpeg) and PNG writing (libpng, 8- and 16-bit).
 // Every failure throws InputError naming the file.
 #include <cstdint>
 #include <filesystem>

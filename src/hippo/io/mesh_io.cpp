@@ -36,7 +36,9 @@ Eigen::Vector3d SampleTexture(const open3d::geometry::Image& tex, double u, doub
   const int w = tex.width_, h = tex.height_, ch = tex.num_of_channels_;
   // Coordinates inside [0, 1] are used as they are (v = 1 is the top row);
   // only those outside wrap around.
-  auto wrap = [](double t) { return (t >= 0 && t <= 1) ? t : t - std::floor(t); };
+  // A non-finite coordinate reads texel (0, 0): floor(NaN) cast to int is
+  // undefined (found by fuzzing; the readers also reject such files).
+  auto wrap = [](double t) { return !std::isfinite(t) ? 0.0 : (t >= 0 && t <= 1) ? t : t - std::floor(t); };
   const double x = wrap(u) * w - 0.5;
   const double y = (1.0 - wrap(v)) * h - 0.5;
   const int x0 = int(std::floor(x)), y0 = int(std::floor(y));

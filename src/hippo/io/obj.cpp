@@ -1,6 +1,7 @@
 // Wavefront OBJ + MTL reader: positions, optional per-vertex colour
 // (`v x y z r g b`), per-corner texture coordinates and one texture per
 // material (map_Kd). Tolerates trailing spaces and map options (DESIGN.md §6).
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <map>
@@ -59,7 +60,8 @@ open3d::geometry::Image ToOpen3d(const ColorImage& img) {
 
 open3d::geometry::Image SolidTexture(const Eigen::Vector3d& rgb) {
   ColorImage img(1, 1, 3);
-  for (int c = 0; c < 3; ++c) img.data[c] = uint8_t(std::clamp(rgb[c], 0.0, 1.0) * 255.0 + 0.5);
+  for (int c = 0; c < 3; ++c)  // a NaN Kd from the MTL reads as mid grey, not an undefined cast
+    img.data[c] = uint8_t(std::clamp(std::isfinite(rgb[c]) ? rgb[c] : 0.5, 0.0, 1.0) * 255.0 + 0.5);
   return ToOpen3d(img);
 }
 
@@ -99,14 +101,15 @@ Mesh ReadObj(const fs::path& path, bool load_texture) {
     if (key == "v") {
       double x, y, z;
       ls >> x >> y >> z;
-      Require(!ls.fail(), at, "malformed vertex line");
+      Require(!ls.fail() && std::isfinite(x) && std::isfinite(y) && std::isfinite(z), at,
+              "malformed vertex line");
       mesh.vertices_.emplace_back(x, y, z);
       double r, g, b;
       if (ls >> r >> g >> b) mesh.vertex_colors_.emplace_back(r, g, b);
     } else if (key == "vt") {
       double u, v;
       ls >> u >> v;
-      Require(!ls.fail(), at, "malformed texture coordinate line");
+      Require(!ls.fail() && std::isfinite(u) && std::isfinite(v), at, "malformed texture coordinate line");
       uvs.emplace_back(u, v);
     } else if (key == "f") {
       std::vector<int> vi, ti;
@@ -131,7 +134,7 @@ Mesh ReadObj(const fs::path& path, bool load_texture) {
       }
     } else if (key == "mtllib" && load_texture) {
       const fs::path mtl = path.parent_path() / Trim(line.substr(6));
-      if (fs::exists(mtl)) {
+      if (IsFile(mtl)) {
         auto more = ReadMtl(mtl);
         mats.insert(more.begin(), more.end());
       }
@@ -155,7 +158,7 @@ Mesh ReadObj(const fs::path& path, bool load_texture) {
   bool all_maps_exist = true;
   for (const auto& name : mat_order)
     if (mats.count(name) && !mats[name].map_kd.empty())
-      all_maps_exist &= fs::exists(path.parent_path() / mats[name].map_kd);
+      all_maps_exist &= IsFile(path.parent_path() / mats[name].map_kd);
   if (load_texture && any_map && all_maps_exist && all_corners_have_uv) {
     for (const auto& name : mat_order) {
       const Material m = mats.count(name) ? mats[name] : Material{};

@@ -185,7 +185,11 @@ Mesh ReadPly(const fs::path& path, bool require_faces) {
         const bool indices = is_face && (p.name == "vertex_indices" || p.name == "vertex_index");
         for (int k = 0; k < int(n); ++k) {
           const double v = reader.Read(p.type);
-          if (indices) face.push_back(int(v));
+          // Range first: casting 4e9 (a uint index) or NaN to int is undefined (found by fuzzing).
+          if (indices) {
+            Require(v >= 0 && v < 2147483647.0, where, "face index out of range");
+            face.push_back(int(v));
+          }
         }
         row.push_back(n);
       }
@@ -198,7 +202,10 @@ Mesh ReadPly(const fs::path& path, bool require_faces) {
           mesh.vertex_colors_.emplace_back(row[col["red"]] * s, row[col["green"]] * s,
                                            row[col["blue"]] * s);
         }
-        if (uvs) vertex_uv.emplace_back(row[col[u_name]], row[col[v_name]]);
+        if (uvs) {
+          vertex_uv.emplace_back(row[col[u_name]], row[col[v_name]]);
+          Require(vertex_uv.back().allFinite(), where, "texture coordinate is not finite");
+        }
       } else if (is_face) {
         Require(face.size() >= 3, where, "face " + std::to_string(r) + " has fewer than 3 vertices");
         for (size_t k = 1; k + 1 < face.size(); ++k)  // fan triangulation of polygons
@@ -219,7 +226,7 @@ Mesh ReadPly(const fs::path& path, bool require_faces) {
     for (const auto& t : mesh.triangles_)
       for (int k = 0; k < 3; ++k) mesh.triangle_uvs_.push_back(vertex_uv[t[k]]);
     const fs::path tex = path.parent_path() / texture_file;
-    if (fs::exists(tex)) {
+    if (IsFile(tex)) {
       const ColorImage img = ReadColorImage(tex);
       open3d::geometry::Image o3d;
       o3d.Prepare(img.width, img.height, 3, 1);

@@ -32,6 +32,14 @@ double ParseNumber(const std::string& tok, const std::string& where, const char*
   return v;
 }
 
+// An id is a whole number an int holds (found by fuzzing: 3e45 was cast).
+int ParseId(const std::string& tok, const std::string& where, const char* field) {
+  const double v = ParseNumber(tok, where, field);
+  Require(v == std::floor(v) && std::abs(v) <= 2147483647.0, where,
+          std::string("field '") + field + "' is not a whole number in int range: '" + tok + "'");
+  return int(v);
+}
+
 std::vector<double> ParseNumbers(const std::string& field, size_t n, const std::string& where,
                                  const char* name) {
   std::vector<double> v;
@@ -61,9 +69,9 @@ std::vector<PoseResult> ReadResultsCsv(const fs::path& path) {
     Require(f.size() == 7, where,
             "expected 7 fields (scene_id,im_id,obj_id,score,R,t,time), got " + std::to_string(f.size()));
     PoseResult r;
-    r.scene_id = int(ParseNumber(f[0], where, "scene_id"));
-    r.im_id = int(ParseNumber(f[1], where, "im_id"));
-    r.obj_id = int(ParseNumber(f[2], where, "obj_id"));
+    r.scene_id = ParseId(f[0], where, "scene_id");
+    r.im_id = ParseId(f[1], where, "im_id");
+    r.obj_id = ParseId(f[2], where, "obj_id");
     r.score = ParseNumber(f[3], where, "score");
     r.cam_from_obj = PoseFromBop(ParseNumbers(f[4], 9, where, "R"), ParseNumbers(f[5], 3, where, "t"));
     r.time_s = ParseNumber(f[6], where, "time");

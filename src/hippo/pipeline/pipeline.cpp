@@ -1,5 +1,7 @@
 #include "hippo/pipeline/pipeline.h"
 
+#include <omp.h>
+
 #include <chrono>
 
 #include "hippo/util/error.h"
@@ -13,6 +15,7 @@ void PipelineOptions::Check() const {
   viewpoints.Check();
   update.Check();
   Require(swap_after_frames >= -1, "pipeline", "swap_after_frames must be >= -1");
+  Require(update_threads >= 0, "pipeline", "update_threads must be >= 0");
 }
 
 nlohmann::json PipelineOptions::ToJson() const {
@@ -41,7 +44,8 @@ nlohmann::json PipelineOptions::ToJson() const {
         {"replace_radius_m", update.replace_radius_m},
         {"free_space_tol_m", update.free_space_tol_m},
         {"mesh_resolution", update.meshing.resolution},
-        {"swap_after_frames", swap_after_frames}}}};
+        {"swap_after_frames", swap_after_frames},
+        {"threads", update_threads}}}};
 }
 
 Pipeline::Pipeline(const PipelineOptions& options)
@@ -88,7 +92,9 @@ void Pipeline::StartJob() {
   const PointCloud* prior = &prior_obj_;  // not changed while a job runs (Start() waits)
   const UpdateOptions uo = options_.update;
   const RefineOptions ro = options_.tracker.refine;
-  job_->done = std::async(std::launch::async, [job, raw, done, mesh, prior, uo, ro] {
+  const int threads = options_.update_threads;
+  job_->done = std::async(std::launch::async, [job, raw, done, mesh, prior, uo, ro, threads] {
+    if (threads > 0) omp_set_num_threads(threads);  // this thread's OpenMP teams only
     for (const RawKeyframe& k : *raw) {
       const MaskImage mask =
           k.mask.empty() ? MaskFromRender(k.frame, *mesh, k.cam_from_obj) : k.mask;

@@ -30,6 +30,11 @@ struct PipelineOptions {
   //  ≥ 0: at frame k + swap_after_frames, waiting for it if it is not done
   //       (reproducible: the same frames see the same mesh on every run).
   int swap_after_frames = -1;
+  // OpenMP threads of the update worker (Open3D's normal estimation and the
+  // mesher run OpenMP loops inside): 1 leaves the other cores to the tracker,
+  // whose fine-grained loops stall whenever a core is taken (issue 20's
+  // load bench); 0 = all of OpenMP's.
+  int update_threads = 1;
   void Check() const;
   nlohmann::json ToJson() const;
 };

@@ -1,7 +1,5 @@
 #include "hippo/pipeline/run_outputs.h"
 
-#include <sys/resource.h>
-
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -11,15 +9,10 @@
 #include "hippo/io/mesh_io.h"
 #include "hippo/report/report.h"
 #include "hippo/util/json_file.h"
+#include "hippo/util/process.h"
 #include "hippo/util/stats.h"
 
 namespace hippo {
-
-double PeakRssMiB() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return u.ru_maxrss / 1024.0;  // kB on Linux
-}
 
 nlohmann::json WriteRunOutputs(const std::filesystem::path& dir, const BopScene& scene, const RunSceneResult& run,
                                const RunSceneOptions& o, const Mesh* gt_model, const OutputOptions& out,
@@ -54,7 +47,7 @@ nlohmann::json WriteRunOutputs(const std::filesystem::path& dir, const BopScene&
   int keyframes = 0, lost = 0, tracked = 0;
   for (const auto& f : run.frames) {
     frames.push_back({{"im_id", f.im_id}, {"status", f.StatusName()}, {"message", f.message}, {"score", f.result.score},
-                      {"track_ms", f.result.track_ms}, {"threads", f.result.threads}, {"wait_ms", f.result.wait_ms}, {"waited", f.result.waited}, {"load_ms", f.load_ms},
+                      {"track_ms", f.result.track_ms}, {"threads", f.result.threads}, {"wait_ms", f.result.wait_ms}, {"waited", f.result.waited}, {"load_ms", f.load_ms}, {"rss_mib", f.rss_mib}, {"open_files", f.open_files}, {"threads_in_process", f.process_threads},
                       {"mask_ms", f.mask_ms}, {"mask_px", f.mask_px}, {"keyframe", f.result.keyframe},
                       {"viewpoint", f.result.viewpoint}, {"mesh_version", f.result.mesh_version}});
     if (!f.started) continue;

@@ -21,7 +21,5 @@ nlohmann::json WriteRunOutputs(const std::filesystem::path& dir, const BopScene&
                                const RunSceneOptions& options, const Mesh* gt_model, const OutputOptions& out,
                                const nlohmann::json& extra_options = {});
 
-// Peak resident set size of this process [MiB].
-double PeakRssMiB();
 
 }  // namespace hippo

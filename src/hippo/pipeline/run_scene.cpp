@@ -8,6 +8,7 @@
 #include "hippo/segment/segment.h"
 #include "hippo/util/enum_names.h"
 #include "hippo/util/error.h"
+#include "hippo/util/process.h"
 #include "hippo/util/timer.h"
 
 namespace hippo {
@@ -62,6 +63,15 @@ MaskImage SceneMask(const BopScene& scene, int im_id, const RgbdFrame& frame,
   return m;
 }
 
+namespace {
+// ~30 us per frame (three small /proc reads), outside the tracker's time.
+void SampleProcess(SceneFrameRecord* rec) {
+  rec->rss_mib = CurrentRssMiB();
+  rec->open_files = OpenFileCount();
+  rec->process_threads = ThreadCount();
+}
+}  // namespace
+
 RunSceneResult RunScene(const BopScene& scene, const RunSceneOptions& o,
                         const std::function<void(int, int)>& progress) {
   o.Check();
@@ -95,6 +105,7 @@ RunSceneResult RunScene(const BopScene& scene, const RunSceneOptions& o,
       rec.unreadable = true;
       rec.message = e.what();
       ++res.unreadable;
+      SampleProcess(&rec);
       res.frames.push_back(std::move(rec));
       if (progress) progress(int(n + 1), int(ids.size()));
       continue;
@@ -139,6 +150,7 @@ RunSceneResult RunScene(const BopScene& scene, const RunSceneOptions& o,
         if (c.z() > 0) prompt = frame.camera.Project(c), have_prompt = true;
       }
     }
+    SampleProcess(&rec);
     res.frames.push_back(std::move(rec));
     if (progress) progress(int(n + 1), int(ids.size()));
   }

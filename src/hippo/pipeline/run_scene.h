@@ -54,6 +54,9 @@ struct SceneFrameRecord {
   }
   int mask_px = 0;
   double load_ms = 0, mask_ms = 0;
+  // The process after this frame (util/process.h): a long run must hold them flat.
+  double rss_mib = 0;
+  int open_files = -1, process_threads = -1;
 };
 
 enum class RunStatus {

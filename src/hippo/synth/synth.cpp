@@ -18,8 +18,25 @@
 
 namespace hippo {
 
+void OccluderOptions::Check() const {
+  Require(start_frame >= -1, "synth occluder", "start_frame must be >= -1 (-1: none)");
+  Require(frames >= 2, "synth occluder", "frames must be >= 2");
+  Require(depth_ratio > 0.05 && depth_ratio < 0.95, "synth occluder", "depth_ratio must be in (0.05, 0.95)");
+  Require(size_ratio > 1 && size_ratio < 100, "synth occluder", "size_ratio must be in (1, 100)");
+}
+
+bool OccluderOptions::OffsetAt(int k, double* offset_radii) const {
+  if (!enabled() || k < start_frame || k >= start_frame + frames) return false;
+  // From just left of the object (the board's right edge touching its
+  // silhouette) to just right of it: +-(size_ratio + 1) radii.
+  const double t = double(k - start_frame) / (frames - 1);
+  *offset_radii = (2 * t - 1) * (size_ratio + 1);
+  return true;
+}
+
 void SynthOptions::Check() const {
   trajectory.Check();
+  occluder.Check();
   Require(width >= 0 && height >= 0 && width <= 8192 && height <= 8192, "synth",
           "image size must be in [0, 8192]");
   Require(std::isfinite(focal_px) && focal_px >= 0, "synth", "focal_px must be >= 0");
@@ -137,6 +154,8 @@ SynthResult SynthesizeScene(const Mesh& model, const SynthOptions& in, const fs:
   const auto world_from_cams = MakeTrajectory(o.trajectory, target);
   const int n = int(world_from_cams.size());
   const Mesh table = MakeTable(o.table_size_m);
+  // A wooden square like the table, sized to the object (see OccluderOptions).
+  const Mesh board = MakeTable(2 * radius * o.occluder.depth_ratio * o.occluder.size_ratio);
 
   StagedDir staged(out_dir);
   const fs::path dir = staged.path();
@@ -161,6 +180,17 @@ SynthResult SynthesizeScene(const Mesh& model, const SynthOptions& in, const fs:
         raster.Add(render_model, cam_from_model);
         const MaskImage mask = raster.Coverage(0);  // full silhouette, before occluders
         if (o.table) raster.Add(table, cam_from_world);
+        double offset = 0;
+        if (o.occluder.OffsetAt(k, &offset)) {
+          // The board faces the camera (its normal turned to -z) on the line
+          // of sight to the object's centre, shifted along the camera's x.
+          const Eigen::Vector3d to_target = cam_from_world * target;
+          const double r = radius * o.occluder.depth_ratio;  // apparent radius at the board
+          Eigen::Isometry3d cam_from_board = Eigen::Isometry3d::Identity();
+          cam_from_board.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
+          cam_from_board.translation() = o.occluder.depth_ratio * to_target + Eigen::Vector3d(offset * r, 0, 0);
+          raster.Add(board, cam_from_board);
+        }
         RenderResult r = raster.Resolve(o.shade);
         render_ms[k] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         const uint64_t seed = (uint64_t(o.seed) << 32) ^ uint64_t(k) * 0x9E3779B97F4A7C15ull;

@@ -11,6 +11,27 @@
 
 namespace hippo {
 
+// A board that slides across the line of sight to the object (issue 18):
+// it enters from the left at `start_frame`, covers the object fully in the
+// middle of its crossing and leaves on the right `frames` frames later, so a
+// sequence goes partial -> full -> partial occlusion -> free. It hangs in the
+// camera frame at `depth_ratio` of the object's distance; its side is
+// `size_ratio` times the diameter of the object's bounding sphere there, so
+// the object is fully hidden for at least (size_ratio - 1) / (size_ratio + 1)
+// of the crossing (more where its outline is narrower than the sphere).
+struct OccluderOptions {
+  int start_frame = -1;      // -1: no occluder
+  int frames = 30;           // frames the crossing takes
+  double depth_ratio = 0.5;  // board distance / object distance, in (0, 1)
+  double size_ratio = 3.0;   // board side / bounding-sphere diameter at the board, > 1
+  bool enabled() const { return start_frame >= 0; }
+  // The board centre's offset along the camera's x axis at frame k, in
+  // bounding-sphere radii at the board's depth; false when there is no board
+  // at frame k (before or after its crossing).
+  bool OffsetAt(int k, double* offset_radii) const;
+  void Check() const;
+};
+
 struct SynthOptions {
   TrajectoryOptions trajectory;  // distance_m <= 0: fit the object in view
   int width = 0, height = 0;     // [px]; 0: 512×512 for loop16, else 640×480
@@ -23,6 +44,7 @@ struct SynthOptions {
   DepthNoiseOptions depth_noise;
   ColorNoiseOptions color_noise;
   ShadeOptions shade;
+  OccluderOptions occluder;
   unsigned seed = 0;             // noise seed (trajectory has its own)
   int threads = 2;               // frames rendered in parallel
   void Check() const;

@@ -4,7 +4,7 @@
 #include <unistd.h>
 
 #include <cerrno>
-
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
@@ -52,9 +52,23 @@ void Rename(const fs::path& from, const fs::path& to) {
 }
 }  // namespace
 
+bool IsFile(const fs::path& path) {
+  std::error_code ec;
+  return fs::is_regular_file(path, ec);
+}
+
+void RequireFile(const fs::path& path) {
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  Require(st.type() != fs::file_type::not_found, path.string(), "file not found");
+  Require(!ec, path.string(), "cannot be read (" + ec.message() + ")");
+  Require(fs::is_regular_file(st), path.string(), "not a regular file");
+}
+
+std::string ErrnoText() { return errno ? std::string(" (") + std::strerror(errno) + ")" : ""; }
+
 std::string ReadTextFile(const fs::path& path) {
-  Require(fs::exists(path), path.string(), "file not found");
-  Require(fs::is_regular_file(path), path.string(), "not a regular file");
+  RequireFile(path);
   std::ifstream in(path, std::ios::binary);
   Require(in.good(), path.string(), "cannot open for reading");
   std::ostringstream ss;
@@ -77,11 +91,13 @@ void WriteAtomicWith(const fs::path& path, const std::function<void(const fs::pa
 
 void WriteFileAtomic(const fs::path& path, const std::string& content) {
   WriteAtomicWith(path, [&](const fs::path& tmp) {
+    errno = 0;
     std::ofstream out(tmp, std::ios::binary);
-    Require(out.good(), path.string(), "cannot open for writing");
+    Require(out.good(), path.string(), "cannot open for writing" + ErrnoText());
     out << content;
     out.close();
-    Require(out.good(), path.string(), "write failed");
+    // errno says why (a full disk, a file-size limit): the stream does not.
+    Require(out.good(), path.string(), "write failed" + ErrnoText());
   });
 }
 

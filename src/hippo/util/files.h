@@ -13,6 +13,17 @@ namespace fs = std::filesystem;
 // Reads a whole text file; throws InputError naming the file when it cannot.
 std::string ReadTextFile(const fs::path& path);
 
+// A regular file exists at `path`. Never throws: a name the system refuses
+// (too long, no permission on a folder) is no file. std::filesystem::exists
+// throws filesystem_error there (found by fuzzing an OBJ's mtllib line).
+bool IsFile(const fs::path& path);
+
+// " (<strerror(errno)>)" when errno is set, else "": for write errors.
+std::string ErrnoText();
+
+// Throws InputError naming `path` unless it is a readable regular file.
+void RequireFile(const fs::path& path);
+
 // Writes `content` to `path` atomically (temporary file + rename).
 void WriteFileAtomic(const fs::path& path, const std::string& content);
 

@@ -9,7 +9,8 @@ nlohmann::json ReadJsonFile(const std::filesystem::path& path) {
   const std::string text = ReadTextFile(path);
   try {
     return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
+    // parse_error, and out_of_range for a number too large for a double (found by fuzzing).
     throw InputError(path.string() + ": malformed JSON (" + e.what() + ")");
   }
 }
