@@ -25,7 +25,8 @@ for m in $MESHES; do
   rm -rf "$OUT/$m/gt" "$OUT/$m/gt_mask" "$OUT/$m/free"
   "$H" track-only --scene "$s" --init gt --out "$OUT/$m/gt" >/dev/null || echo "$m gt: exit $?" >&2
   "$H" track-only --scene "$s" --init gt --gt-mask --out "$OUT/$m/gt_mask" >/dev/null || echo "$m gt_mask: exit $?" >&2
-  "$H" track --scene "$s" --quiet --no-report --out "$OUT/$m/free" >/dev/null || echo "$m free: exit $?" >&2
+  # exit 4: some frames lost (the hidden ones, as they should be)
+  "$H" track --scene "$s" --quiet --no-report --out "$OUT/$m/free" >/dev/null || [[ $? == 4 ]] || echo "$m free: exit $?" >&2
   for r in gt gt_mask free; do
     [[ -f $OUT/$m/$r/poses.csv ]] || continue
     align=(); [[ $r == free ]] && align=(--align-first-frame)
@@ -51,7 +52,8 @@ for m in meshes:
             continue
         e = json.load(open(f))
         by = {x["im_id"]: x for x in e["frames"]}
-        cell = lambda k: "%.0f / %.0f" % (by[k]["add_mm"], by[k]["adds_mm"]) if k in by and by[k]["add_mm"] >= 0 else "-"
+        ok = lambda k: k in by and by[k]["add_mm"] is not None and by[k]["add_mm"] >= 0
+        cell = lambda k: "%.0f / %.0f" % (by[k]["add_mm"], by[k]["adds_mm"]) if ok(k) else "lost"
         after = [cell(back + d - 1) if back is not None else "-" for d in (1, 3, 10)]
         print("| %s | %s | %d | %.1f / %.1f | %s | %s | %s | %s |" % (
             m, name, len(hidden), e["add_auc"], e["adds_auc"], cell(start - 1), *after))
