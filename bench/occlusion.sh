@@ -17,8 +17,8 @@ CROSS=${CROSS:-40}
 MESHES=${MESHES:-"003_cracker_box 005_tomato_soup_can 006_mustard_bottle"}
 mkdir -p "$OUT"
 for m in $MESHES; do
-  obj=$DATA/ycb_textured/$m/${m}_textured.obj
-  [[ -f $obj ]] || { echo "$m: no $obj (set HIPPO_DATA_DIR)" >&2; continue; }
+  obj=$(ls "$DATA/ycb_textured/$m"/*.obj 2>/dev/null | head -1)
+  [[ -f $obj ]] || { echo "$m: no OBJ in $DATA/ycb_textured/$m (set HIPPO_DATA_DIR)" >&2; continue; }
   s=$OUT/$m/scene
   [[ -d $s ]] || "$H" synth --mesh "$obj" --trajectory handheld --frames "$FRAMES" --noise \
     --occluder-start "$START" --occluder-frames "$CROSS" --out "$s" >/dev/null

@@ -14,6 +14,7 @@ void AddSynth(CLI::App& app) {
   auto* cmd = app.add_subcommand("synth", "render a BOP-format RGB-D test scene of a mesh");
   struct Args {
     std::string mesh, out, units = "auto", trajectory = "orbit";
+    bool paint = false;
     bool noise = false;
     SynthOptions o;
   };
@@ -44,6 +45,8 @@ void AddSynth(CLI::App& app) {
   cmd->add_option("--occluder-frames", o.occluder.frames,
                   "frames its crossing takes (partial, then full for half of them, then partial)")
       ->capture_default_str();
+  cmd->add_flag("--paint", args->paint,
+                "replace the mesh's appearance with a procedural, non-repeating colouring (geometry-only models)");
   cmd->callback([args] {
     SynthOptions opt = args->o;
     opt.trajectory.kind = TrajectoryKindFromString(args->trajectory);
@@ -58,6 +61,7 @@ void AddSynth(CLI::App& app) {
                                       : MeshUnits::kAuto;
       mesh = ReadMesh(args->mesh, ro);
     }
+    if (args->paint) PaintProcedural(&mesh);
     const SynthResult r = SynthesizeScene(mesh, opt, args->out);
     nlohmann::json j = {{"scene", args->out},
                         {"frames", r.num_frames},

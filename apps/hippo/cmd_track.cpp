@@ -31,6 +31,9 @@ void AddTrackOnly(CLI::App& app) {
       ->check(CLI::IsMember({"gt", "register"}));
   cmd->add_option("--iterations", a->o.tracker.refine.iterations, "refiner iterations per frame")
       ->capture_default_str();
+  cmd->add_option("--color-iterations", a->o.tracker.refine.color_iterations,
+                  "the photometric term runs in the last N iterations")
+      ->capture_default_str();
   cmd->add_flag("!--no-coarse", a->o.tracker.refine.coarse_to_fine,
                 "all iterations at the full crop size");
   cmd->add_option("--crop", a->o.tracker.refine.crop.size, "crop side [px]")->capture_default_str();

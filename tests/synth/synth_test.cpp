@@ -457,5 +457,36 @@ TEST(SynthTest, OccluderHidesThenFreesTheObject) {
   fs::remove_all(dir.parent_path());
 }
 
+
+// PaintProcedural: the same seed paints the same, and no turn of a cylinder
+// about its axis looks like another (the property a symmetric object's spin
+// needs from its texture): the mean brightness difference between each
+// vertex and the vertex a turn takes it to stays well above the noise.
+TEST(SynthTest, ProceduralPaintRepeatsNowhere) {
+  Mesh can = *open3d::geometry::TriangleMesh::CreateCylinder(0.04, 0.1, 64, 8);
+  Mesh again = can;
+  PaintProcedural(&can, 3);
+  PaintProcedural(&again, 3);
+  ASSERT_EQ(can.vertex_colors_.size(), can.vertices_.size());
+  EXPECT_EQ(can.vertex_colors_, again.vertex_colors_);
+  for (const auto& c : can.vertex_colors_) EXPECT_TRUE((c.array() > 0).all() && (c.array() < 1).all());
+  for (const double deg : {5.625, 22.5, 90.0, 180.0}) {  // multiples of the 64-segment step
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(deg * kDeg, Vector3d::UnitZ()).toRotationMatrix();
+    double diff = 0;
+    int n = 0;
+    for (size_t i = 0; i < can.vertices_.size(); ++i) {
+      const Vector3d q = R * can.vertices_[i];
+      size_t best = 0;
+      for (size_t j = 1; j < can.vertices_.size(); ++j)
+        if ((can.vertices_[j] - q).squaredNorm() < (can.vertices_[best] - q).squaredNorm()) best = j;
+      if ((can.vertices_[best] - q).norm() > 1e-6) continue;  // the cap centres have no partner
+      diff += std::abs(can.vertex_colors_[i].mean() - can.vertex_colors_[best].mean()), ++n;
+    }
+    ASSERT_GT(n, 400) << deg;
+    std::printf("[ measured ] painted cylinder, turn %.1f deg: mean brightness change %.3f\n", deg, diff / n);
+    EXPECT_GT(diff / n, deg < 10 ? 0.01 : 0.05) << "a turn of " << deg << " deg looks the same";
+  }
+}
+
 }  // namespace
 }  // namespace hippo

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "hippo/util/error.h"
 
@@ -147,6 +148,38 @@ Mesh MakeTable(double size_m) {
     }
   mesh.triangle_material_ids_.assign(mesh.triangles_.size(), 0);
   return mesh;
+}
+
+void PaintProcedural(Mesh* mesh, unsigned seed) {
+  Require(mesh && !mesh->vertices_.empty(), "PaintProcedural", "empty mesh");
+  const Eigen::Vector3d lo = mesh->GetMinBound(), hi = mesh->GetMaxBound();
+  const Eigen::Vector3d centre = 0.5 * (lo + hi);
+  const double size = std::max(1e-9, (hi - lo).norm());
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> gauss(0, 1);
+  std::uniform_real_distribution<double> u(0, 1);
+  struct Wave {
+    Eigen::Vector3d k;  // direction x spatial frequency [rad / m]
+    double phase, amp;
+    int channel;        // 0: brightness, 1, 2: the two chroma axes
+  };
+  std::vector<Wave> waves;
+  for (int i = 0; i < 8; ++i) {
+    const Eigen::Vector3d dir = Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng)).normalized();
+    const double cycles = 1.5 * std::pow(8.0, u(rng));  // 1.5 .. 12 across the diagonal
+    waves.push_back({dir * (2 * M_PI * cycles / size), 2 * M_PI * u(rng), i < 4 ? 0.12 : 0.2, i % 3});
+  }
+  mesh->textures_.clear();
+  mesh->triangle_uvs_.clear();
+  mesh->triangle_material_ids_.clear();
+  mesh->vertex_colors_.resize(mesh->vertices_.size());
+  for (size_t v = 0; v < mesh->vertices_.size(); ++v) {
+    const Eigen::Vector3d p = mesh->vertices_[v] - centre;
+    Eigen::Vector3d ych(0.5, 0, 0);  // brightness, two chroma offsets
+    for (const Wave& w : waves) ych[w.channel] += w.amp * std::sin(w.k.dot(p) + w.phase);
+    const Eigen::Vector3d rgb(ych[0] + ych[1], ych[0] - 0.5 * ych[1] + 0.5 * ych[2], ych[0] - 0.5 * ych[1] - 0.5 * ych[2]);
+    mesh->vertex_colors_[v] = rgb.cwiseMax(0.03).cwiseMin(0.97);
+  }
 }
 
 }  // namespace hippo

@@ -13,4 +13,11 @@ Mesh MakeDemoObject(int subdiv = 12);
 // the origin, with a wood-like procedural texture repeated across it.
 Mesh MakeTable(double size_m = 1.2);
 
+// Replaces a mesh's appearance (texture, colours) with vertex colours from a
+// sum of eight plane waves of random direction and incommensurate frequency
+// (1.5 to 12 cycles across the object) in brightness and hue: a pattern that
+// repeats nowhere on the object, so that every pose of it looks different, for
+// geometry-only models (YCB-V, LINEMOD without textures). Deterministic in seed.
+void PaintProcedural(Mesh* mesh, unsigned seed = 1);
+
 }  // namespace hippo

@@ -26,6 +26,7 @@ void RefineOptions::Check() const {
   Require(iterations >= 0 && iterations <= 100, "refine", "iterations must be in [0, 100]");
   Require(max_rotation_step_deg > 0 && max_rotation_step_deg <= 180, "refine",
           "bad rotation clamp");
+  Require(color_iterations >= 1, "refine", "color_iterations must be >= 1");
   Require(gate_m > 0 && huber_m > 0 && inlier_m > 0 && color_weight >= 0, "refine",
           "bad thresholds");
   Require(search_px >= 0 && search_px <= 8, "refine", "search_px must be in [0, 8]");
@@ -263,7 +264,8 @@ RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& in
     // Photometric term only once the geometry is close (the last iteration):
     // its basin is a few pixels wide, and far from it texture misleads.
     const bool last = it + 1 == o.iterations;
-    const bool color = o.use_color && last && n_pair > 50 && !frame.color.empty();
+    const bool color = o.use_color && it + o.color_iterations >= o.iterations && n_pair > 50 &&
+                       !frame.color.empty();
     // The window pulls from afar but prefers the nearest of several noisy
     // depths (a bias): the last iteration associates pixel to pixel.
     const int search = it + 1 == o.iterations && o.iterations > 1 ? 0 : o.search_px;

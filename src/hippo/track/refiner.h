@@ -26,6 +26,10 @@ struct RefineOptions {
   double normal_cos = 0.7;         // rendered and observed normals must agree (cos ≥ this)
   double huber_m = 0.005;          // Huber threshold of the depth residual [m]
   bool use_color = true;           // photometric term in the last iteration (holds a can's spin)
+  // The photometric term runs in the last `color_iterations` iterations (an
+  // experiment of issue 18: in the coarse first half a crop pixel spans more
+  // of the object, so the same few-pixel basin is wider).
+  int color_iterations = 1;
   double color_weight = 0.0005;    // metres of depth residual per unit of normalised intensity
   double inlier_m = 0.01;          // score: a pixel within this depth difference is an inlier [m]
   double silhouette_weight = 1.0;  // contour-to-mask-boundary term, used when a mask is given

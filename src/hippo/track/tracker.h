@@ -24,12 +24,15 @@ struct TrackerOptions {
   int bad_frames_to_lose = 3;        // consecutive bad frames before kLost
   bool reregister_when_lost = true;  // lost + a mask given: global registration
   // Start each refinement from the previous pose moved on by this share of
-  // the last frame-to-frame motion (KISS-ICP's constant-velocity model,
-  // damped: a full velocity carries drift on where the mesh pins the pose
-  // poorly), while that guess has been the better one (decaying means of both
+  // the last frame-to-frame motion (KISS-ICP's constant-velocity model),
+  // while that guess has been the better one (decaying means of both
   // guesses' distance to the refined pose). Lost, uncertain and re-registered
-  // frames forget the motion; 0 turns it off. Figures: docs/tracker-tuning.md.
-  double velocity_gain = 0.5;
+  // frames forget the motion; 0 turns it off. 1 (the full velocity) since
+  // issue 18's sweep (bench/track_sweep.sh), chosen on the even-id half: a
+  // painted can at 6.8 deg a frame 63.4 -> 99.3 ADD AUC, no sequence of 36
+  // worse; the odd half: the tomato can at 3.4 deg 62.5 -> 99.7, none of 12
+  // worse. On a shaking hand the previous pose wins and the gain is unused.
+  double velocity_gain = 1.0;
   // Threads per frame: 0 chooses each frame between one and all by their
   // recent cost (util/adaptive_team.h: under CPU load one thread is faster);
   // n > 0 always uses n. The poses are the same either way.
