@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <signal.h>
-#include <sys/resource.h>
 
 #include <chrono>
 #include <fstream>
@@ -18,6 +17,7 @@
 #include "hippo/synth/procedural.h"
 #include "hippo/synth/synth.h"
 #include "hippo/util/error.h"
+#include "hippo/util/process.h"
 
 namespace hippo {
 namespace {
@@ -150,35 +150,29 @@ TEST_F(ExternalPriorTest, TimeOutKillsTheChildrenToo) {
   if (alive()) ::kill(pid, SIGKILL);
 }
 
-double PeakRssMiBNow() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return u.ru_maxrss / 1024.0;
-}
-
 // A runaway command's 300 MB prior.ply (sparse: costs no disk) is refused
 // from its size before a byte is read, so memory stays bounded.
 TEST_F(ExternalPriorTest, HugeOutputIsRejectedBeforeReading) {
-  const double rss0 = PeakRssMiBNow();
+  const double rss0 = PeakRssMiB();
   const DreamerResult r = Run({"/bin/sh", "-c",
                                "mkdir -p \"$0/output\" && truncate -s 300M \"$0/output/prior.ply\" && "
                                "cp \"$0/output/prior.ply\" \"$0/output/first_view.ply\""});
   EXPECT_TRUE(Has(r.message, "prior.ply")) << r.message;
   EXPECT_TRUE(Has(r.message, "over the limit")) << r.message;
-  EXPECT_LT(PeakRssMiBNow() - rss0, 50.0) << "the file was read";
+  EXPECT_LT(PeakRssMiB() - rss0, 50.0) << "the file was read";
 }
 
 // A small PLY whose header claims two billion vertices is refused by the
 // header check, not by an allocation that fails (or succeeds) on the way.
 TEST_F(ExternalPriorTest, HeaderClaimingBillionsOfPointsIsRejected) {
-  const double rss0 = PeakRssMiBNow();
+  const double rss0 = PeakRssMiB();
   const DreamerResult r = Run(
       {"/bin/sh", "-c",
        "mkdir -p \"$0/output\" && for f in prior first_view; do printf 'ply\\nformat "
        "binary_little_endian 1.0\\nelement vertex 2000000000\\nproperty float x\\nproperty "
        "float y\\nproperty float z\\nend_header\\n0123456789ab' > \"$0/output/$f.ply\"; done"});
   EXPECT_TRUE(Has(r.message, "exceeds the file size")) << r.message;
-  EXPECT_LT(PeakRssMiBNow() - rss0, 50.0);
+  EXPECT_LT(PeakRssMiB() - rss0, 50.0);
 }
 
 }  // namespace

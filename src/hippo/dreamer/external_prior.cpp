@@ -86,8 +86,9 @@ std::string RunWithTimeout(const std::vector<std::string>& argv, double timeout_
 ExternalPrior ReadExternalPriorOutput(const fs::path& dir, const ExternalPriorOptions& o) {
   ExternalPrior out;
   const fs::path prior = dir / "prior.ply", first = dir / "first_view.ply", meta = dir / "meta.json";
+  const bool has_meta = IsFile(meta);  // optional
   for (const fs::path& p : {prior, first, meta}) {
-    if (p == meta && !IsFile(meta)) continue;  // optional
+    if (p == meta && !has_meta) continue;
     Require(IsFile(p), p.string(), "the prior command wrote no " + p.filename().string());
     const double mb = double(fs::file_size(p)) / 1e6;
     Require(mb <= o.max_output_mb, p.string(),
@@ -99,7 +100,7 @@ ExternalPrior ReadExternalPriorOutput(const fs::path& dir, const ExternalPriorOp
   for (const auto* c : {&out.prior, &out.first_view})
     for (const auto& p : c->points_)
       Require(p.allFinite(), (c == &out.prior ? prior : first).string(), "non-finite coordinate");
-  if (IsFile(meta)) out.meta = ReadJsonFile(meta).dump();
+  if (has_meta) out.meta = ReadJsonFile(meta).dump();
   return out;
 }
 

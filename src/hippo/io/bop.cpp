@@ -38,8 +38,7 @@ std::vector<double> Numbers(const json& j, const char* key, size_t n, const std:
 int IntValue(const json& v, const std::string& name, const std::string& where) {
   Require(v.is_number(), where, name + " is not a number");
   const double d = v.get<double>();
-  Require(d == std::floor(d) && std::abs(d) <= 2147483647.0, where,
-          name + " is not a whole number in int range");
+  Require(IsWholeInt(d), where, name + " is not a whole number in int range");
   return int(d);
 }
 

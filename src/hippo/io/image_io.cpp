@@ -130,23 +130,20 @@ struct JpegError {
   Decoded* out;
 };
 
-void JpegExit(j_common_ptr c) {
+// Records libjpeg's message after `prefix` and ends the decode.
+[[noreturn]] void JpegFail(j_common_ptr c, const std::string& prefix, const char* suffix) {
   auto* e = reinterpret_cast<JpegError*>(c->err);
   char msg[JMSG_LENGTH_MAX];
   c->err->format_message(c, msg);
-  e->out->error = std::string("JPEG: ") + msg;
+  e->out->error = prefix + msg + suffix;
   std::longjmp(e->jump, 1);
 }
+void JpegExit(j_common_ptr c) { JpegFail(c, "JPEG: ", ""); }
 // libjpeg pads a truncated file with grey and only warns: a torn frame from a
 // camera driver must not pass as an image, so the first warning ends the
 // decode (and a corrupt file costs no full decode of a claimed size).
 void JpegWarning(j_common_ptr c, int level) {
-  if (level >= 0) return;  // trace messages
-  auto* e = reinterpret_cast<JpegError*>(c->err);
-  char msg[JMSG_LENGTH_MAX];
-  c->err->format_message(c, msg);
-  e->out->error = std::string("JPEG data is corrupt or truncated (") + msg + ")";
-  std::longjmp(e->jump, 1);
+  if (level < 0) JpegFail(c, "JPEG data is corrupt or truncated (", ")");  // level >= 0: trace
 }
 
 bool DecodeJpeg(const std::string& bytes, bool rgb, Decoded* out) {

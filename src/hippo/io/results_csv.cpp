@@ -35,7 +35,7 @@ double ParseNumber(const std::string& tok, const std::string& where, const char*
 // An id is a whole number an int holds (found by fuzzing: 3e45 was cast).
 int ParseId(const std::string& tok, const std::string& where, const char* field) {
   const double v = ParseNumber(tok, where, field);
-  Require(v == std::floor(v) && std::abs(v) <= 2147483647.0, where,
+  Require(IsWholeInt(v), where,
           std::string("field '") + field + "' is not a whole number in int range: '" + tok + "'");
   return int(v);
 }

@@ -64,7 +64,7 @@ MaskImage SceneMask(const BopScene& scene, int im_id, const RgbdFrame& frame,
 }
 
 namespace {
-// ~30 us per frame (three small /proc reads), outside the tracker's time.
+// Three small /proc reads per frame, outside the tracker's time.
 void SampleProcess(SceneFrameRecord* rec) {
   rec->rss_mib = CurrentRssMiB();
   rec->open_files = OpenFileCount();
