@@ -13,7 +13,7 @@
 #include "hippo/track/crop_render.h"
 #include "hippo/testing/icp_baseline.h"
 #include "hippo/track/sequence.h"
-#include "hippo/io/bop.h"
+#include "hippo/io/scene.h"
 #include "hippo/io/mesh_io.h"
 #include "hippo/synth/procedural.h"
 #include "hippo/geometry/rasterizer.h"
@@ -82,7 +82,7 @@ void AddBench(CLI::App& app) {
   dream->add_option("--obj-id", db->obj_id, "object id (GT mask)")->capture_default_str();
   dream->add_option("--repeats", db->repeats, "runs")->capture_default_str();
   dream->callback([db] {
-    const BopScene scene = BopScene::Open(db->scene);
+    const Scene scene = Scene::Open(db->scene);
     const RgbdFrame frame = scene.LoadFrame(db->im_id);
     const auto k = scene.GtIndex(db->im_id, db->obj_id);
     Require(k.has_value(), db->scene, "object not in this image");
@@ -124,7 +124,7 @@ void AddBench(CLI::App& app) {
   track->add_option("--obj-id", tb->obj_id, "object id")->capture_default_str();
   track->add_option("--model", tb->model, "mesh; default: the scene's models/");
   track->callback([tb] {
-    const BopScene scene = BopScene::Open(tb->scene);
+    const Scene scene = Scene::Open(tb->scene);
     const auto path = tb->model.empty() ? scene.FindModel(tb->obj_id) : std::optional<fs::path>(tb->model);
     Require(path.has_value(), tb->scene, "no model; pass --model");
     const Mesh mesh = ReadMesh(*path);

@@ -5,7 +5,7 @@
 
 #include "commands.h"
 #include "hippo/eval/pose_metrics.h"
-#include "hippo/io/bop.h"
+#include "hippo/io/scene.h"
 #include "hippo/io/mesh_io.h"
 #include "hippo/track/register.h"
 #include "hippo/testing/register_baseline.h"
@@ -30,7 +30,7 @@ void AddBenchRegister(CLI::App* bench) {
       ->capture_default_str()
       ->check(CLI::Range(1, 100));
   cmd->callback([a] {
-    const BopScene scene = BopScene::Open(a->scene);
+    const Scene scene = Scene::Open(a->scene);
     Require(!scene.gt().empty(), a->scene, "scene_gt.json is missing or empty");
     nlohmann::json objects = nlohmann::json::array();
     std::vector<double> ours_ms, base_ms;

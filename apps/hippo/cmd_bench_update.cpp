@@ -11,7 +11,7 @@
 #include "commands.h"
 #include "hippo/dreamer/dreamer.h"
 #include "hippo/eval/mesh_metrics.h"
-#include "hippo/io/bop.h"
+#include "hippo/io/scene.h"
 #include "hippo/io/image_io.h"
 #include "hippo/io/mesh_io.h"
 #include "hippo/report/report.h"
@@ -30,7 +30,7 @@ namespace {
 using Clock = SteadyClock;
 
 struct Loop16 {
-  BopScene scene;
+  Scene scene;
   Mesh model;
   std::vector<int> ids;
 };
@@ -41,13 +41,13 @@ Loop16 MakeLoop16(const std::string& mesh_path, const fs::path& dir) {
   SynthOptions so;
   so.trajectory.kind = TrajectoryKind::kLoop16;
   SynthesizeScene(model, so, dir);
-  Loop16 l{BopScene::Open(dir), model, {}};
+  Loop16 l{Scene::Open(dir), model, {}};
   l.ids = l.scene.ImageIds();
   return l;
 }
 
 // Keyframe k's pose in the dreamer's object frame from the GT relative pose.
-Eigen::Isometry3d GtRelative(const BopScene& s, int k, const Eigen::Isometry3d& cam0_from_obj) {
+Eigen::Isometry3d GtRelative(const Scene& s, int k, const Eigen::Isometry3d& cam0_from_obj) {
   const auto& g0 = s.gt().at(0)[0].cam_from_model;
   const auto& gk = s.gt().at(k)[0].cam_from_model;
   return gk * g0.inverse() * cam0_from_obj;

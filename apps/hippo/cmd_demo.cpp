@@ -31,8 +31,10 @@ void AddDemo(CLI::App& app) {
     ro.obj_id = so.obj_id;
     OutputOptions oo;
     oo.report_every = std::max(1, *frames / 8);
-    const int code = RunTrackToDir((dir / "scene").string(), ro, "", (dir / "track").string(), oo, false,
-                                   {{"scene", (dir / "scene").string()}, {"demo", true}});
+    TrackIo io;
+    io.scene_dir = (dir / "scene").string();
+    io.out_dir = (dir / "track").string();
+    const int code = RunTrackToDir(io, ro, oo, {{"scene", io.scene_dir}, {"demo", true}});
     std::cerr << "demo: report: " << (dir / "track" / "report" / "index.html").string() << "\n";
     if (code != 0) throw ExitCode{code};
   });

@@ -8,7 +8,7 @@
 #include "commands.h"
 #include "hippo/dreamer/dreamer.h"
 #include "hippo/eval/mesh_metrics.h"
-#include "hippo/io/bop.h"
+#include "hippo/io/scene.h"
 #include "hippo/io/image_io.h"
 #include "hippo/io/mesh_io.h"
 #include "hippo/io/results_csv.h"
@@ -27,6 +27,7 @@ struct DreamArgs {
   int im_id = 0, obj_id = 1;
   bool no_sor = false, eval = false, sor_mean = false;
   DreamerOptions o;
+  SceneOptions scene_options;
 };
 
 std::vector<std::string> SplitWords(const std::string& s) {
@@ -39,20 +40,22 @@ std::vector<std::string> SplitWords(const std::string& s) {
 }  // namespace
 
 // Returns the mask for `im_id` per --mask: gt (mask_visib), tabletop, or a file.
-MaskImage ChooseMask(const BopScene& scene, const RgbdFrame& frame, const std::string& how,
+MaskImage ChooseMask(const Scene& scene, const RgbdFrame& frame, const std::string& how,
                      int obj_id, const std::string& prompt) {
   if (how == "gt") {
-    const auto k = scene.GtIndex(frame.im_id, obj_id);
-    Require(k.has_value(), (scene.dir() / "scene_gt.json").string(),
+    std::optional<MaskImage> m = scene.ObjectMask(frame.im_id, obj_id);
+    Require(m.has_value() || scene.layout() == SceneLayout::kBop, scene.dir().string(),
+            "no mask of object " + std::to_string(obj_id) + " in image " + std::to_string(frame.im_id) + " (" +
+                scene.FrameName(frame.im_id) + "); use --mask tabletop or a mask PNG");
+    Require(m.has_value(), (scene.dir() / "scene_gt.json").string(),
             "object " + std::to_string(obj_id) + " is not in image " + std::to_string(frame.im_id));
-    return scene.LoadMask(frame.im_id, *k, true);
+    return *m;
   }
   if (how == "tabletop") {
     Prompt p;
     if (!prompt.empty()) {
-      int u = 0, v = 0;
-      Require(std::sscanf(prompt.c_str(), "%d,%d", &u, &v) == 2, "--prompt", "expected u,v");
-      p.pixel = Eigen::Vector2i(u, v);
+      const Eigen::Vector2d px = ParsePixel(prompt, "--prompt");
+      p.pixel = Eigen::Vector2i(int(std::lround(px.x())), int(std::lround(px.y())));
     }
     const TabletopResult t = SegmentTabletop(frame, p);
     Require(t.ok(), "tabletop segmentation", ToString(t.status));
@@ -69,7 +72,8 @@ void AddDream(CLI::App& app) {
   auto* cmd =
       app.add_subcommand("dream", "complete metric mesh from one RGB-D frame (HIPPo Dreamer)");
   auto a = std::make_shared<DreamArgs>();
-  cmd->add_option("--scene", a->scene, "BOP scene folder")->required();
+  cmd->add_option("--scene", a->scene, "scene folder (BOP, FoundationPose or TUM layout)")->required();
+  AddSceneOptions(cmd, &a->scene_options);
   cmd->add_option("--im-id", a->im_id, "image id")->required();
   cmd->add_option("--obj-id", a->obj_id, "object id (for gt masks and --eval)")
       ->capture_default_str();
@@ -113,7 +117,7 @@ void AddDream(CLI::App& app) {
     o.external.command = SplitWords(a->prior_cmd);
     o = WithDreamerConfig(o, a->config);
     o.Check();
-    const BopScene scene = BopScene::Open(a->scene);
+    const Scene scene = Scene::Open(a->scene, a->scene_options);
     const RgbdFrame frame = scene.LoadFrame(a->im_id);
     const MaskImage mask = ChooseMask(scene, frame, a->mask, a->obj_id, a->prompt);
     const DreamerResult r = Dream(frame, mask, o);

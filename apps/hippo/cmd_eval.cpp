@@ -12,7 +12,7 @@ namespace hippo::cli {
 
 namespace {
 
-Mesh LoadModel(const BopScene& scene, const std::string& model_arg, int obj_id) {
+Mesh LoadModel(const Scene& scene, const std::string& model_arg, int obj_id) {
   if (!model_arg.empty()) return ReadMesh(model_arg);
   const auto path = scene.FindModel(obj_id);
   Require(path.has_value(), scene.dir().string(),
@@ -41,7 +41,7 @@ void AddEval(CLI::App& app) {
                   "model-free protocol: pred_k · pred_0⁻¹ · gt_0");
   poses->add_flag("--per-frame", pa->per_frame, "include per-frame errors");
   poses->callback([pa] {
-    const BopScene scene = BopScene::Open(pa->scene);
+    const Scene scene = Scene::Open(pa->scene);
     const auto results = ReadResultsCsv(pa->results);
     const Mesh model = LoadModel(scene, pa->model, pa->o.obj_id);
     const PoseEvalResult r = EvaluatePoses(scene.gt(), results, model, pa->o);
@@ -71,7 +71,7 @@ void AddEval(CLI::App& app) {
             "--scene and --results go together (they fix gt_0⁻¹ · pred_0)");
     if (!ma->scene.empty()) {
       // DESIGN.md §4: bring the prediction into the GT model frame by frame 0.
-      const BopScene scene = BopScene::Open(ma->scene);
+      const Scene scene = Scene::Open(ma->scene);
       const auto results = ReadResultsCsv(ma->results);
       bool done = false;
       for (const auto& [im_id, list] : scene.gt()) {

@@ -2,7 +2,7 @@
 // prior (DESIGN.md §3), used as --prior-cmd in tests and benchmarks.
 #include "commands.h"
 #include "hippo/testing/standin_prior.h"
-#include "hippo/io/bop.h"
+#include "hippo/io/scene.h"
 #include "hippo/io/mesh_io.h"
 #include "hippo/util/error.h"
 
@@ -26,7 +26,7 @@ void AddStandinPrior(CLI::App& app) {
   cmd->add_option("--seed", a->o.seed, "seed")->capture_default_str();
   cmd->add_option("job", a->job, "job folder (appended by hippo)")->required();
   cmd->callback([a] {
-    const BopScene scene = BopScene::Open(a->scene);
+    const Scene scene = Scene::Open(a->scene);
     const auto k = scene.GtIndex(a->im_id, a->obj_id);
     Require(k.has_value(), a->scene, "no GT pose of object " + std::to_string(a->obj_id));
     const auto model = a->model.empty() ? scene.FindModel(a->obj_id) : std::optional<std::filesystem::path>(a->model);

@@ -21,10 +21,13 @@ void AddTrackOnly(CLI::App& app) {
                                  "track a known mesh through a BOP scene from the first GT pose");
   struct Args {
     std::string scene, model, out, init = "gt";
+    SceneOptions scene_options;
     SequenceOptions o;
   };
   auto a = std::make_shared<Args>();
-  cmd->add_option("--scene", a->scene, "BOP scene folder")->required();
+  cmd->add_option("--scene", a->scene, "scene folder with GT poses (BOP, or FoundationPose with annotated_poses/)")
+      ->required();
+  AddSceneOptions(cmd, &a->scene_options);
   cmd->add_option("--obj-id", a->o.obj_id, "object id")->capture_default_str();
   cmd->add_option("--model", a->model, "mesh (PLY mm / OBJ m); default: the scene's models/");
   cmd->add_option("--init", a->init, "gt | register (on the first frame's GT mask)")
@@ -48,7 +51,7 @@ void AddTrackOnly(CLI::App& app) {
   cmd->add_flag("--gt-mask", a->o.use_gt_mask, "give the dataset mask to the score");
   cmd->add_option("--out", a->out, "output folder")->required();
   cmd->callback([a] {
-    const BopScene scene = BopScene::Open(a->scene);
+    const Scene scene = Scene::Open(a->scene, a->scene_options);
     std::optional<fs::path> model =
         a->model.empty() ? scene.FindModel(a->o.obj_id) : std::optional<fs::path>(a->model);
     Require(model.has_value(), a->scene, "no model found; pass --model");

@@ -19,11 +19,26 @@ void AddTrackOnly(CLI::App& app);
 void AddBenchUpdate(CLI::App* bench);  // `bench update`, `bench recon`
 void AddBenchRegister(CLI::App* bench);
 void AddTrack(CLI::App& app);
+void AddConvert(CLI::App& app);
+
+// Where `hippo track` reads and writes, and how it talks.
+struct TrackIo {
+  std::string scene_dir, model_path, out_dir;
+  SceneOptions scene;        // --camera, --tum-max-dt
+  std::string mask = "auto"; // --mask, resolved once the layout is known
+  bool quiet = false;        // no progress bar
+  bool stream_poses = false; // a JSON line per frame on stdout; the brief goes to stderr
+};
 
 // `hippo track` into out_dir (staged); prints a brief JSON; returns the exit
 // code (0 ok, 4 some frames lost, 3 no pose).
-int RunTrackToDir(const std::string& scene_dir, RunSceneOptions options, const std::string& model_path,
-                  const std::string& out_dir, const OutputOptions& output, bool quiet, const nlohmann::json& extra);
+int RunTrackToDir(const TrackIo& io, RunSceneOptions options, const OutputOptions& output,
+                  const nlohmann::json& extra);
+
+// --camera and --tum-max-dt, shared by the commands that read scenes.
+void AddSceneOptions(CLI::App* cmd, SceneOptions* o);
+// "u,v" → pixel; throws InputError naming `flag`.
+Eigen::Vector2d ParsePixel(const std::string& text, const std::string& flag);
 
 
 // `--dreamer-config FILE.json`: a patch of options.json's "dreamer" block

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   hippo::cli::AddStandinPrior(app);
   hippo::cli::AddTrackOnly(app);
   hippo::cli::AddTrack(app);
+  hippo::cli::AddConvert(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -9,7 +9,7 @@
 
 #include "../cli_runner.h"
 #include "../test_data.h"
-#include "hippo/io/bop.h"
+#include "hippo/io/scene.h"
 #include "hippo/io/image_io.h"
 #include "hippo/io/results_csv.h"
 #include "hippo/util/files.h"
@@ -34,7 +34,7 @@ const fs::path& SmallScene() {
 }
 
 std::vector<PoseResult> GtResults(const fs::path& scene_dir) {
-  const BopScene scene = BopScene::Open(scene_dir);
+  const Scene scene = Scene::Open(scene_dir);
   std::vector<PoseResult> out;
   for (const auto& [im_id, list] : scene.gt()) out.push_back({0, im_id, 1, 1.0, list[0].cam_from_model, 0.0});
   return out;

@@ -10,7 +10,7 @@
 
 #include "../test_data.h"
 #include "hippo/eval/mesh_metrics.h"
-#include "hippo/io/bop.h"
+#include "hippo/io/scene.h"
 #include "hippo/io/mesh_io.h"
 #include "hippo/synth/procedural.h"
 #include "hippo/synth/synth.h"
@@ -31,7 +31,7 @@ inline SceneFrame LoadSceneFrame(const std::filesystem::path& dir, const Mesh& m
                                  int im_id = 0) {
   SceneFrame s;
   s.dir = dir;
-  const BopScene scene = BopScene::Open(dir);
+  const Scene scene = Scene::Open(dir);
   s.frame = scene.LoadFrame(im_id);
   s.mask = scene.LoadMask(im_id, 0, true);
   s.cam_from_model = scene.gt().at(im_id)[0].cam_from_model;

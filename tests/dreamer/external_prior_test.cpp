@@ -12,7 +12,7 @@
 
 #include "../test_data.h"
 #include "hippo/dreamer/dreamer.h"
-#include "hippo/io/bop.h"
+#include "hippo/io/scene.h"
 #include "hippo/io/image_io.h"
 #include "hippo/synth/procedural.h"
 #include "hippo/synth/synth.h"
@@ -32,7 +32,7 @@ class ExternalPriorTest : public ::testing::Test {
     o.trajectory.num_frames = 1;
     o.width = 320, o.height = 240;
     SynthesizeScene(MakeDemoObject(), o, dir);
-    const BopScene scene = BopScene::Open(dir);
+    const Scene scene = Scene::Open(dir);
     frame_ = new RgbdFrame(scene.LoadFrame(0));
     mask_ = new MaskImage(scene.LoadMask(0, 0, true));
   }

@@ -1,6 +1,6 @@
 // BOP scene format: the real YCB-V frames, writer/reader round trips, scene
 // discovery, and malformed input.
-#include "hippo/io/bop.h"
+#include "hippo/io/scene.h"
 
 #include <gtest/gtest.h>
 
@@ -41,7 +41,7 @@ Eigen::Isometry3d SomePose(double a, double tx) {
 
 TEST(Bop, RealSceneCamerasAndGt) {
   HIPPO_REQUIRE_SHARED("ycbv_real");
-  const BopScene s = BopScene::Open(RealScene());
+  const Scene s = Scene::Open(RealScene());
   EXPECT_EQ(s.ImageIds(), (std::vector<int>{1, 2}));
   EXPECT_EQ(s.scene_id(), 0);  // folder not named by an id
   for (int id : {1, 2}) {
@@ -79,7 +79,7 @@ TEST(Bop, RealSceneCamerasAndGt) {
 
 TEST(Bop, RealSceneLoadFrameAndMask) {
   HIPPO_REQUIRE_SHARED("ycbv_real");
-  const BopScene s = BopScene::Open(RealScene());
+  const Scene s = Scene::Open(RealScene());
   const RgbdFrame f = s.LoadFrame(2);
   EXPECT_EQ(f.im_id, 2);
   ASSERT_EQ(f.color.width, 640);
@@ -129,7 +129,7 @@ TEST(Bop, RealSceneLoadFrameAndMask) {
 TEST(Bop, SceneCameraAndGtRoundTrip) {
   HIPPO_REQUIRE_SHARED("ycbv_real");
   const auto dir = test::TempDir("bop_roundtrip");
-  const BopScene s = BopScene::Open(RealScene());
+  const Scene s = Scene::Open(RealScene());
   FrameMap cams = s.cameras();
   cams[17].K << 600.5, 0, 320.25, 0, 601.125, 240.0625, 0, 0, 1;
   cams[17].depth_scale = 1.0;
@@ -168,7 +168,7 @@ TEST(Bop, SceneCameraAndGtRoundTrip) {
 
   // Re-opening the written scene gives the same data.
   WriteSceneCamera(dir / "scene_camera.json", s.cameras());
-  const BopScene s2 = BopScene::Open(dir);
+  const Scene s2 = Scene::Open(dir);
   EXPECT_EQ(s2.ImageIds(), s.ImageIds());
 }
 
@@ -310,7 +310,7 @@ TEST(Bop, FindScenesOnSceneFolderAndDatasetRoot) {
   EXPECT_EQ(all[0].filename(), "000001");
   EXPECT_EQ(all[1].filename(), "000002");
 
-  const BopScene s = BopScene::Open(all[1]);
+  const Scene s = Scene::Open(all[1]);
   EXPECT_EQ(s.scene_id(), 2);
   EXPECT_EQ(s.ImageIds(), std::vector<int>{1});
   EXPECT_TRUE(s.gt().empty());
@@ -336,18 +336,18 @@ TEST(Bop, FindScenesThrowsOnFolderWithoutScenes) {
 TEST(Bop, MissingSceneCameraThrowsNamingIt) {
   const auto dir = test::TempDir("bop_nocam");
   WriteText(dir / "scene_gt.json", "{}");
-  ExpectInputErrorContaining([&] { BopScene::Open(dir); }, {"scene_camera.json"});
-  ExpectInputErrorContaining([&] { BopScene::Open(dir / "absent"); }, {"absent"});
+  ExpectInputErrorContaining([&] { Scene::Open(dir); }, {"scene_camera.json"});
+  ExpectInputErrorContaining([&] { Scene::Open(dir / "absent"); }, {"absent"});
 }
 
 TEST(Bop, MalformedJsonThrowsNamingTheFile) {
   const auto dir = test::TempDir("bop_badjson");
   const std::string full = R"({"1": {"cam_K": [500, 0, 3.5, 0, 510, 2.5, 0, 0, 1], "depth_scale": 0.1}})";
   WriteText(dir / "scene_camera.json", full.substr(0, full.size() / 2));  // truncated
-  ExpectInputErrorContaining([&] { BopScene::Open(dir); }, {"scene_camera.json", "malformed JSON"});
+  ExpectInputErrorContaining([&] { Scene::Open(dir); }, {"scene_camera.json", "malformed JSON"});
   WriteText(dir / "scene_camera.json", kCamera);
   WriteText(dir / "scene_gt.json", R"({"1": [{"obj_id": 1, "cam_R_m2c": [1, 0, 0,)");
-  ExpectInputErrorContaining([&] { BopScene::Open(dir); }, {"scene_gt.json", "malformed JSON"});
+  ExpectInputErrorContaining([&] { Scene::Open(dir); }, {"scene_gt.json", "malformed JSON"});
   WriteText(dir / "models_info.json", "");
   ExpectInputErrorContaining([&] { ReadModelsInfo(dir / "models_info.json"); },
                              {"models_info.json", "malformed JSON"});
@@ -407,7 +407,7 @@ fs::path MakeScene(const std::string& name, int depth_h) {
 
 TEST(Bop, LoadFrameConvertsDepthToMetres) {
   const auto dir = MakeScene("bop_frame_ok", 6);
-  const RgbdFrame f = BopScene::Open(dir).LoadFrame(1);
+  const RgbdFrame f = Scene::Open(dir).LoadFrame(1);
   ASSERT_TRUE(f.depth.SameSize(8, 6));
   EXPECT_NEAR(f.depth.at(3, 2), 1.2345f, 1e-6);
   EXPECT_NEAR(f.depth.at(7, 5), 6.5535f, 1e-6);
@@ -423,14 +423,14 @@ TEST(Bop, LoadFrameConvertsDepthToMetres) {
 
 TEST(Bop, DepthSizeMismatchThrowsNamingTheDepthFile) {
   const auto dir = MakeScene("bop_frame_mismatch", 5);
-  const BopScene s = BopScene::Open(dir);
+  const Scene s = Scene::Open(dir);
   ExpectInputErrorContaining([&] { s.LoadFrame(1); }, {(dir / "depth" / "000001.png").string()});
 }
 
 TEST(Bop, MissingOrWrongDepthThrowsNamingIt) {
   const auto dir = MakeScene("bop_frame_nodepth", 6);
   fs::remove(dir / "depth" / "000001.png");
-  const BopScene s = BopScene::Open(dir);
+  const Scene s = Scene::Open(dir);
   ExpectInputErrorContaining([&] { s.LoadFrame(1); }, {"000001.png", "depth"});
   WritePng(dir / "depth" / "000001.png", MaskImage(8, 6, 1, 3));  // 8-bit depth
   ExpectInputErrorContaining([&] { s.LoadFrame(1); }, {(dir / "depth" / "000001.png").string()});

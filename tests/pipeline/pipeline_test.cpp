@@ -27,7 +27,7 @@ const std::filesystem::path& Orbit() {
 }
 
 TEST(Pipeline, TracksAndUpdatesAnOrbit) {
-  const BopScene scene = BopScene::Open(Orbit());
+  const Scene scene = Scene::Open(Orbit());
   RunSceneOptions o;
   // At a live camera's rate. Replayed as fast as tracking runs (90 frames in
   // about half a second), the asynchronous updates had not landed by the last
@@ -52,7 +52,7 @@ TEST(Pipeline, TracksAndUpdatesAnOrbit) {
 // swap_after_frames >= 0: the same frames see the same meshes, so two runs
 // give the same poses to the last bit.
 TEST(Pipeline, ReproducibleSwaps) {
-  const BopScene scene = BopScene::Open(Orbit());
+  const Scene scene = Scene::Open(Orbit());
   RunSceneOptions o;
   o.pipeline.swap_after_frames = 5;
   const RunSceneResult a = RunScene(scene, o), b = RunScene(scene, o);
@@ -66,7 +66,7 @@ TEST(Pipeline, ReproducibleSwaps) {
 
 // swap_after_frames = −1 (live cameras): tracking never waits for an update.
 TEST(Pipeline, AsyncSwapsNeverWait) {
-  const BopScene scene = BopScene::Open(Orbit());
+  const Scene scene = Scene::Open(Orbit());
   RunSceneOptions o;
   o.pipeline.swap_after_frames = -1;
   const RunSceneResult r = RunScene(scene, o);
@@ -78,7 +78,7 @@ TEST(Pipeline, AsyncSwapsNeverWait) {
 }
 
 TEST(Pipeline, ObjectNeverSeenIsAStatus) {
-  const BopScene scene = BopScene::Open(Orbit());
+  const Scene scene = Scene::Open(Orbit());
   RunSceneOptions o;
   o.obj_id = 77;  // not in the scene
   const RunSceneResult r = RunScene(scene, o);
@@ -87,7 +87,7 @@ TEST(Pipeline, ObjectNeverSeenIsAStatus) {
 }
 
 TEST(Pipeline, CameraRatePacesTheReplay) {
-  const BopScene scene = BopScene::Open(Orbit());
+  const Scene scene = Scene::Open(Orbit());
   RunSceneOptions o;
   o.camera_fps = 200;  // the orbit's frames, handed over at most at 200 Hz
   const auto t = SteadyClock::now();

@@ -11,7 +11,7 @@
 #include <limits>
 
 #include "../test_data.h"
-#include "hippo/io/bop.h"
+#include "hippo/io/scene.h"
 #include "hippo/synth/procedural.h"
 #include "hippo/synth/synth.h"
 #include "hippo/util/error.h"
@@ -50,7 +50,7 @@ Shot Render(const std::string& name, bool noise) {
   o.color_noise.enabled = noise;
   o.seed = 3;
   SynthesizeScene(MakeDemoObject(), o, dir);
-  const BopScene scene = BopScene::Open(dir);
+  const Scene scene = Scene::Open(dir);
   Shot s;
   s.frame = scene.LoadFrame(0);
   s.visib = scene.LoadMask(0, 0, true);

@@ -9,7 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "../test_data.h"
-#include "hippo/io/bop.h"
+#include "hippo/io/scene.h"
 #include "hippo/io/mesh_io.h"
 #include "hippo/geometry/rasterizer.h"
 #include "synth_test_util.h"
@@ -26,7 +26,7 @@ struct DepthAgreement {
   int rendered_in_mask = 0;
 };
 
-DepthAgreement Compare(const BopScene& scene, const RgbdFrame& frame, int im_id, int gt_index,
+DepthAgreement Compare(const Scene& scene, const RgbdFrame& frame, int im_id, int gt_index,
                        const Mesh& mesh, const Eigen::Isometry3d& cam_from_model) {
   Rasterizer r(frame.camera);
   r.Add(mesh, cam_from_model);
@@ -52,7 +52,7 @@ fs::path Model(int obj_id) { return test::SharedData() / "ycbv_models" / BopMode
 TEST(RealFrameTest, SugarBoxRenderedAtGtMatchesRealDepth) {
   HIPPO_REQUIRE_SHARED("ycbv_real");
   HIPPO_REQUIRE_SHARED("ycbv_models/obj_000003.ply");
-  const BopScene scene = BopScene::Open(Real());
+  const Scene scene = Scene::Open(Real());
   const RgbdFrame frame = scene.LoadFrame(2);
   ASSERT_EQ(frame.camera.width, 640);
   ASSERT_EQ(frame.camera.height, 480);
@@ -85,7 +85,7 @@ TEST(RealFrameTest, SugarBoxRenderedAtGtMatchesRealDepth) {
 TEST(RealFrameTest, EveryObjectInBothFramesMatchesRealDepth) {
   HIPPO_REQUIRE_SHARED("ycbv_real");
   HIPPO_REQUIRE_SHARED("ycbv_models");
-  const BopScene scene = BopScene::Open(Real());
+  const Scene scene = Scene::Open(Real());
   ASSERT_EQ(scene.ImageIds(), (std::vector<int>{1, 2}));
   int objects = 0;
   for (int im : scene.ImageIds()) {

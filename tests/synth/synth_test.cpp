@@ -1,5 +1,5 @@
 // Tests of `hippo synth` (src/hippo/synth/synth.h): the BOP scene it writes is read back
-// with BopScene and checked against the model geometry (depth on the surface, table plane,
+// with Scene and checked against the model geometry (depth on the surface, table plane,
 // masks, scene_gt_info, models/), the loop16 protocol, determinism, the D435-like noise and
 // input validation. Suites: SynthOrbitTest, SynthTest.
 #include "hippo/synth/synth.h"
@@ -14,7 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "../test_data.h"
-#include "hippo/io/bop.h"
+#include "hippo/io/scene.h"
 #include "hippo/io/image_io.h"
 #include "hippo/io/mesh_io.h"
 #include "hippo/synth/procedural.h"
@@ -68,7 +68,7 @@ SynthResult SynthOrbitTest::result_;
 
 TEST_F(SynthOrbitTest, WritesEightFramesWithTheTrajectoryPoses) {
   EXPECT_EQ(result_.num_frames, 8);
-  const BopScene scene = BopScene::Open(*dir_);
+  const Scene scene = Scene::Open(*dir_);
   ASSERT_EQ(scene.ImageIds().size(), 8u);
   // The demo object is centred in x, y with its base at z = 0: world = model frame, and
   // the trajectory aims at the AABB centre (0, 0, 0.07).
@@ -100,7 +100,7 @@ TEST_F(SynthOrbitTest, WritesEightFramesWithTheTrajectoryPoses) {
 }
 
 TEST_F(SynthOrbitTest, DepthLiesOnTheModelAndTheTable) {
-  const BopScene scene = BopScene::Open(*dir_);
+  const Scene scene = Scene::Open(*dir_);
   std::vector<Vector3d> on_object;
   std::vector<double> table_z;
   int visib_without_depth = 0, off_table = 0;
@@ -142,7 +142,7 @@ TEST_F(SynthOrbitTest, DepthLiesOnTheModelAndTheTable) {
 }
 
 TEST_F(SynthOrbitTest, MasksAndSceneGtInfoAgree) {
-  const BopScene scene = BopScene::Open(*dir_);
+  const Scene scene = Scene::Open(*dir_);
   ASSERT_EQ(scene.gt_info().size(), 8u);
   for (int k : scene.ImageIds()) {
     const RgbdFrame f = scene.LoadFrame(k);
@@ -177,7 +177,7 @@ TEST_F(SynthOrbitTest, MasksAndSceneGtInfoAgree) {
 }
 
 TEST_F(SynthOrbitTest, ModelFileReloadsAndMatchesTheMesh) {
-  const BopScene scene = BopScene::Open(*dir_);
+  const Scene scene = Scene::Open(*dir_);
   const auto path = scene.FindModel(1);
   ASSERT_TRUE(path.has_value());
   EXPECT_EQ(*path, *dir_ / "models" / "obj_000001.ply");
@@ -206,7 +206,7 @@ TEST(SynthTest, Loop16IsSixteenViewsEvenlySpacedInAzimuth) {
   o.trajectory.num_frames = 5;  // ignored by loop16
   const SynthResult res = SynthesizeScene(MakeDemoObject(), o, dir);
   EXPECT_EQ(res.num_frames, 16);
-  const BopScene scene = BopScene::Open(dir);
+  const Scene scene = Scene::Open(dir);
   ASSERT_EQ(scene.ImageIds().size(), 16u);
   const Vector3d target(0, 0, 0.07);
   double az_prev = 0;
@@ -265,7 +265,7 @@ TEST(SynthTest, D435NoiseMagnitudeAndEdgeDropouts) {
   SynthesizeScene(model, o, root / "clean");
   o.depth_noise.enabled = true;
   SynthesizeScene(model, o, root / "noisy");
-  const BopScene clean = BopScene::Open(root / "clean"), noisy = BopScene::Open(root / "noisy");
+  const Scene clean = Scene::Open(root / "clean"), noisy = Scene::Open(root / "noisy");
   std::vector<double> diff, expected_sigma;
   long edge_px = 0, edge_drop = 0, inner_px = 0, inner_drop = 0;
   for (int k = 0; k < 4; ++k) {
@@ -333,7 +333,7 @@ TEST(SynthTest, UpAxisStandsTheModelOnTheTable) {
     o.up_axis = axis;
     const fs::path dir = test::TempDir("synth_up") / "scene";
     SynthesizeScene(m, o, dir);
-    const BopScene scene = BopScene::Open(dir);
+    const Scene scene = Scene::Open(dir);
     std::vector<Vector3d> obj;
     std::vector<double> plane;
     for (int k : scene.ImageIds()) {
@@ -424,7 +424,7 @@ TEST(SynthTest, OccluderHidesThenFreesTheObject) {
   o.occluder.start_frame = 7;
   o.occluder.frames = 30;
   SynthesizeScene(MakeDemoObject(), o, dir);
-  const BopScene scene = BopScene::Open(dir);
+  const Scene scene = Scene::Open(dir);
   int full = 0, partial_before = 0, partial_after = 0, first_full = -1, last_full = -1;
   for (int k = 0; k < 44; ++k) {
     const double f = scene.gt_info().at(k).at(0).visib_fract;

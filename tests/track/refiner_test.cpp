@@ -11,7 +11,7 @@
 #include "../test_data.h"
 #include "hippo/eval/pose_metrics.h"
 #include "hippo/eval/sequence_eval.h"
-#include "hippo/io/bop.h"
+#include "hippo/io/scene.h"
 #include "hippo/io/mesh_io.h"
 #include "hippo/synth/procedural.h"
 #include "hippo/synth/synth.h"
@@ -22,7 +22,7 @@
 namespace hippo {
 namespace {
 
-struct Scene {
+struct RenderedScene {
   std::filesystem::path dir;
   Mesh model;
 };
@@ -31,9 +31,9 @@ const std::filesystem::path kSugarBox = "ycb_textured/004_sugar_box/004_sugar_bo
 
 // A `frames`-frame orbit (640x480) of the YCB sugar box, or of the demo
 // object when `demo`, rendered once per process.
-const Scene& Orbit(bool noise, bool demo = false, int frames = 12) {
-  static std::map<std::tuple<bool, bool, int>, Scene> cache;
-  Scene& s = cache[{noise, demo, frames}];
+const RenderedScene& Orbit(bool noise, bool demo = false, int frames = 12) {
+  static std::map<std::tuple<bool, bool, int>, RenderedScene> cache;
+  RenderedScene& s = cache[{noise, demo, frames}];
   if (s.dir.empty()) {
     s.dir = test::TempDir(std::string("track_") + (demo ? "demo" : "sugar") +
                           (noise ? "_noisy_" : "_clean_") + std::to_string(frames)) /
@@ -62,8 +62,8 @@ Eigen::Isometry3d Perturb(const Eigen::Isometry3d& gt, const Eigen::Vector3d& ce
 
 // Mean ADD [mm] after one Refine() from a 10°/2 cm perturbation, over frames.
 double MeanAddAfterRefine(bool noise, int iterations, double* worst_mm, bool demo = false) {
-  const Scene& s = Orbit(noise, demo);
-  const BopScene scene = BopScene::Open(s.dir);
+  const RenderedScene& s = Orbit(noise, demo);
+  const Scene scene = Scene::Open(s.dir);
   RefineOptions o;
   o.iterations = iterations;
   const Refiner refiner(s.model, o);
@@ -115,8 +115,8 @@ TEST(TrackRefiner, ConvergesOnTheDemoBox) {
 
 TEST(TrackRefiner, TracksAnOrbitFromTheFirstGtPose) {
   HIPPO_REQUIRE_SHARED(kSugarBox);
-  const Scene& s = Orbit(true, false, 90);
-  const BopScene scene = BopScene::Open(s.dir);
+  const RenderedScene& s = Orbit(true, false, 90);
+  const Scene scene = Scene::Open(s.dir);
   SequenceOptions o;
   o.use_gt_mask = true;
   const SequenceResult r = TrackSceneFromGt(scene, s.model, o);
@@ -131,7 +131,7 @@ TEST(TrackRefiner, TracksAnOrbitFromTheFirstGtPose) {
 }
 
 // Largest rotation error [deg] over a tracked sequence.
-double MaxRotationErrorDeg(const BopScene& scene, const SequenceResult& r) {
+double MaxRotationErrorDeg(const Scene& scene, const SequenceResult& r) {
   double worst = 0;
   for (const PoseResult& p : r.poses) {
     const Eigen::Isometry3d gt = scene.gt().at(p.im_id)[0].cam_from_model;
@@ -148,8 +148,8 @@ double MaxRotationErrorDeg(const BopScene& scene, const SequenceResult& r) {
 // the outline then pulls the pose round; the last iteration must leave
 // rotation to depth and colour.
 TEST(TrackRefiner, AWrongUnseenDepthDoesNotTurnThePose) {
-  const Scene& s = Orbit(false, /*demo=*/true, 120);
-  const BopScene scene = BopScene::Open(s.dir);
+  const RenderedScene& s = Orbit(false, /*demo=*/true, 120);
+  const Scene scene = Scene::Open(s.dir);
   Mesh thin = s.model;
   for (auto& v : thin.vertices_) v.y() *= 0.75;
   SequenceOptions o;
@@ -169,8 +169,8 @@ TEST(TrackRefiner, AWrongUnseenDepthDoesNotTurnThePose) {
 }
 
 TEST(TrackRefiner, BadInputIsAStatusOrAnError) {
-  const Scene& s = Orbit(false, /*demo=*/true);
-  const BopScene scene = BopScene::Open(s.dir);
+  const RenderedScene& s = Orbit(false, /*demo=*/true);
+  const Scene scene = Scene::Open(s.dir);
   RgbdFrame f = scene.LoadFrame(0);
   const Eigen::Isometry3d gt = scene.gt().at(0)[0].cam_from_model;
   const Refiner refiner(s.model, RefineOptions{});
@@ -203,8 +203,8 @@ TEST(TrackRefiner, BadInputIsAStatusOrAnError) {
 // the mask within 3 frames.
 TEST(TrackTracker, RecoversAfterTenOccludedFrames) {
   HIPPO_REQUIRE_SHARED(kSugarBox);
-  const Scene& s = Orbit(true, false, 90);
-  const BopScene scene = BopScene::Open(s.dir);
+  const RenderedScene& s = Orbit(true, false, 90);
+  const Scene scene = Scene::Open(s.dir);
   TrackerOptions o;
   Tracker tracker(s.model, o);
   tracker.Reset(scene.gt().at(0)[0].cam_from_model);
@@ -253,7 +253,7 @@ const std::filesystem::path& DemoTrackScene(const std::string& trajectory, int f
 // The tracker's team size (one thread, two, or chosen per frame) changes the
 // time, never a pose: every loop sums its per-block partials in block order.
 TEST(TrackTracker, SamePosesOnAnyTeamSize) {
-  const BopScene scene = BopScene::Open(DemoTrackScene("orbit", 40));
+  const Scene scene = Scene::Open(DemoTrackScene("orbit", 40));
   const Mesh model = MakeDemoObject();
   std::vector<SequenceResult> runs;
   for (const int threads : {1, 2, 0}) {
@@ -278,7 +278,7 @@ TEST(TrackTracker, SamePosesOnAnyTeamSize) {
 double MeanAddOfDemoTrack(const std::string& trajectory, int frames, bool constant_velocity,
                           double* worst_orthonormality) {
   const Mesh model = MakeDemoObject();
-  const BopScene scene = BopScene::Open(DemoTrackScene(trajectory, frames));
+  const Scene scene = Scene::Open(DemoTrackScene(trajectory, frames));
   SequenceOptions o;
   o.use_gt_mask = true;
   o.tracker.velocity_gain = constant_velocity ? TrackerOptions().velocity_gain : 0.0;
@@ -322,7 +322,7 @@ TEST(TrackTracker, ConstantVelocityCostsNothingOnAShakingHand) {
 
 // Max rotation error [deg] over a noisy orbit of the tomato soup can.
 double MaxRotationErrorOnCan(bool color, const std::filesystem::path& dir) {
-  const BopScene scene = BopScene::Open(dir);
+  const Scene scene = Scene::Open(dir);
   SequenceOptions o;
   o.use_gt_mask = true;
   o.tracker.refine.use_color = color;

@@ -9,7 +9,7 @@
 
 #include "../test_data.h"
 #include "hippo/eval/pose_metrics.h"
-#include "hippo/io/bop.h"
+#include "hippo/io/scene.h"
 #include "hippo/io/mesh_io.h"
 #include "hippo/synth/procedural.h"
 #include "hippo/geometry/rasterizer.h"
@@ -65,7 +65,7 @@ TEST(TrackRegister, YcbObjectsAtRandomRotations) {
 
 TEST(TrackRegister, RealYcbvFramesWithGtMasks) {
   HIPPO_REQUIRE_SHARED("ycbv_real");
-  const BopScene scene = BopScene::Open(test::SharedData() / "ycbv_real");
+  const Scene scene = Scene::Open(test::SharedData() / "ycbv_real");
   int ok = 0, n = 0;
   for (int im : scene.ImageIds()) {
     const RgbdFrame f = scene.LoadFrame(im);

@@ -130,7 +130,7 @@ TEST(FarthestPointSample, EdgeCases) {
 }
 
 // Keyframe k of a loop16 scene in the dreamer's object frame (GT relative pose).
-Eigen::Isometry3d GtRelative(const BopScene& s, int k, const Eigen::Isometry3d& cam0_from_obj) {
+Eigen::Isometry3d GtRelative(const Scene& s, int k, const Eigen::Isometry3d& cam0_from_obj) {
   return s.gt().at(k)[0].cam_from_model * s.gt().at(0)[0].cam_from_model.inverse() * cam0_from_obj;
 }
 
@@ -138,7 +138,7 @@ Eigen::Isometry3d GtRelative(const BopScene& s, int k, const Eigen::Isometry3d& 
 // frames are added, and 16 frames must beat the single-frame prior clearly.
 TEST(MeshUpdate, ChamferDoesNotGrowWithFrames) {
   const test::SceneFrame& s = test::DemoLoop16();
-  const BopScene scene = BopScene::Open(s.dir);
+  const Scene scene = Scene::Open(s.dir);
   const DreamerResult d = Dream(s.frame, s.mask, DreamerOptions());
   ASSERT_TRUE(d.ok()) << d.message;
   PointCloud prior = d.prior;
@@ -169,7 +169,7 @@ TEST(MeshUpdate, ChamferDoesNotGrowWithFrames) {
 
 TEST(MeshUpdate, FpsCapsTheMeasuredPoints) {
   const test::SceneFrame& s = test::DemoLoop16();
-  const BopScene scene = BopScene::Open(s.dir);
+  const Scene scene = Scene::Open(s.dir);
   const DreamerResult d = Dream(s.frame, s.mask, DreamerOptions());
   ASSERT_TRUE(d.ok());
   PointCloud prior = d.prior;

@@ -57,43 +57,6 @@ std::string BopImageName(int im_id, const std::string& ext = ".png");
 std::string BopMaskName(int im_id, int gt_index);
 std::string BopModelName(int obj_id);
 
-// One BOP scene folder. Missing optional files (scene_gt.json,
-// scene_gt_info.json) leave empty maps; a missing scene_camera.json throws.
-class BopScene {
- public:
-  static BopScene Open(const std::filesystem::path& dir);
-
-  const std::filesystem::path& dir() const { return dir_; }
-  int scene_id() const { return scene_id_; }
-  std::vector<int> ImageIds() const;
-  const FrameMap& cameras() const { return cameras_; }
-  const GtMap& gt() const { return gt_; }
-  const GtInfoMap& gt_info() const { return gt_info_; }
-
-  // Colour (rgb/ png or jpg) and depth (metres); checks that sizes agree.
-  RgbdFrame LoadFrame(int im_id) const;
-  // mask_visib/ (visible = true) or mask/ of GT instance `gt_index`.
-  MaskImage LoadMask(int im_id, int gt_index, bool visible = true) const;
-  // Index of obj_id in scene_gt[im_id], or nullopt when absent.
-  std::optional<int> GtIndex(int im_id, int obj_id) const;
-  // (im_id, GT index) of every image whose GT lists obj_id, in image order;
-  // throws InputError naming the scene when there is none.
-  std::vector<std::pair<int, int>> FramesShowing(int obj_id) const;
-  // models/obj_XXXXXX.ply beside the scene, or in the dataset root above it.
-  std::optional<std::filesystem::path> FindModel(int obj_id) const;
-
- private:
-  std::filesystem::path dir_;
-  int scene_id_ = 0;
-  FrameMap cameras_;
-  GtMap gt_;
-  GtInfoMap gt_info_;
-};
-
-// A scene folder itself, or a dataset root holding test/<scene_id>/ (or
-// <split>/<scene_id>/) scene folders. Throws when none is found.
-std::vector<std::filesystem::path> FindScenes(const std::filesystem::path& path);
-
 // Conversions between BOP's mm/row-major arrays and an Isometry3d in metres.
 Eigen::Isometry3d PoseFromBop(const std::vector<double>& R, const std::vector<double>& t_mm);
 void PoseToBop(const Eigen::Isometry3d& pose, std::vector<double>* R, std::vector<double>* t_mm);

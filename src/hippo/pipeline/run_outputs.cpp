@@ -14,7 +14,7 @@
 
 namespace hippo {
 
-nlohmann::json WriteRunOutputs(const std::filesystem::path& dir, const BopScene& scene, const RunSceneResult& run,
+nlohmann::json WriteRunOutputs(const std::filesystem::path& dir, const Scene& scene, const RunSceneResult& run,
                                const RunSceneOptions& o, const Mesh* gt_model, const OutputOptions& out,
                                const nlohmann::json& extra_options) {
   namespace fs = std::filesystem;

@@ -17,7 +17,7 @@ struct OutputOptions {
 
 // Writes into `dir` (which must exist; the caller stages it). `gt_model`
 // (metres) adds ADD / ADD-S and Chamfer distances. Returns summary.json.
-nlohmann::json WriteRunOutputs(const std::filesystem::path& dir, const BopScene& scene, const RunSceneResult& run,
+nlohmann::json WriteRunOutputs(const std::filesystem::path& dir, const Scene& scene, const RunSceneResult& run,
                                const RunSceneOptions& options, const Mesh* gt_model, const OutputOptions& out,
                                const nlohmann::json& extra_options = {});
 

@@ -10,7 +10,7 @@
 
 namespace hippo {
 
-SequenceResult TrackSceneIcpBaseline(const BopScene& scene, const Mesh& mesh, int obj_id,
+SequenceResult TrackSceneIcpBaseline(const Scene& scene, const Mesh& mesh, int obj_id,
                                      IcpTarget which, double voxel_m, double max_dist_m) {
   namespace reg = open3d::pipelines::registration;
   const auto frames = scene.FramesShowing(obj_id);

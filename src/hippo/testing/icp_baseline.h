@@ -2,7 +2,7 @@
 // The Open3D 0.16 point-to-plane ICP trackers that `hippo bench track` runs
 // beside hippo's tracker on the same frames (DESIGN.md §5 baseline (a)). Not
 // used by the pipeline.
-#include "hippo/io/bop.h"
+#include "hippo/io/scene.h"
 #include "hippo/track/sequence.h"
 
 namespace hippo {
@@ -13,7 +13,7 @@ enum class IcpTarget {
   kModel,     // observed → model: the model's mesh normals, nothing estimated per frame (the lean one)
   kObserved,  // model → observed: the observation's normals estimated per frame (Open3D's tutorial recipe)
 };
-SequenceResult TrackSceneIcpBaseline(const BopScene& scene, const Mesh& mesh, int obj_id,
+SequenceResult TrackSceneIcpBaseline(const Scene& scene, const Mesh& mesh, int obj_id,
                                      IcpTarget target = IcpTarget::kModel, double voxel_m = 0.003,
                                      double max_dist_m = 0.02);
 

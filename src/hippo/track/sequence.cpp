@@ -12,14 +12,15 @@ void SequenceOptions::Check() const {
   tracker.Check();
 }
 
-SequenceResult TrackSceneFromGt(const BopScene& scene, const Mesh& mesh, const SequenceOptions& o) {
+SequenceResult TrackSceneFromGt(const Scene& scene, const Mesh& mesh, const SequenceOptions& o) {
   o.Check();
   const auto frames = scene.FramesShowing(o.obj_id);
   Tracker tracker(mesh, o.tracker);
   if (o.init_register) {
     const RgbdFrame f0 = scene.LoadFrame(frames[0].first);
-    const RegisterResult r =
-        tracker.Start(f0, scene.LoadMask(frames[0].first, frames[0].second, true));
+    const std::optional<MaskImage> m0 = scene.ObjectMask(frames[0].first, o.obj_id);
+    Require(m0.has_value(), scene.dir().string(), "--init register needs the first GT frame's mask");
+    const RegisterResult r = tracker.Start(f0, *m0);
     Require(r.ok(), scene.dir().string(),
             std::string("registration on the first frame failed: ") + ToString(r.status));
   } else {
@@ -28,10 +29,10 @@ SequenceResult TrackSceneFromGt(const BopScene& scene, const Mesh& mesh, const S
   SequenceResult res;
   for (const auto& [im, k] : frames) {
     const RgbdFrame f = scene.LoadFrame(im);
-    MaskImage mask;
-    if (o.use_gt_mask) mask = scene.LoadMask(im, k, true);
+    std::optional<MaskImage> mask;
+    if (o.use_gt_mask) mask = scene.ObjectMask(im, o.obj_id);
     const auto t0 = std::chrono::steady_clock::now();
-    const TrackResult t = tracker.Track(f, o.use_gt_mask ? &mask : nullptr);
+    const TrackResult t = tracker.Track(f, mask ? &*mask : nullptr);
     const double ms = MsSince(t0);
     res.poses.push_back({scene.scene_id(), im, o.obj_id, t.score, t.cam_from_obj, ms * 1e-3});
     res.status.push_back(t.status);

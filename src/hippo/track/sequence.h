@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include "hippo/io/bop.h"
+#include "hippo/io/scene.h"
 #include "hippo/io/results_csv.h"
 #include "hippo/track/tracker.h"
 
@@ -26,6 +26,6 @@ struct SequenceResult {
 
 // Starts from the GT pose of the first frame that shows the object, or by
 // registration on it (init_register).
-SequenceResult TrackSceneFromGt(const BopScene& scene, const Mesh& mesh, const SequenceOptions& options);
+SequenceResult TrackSceneFromGt(const Scene& scene, const Mesh& mesh, const SequenceOptions& options);
 
 }  // namespace hippo

@@ -1,5 +1,7 @@
 #include "hippo/types/frame.h"
 
+#include <vector>
+
 #include <string>
 
 #include "hippo/util/error.h"
@@ -20,9 +22,15 @@ void RgbdFrame::Check() const {
 }
 
 DepthImage DepthFromRaw(const Image<uint16_t>& raw, double depth_scale_mm) {
-  const float to_m = float(depth_scale_mm * 1e-3);
+  // counts / (counts per metre), correctly rounded: the same depth in two
+  // units whose ratio is whole (1 mm PNGs and TUM's 1/5000 m) gives the same
+  // floats, so one sequence in two layouts tracks identically. A table, as a
+  // division per pixel costs more than the lookup.
+  const double counts_per_m = 1000.0 / depth_scale_mm;
+  std::vector<float> to_m(65536);
+  for (size_t v = 0; v < to_m.size(); ++v) to_m[v] = float(double(v) / counts_per_m);
   DepthImage d(raw.width, raw.height, 1);
-  for (size_t i = 0; i < raw.data.size(); ++i) d.data[i] = raw.data[i] * to_m;
+  for (size_t i = 0; i < raw.data.size(); ++i) d.data[i] = to_m[raw.data[i]];
   return d;
 }
 

@@ -18,8 +18,8 @@ struct RgbdFrame {
 };
 
 // Depth in metres from raw sensor counts: counts × depth_scale_mm / 1000
-// (BOP's `depth_scale`), in float exactly as the BOP reader does, so that a
-// frame built from the same PNG elsewhere (the Python module) is identical.
+// (BOP's `depth_scale`), correctly rounded to float; every reader (the scene
+// layouts, the Python module) goes through it, so frames are identical.
 DepthImage DepthFromRaw(const Image<uint16_t>& raw, double depth_scale_mm);
 
 }  // namespace hippo
