@@ -10,6 +10,7 @@ packages=(
   nlohmann-json3-dev libcli11-dev libpng-dev libjpeg-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-dev pybind11-dev python3-numpy python3-pytest python3-pil
+  libjs-three  # the report's 3D view (three.js, copied into each report)
 )
 
 missing=()

@@ -113,7 +113,7 @@ nlohmann::json WriteRunOutputs(const std::filesystem::path& dir, const Scene& sc
     for (const auto& f : run.frames) {
       if (!f.started) continue;
       ReportFrame rf{f.im_id, f.StatusName(), f.result.score, f.result.track_ms, f.result.wait_ms, f.result.keyframe,
-                     f.result.mesh_version, NAN, NAN};
+                     f.result.mesh_version, NAN, NAN, f.has_pose, f.result.cam_from_obj};
       for (const auto& e : errors)
         if (e.im_id == f.im_id && e.has_result) rf.add_m = e.add_m, rf.adds_m = e.adds_m;
       in.frames.push_back(rf);

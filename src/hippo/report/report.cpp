@@ -8,6 +8,7 @@
 
 #include "hippo/io/image_io.h"
 #include "hippo/geometry/rasterizer.h"
+#include "hippo/report/view3d.h"
 #include "hippo/util/error.h"
 #include "hippo/util/files.h"
 
@@ -167,9 +168,7 @@ std::string SvgPlot(const std::string& title, const std::string& x_label, const 
   return s.str();
 }
 
-namespace {
-
-std::string Escape(const std::string& in) {
+std::string HtmlEscape(const std::string& in) {
   std::string out;
   for (char c : in) {
     if (c == '<') out += "&lt;";
@@ -179,6 +178,8 @@ std::string Escape(const std::string& in) {
   }
   return out;
 }
+
+namespace {
 
 // Accuracy-threshold curve: fraction of frames with error below t.
 Series Curve(const std::string& name, const std::string& color, const std::vector<double>& errors_m) {
@@ -196,12 +197,12 @@ Series Curve(const std::string& name, const std::string& color, const std::vecto
 
 void WriteReport(const std::filesystem::path& dir, const ReportInput& in) {
   std::ostringstream html;
-  html << "<!doctype html><html><head><meta charset='utf-8'><title>" << Escape(in.title)
+  html << "<!doctype html><html><head><meta charset='utf-8'><title>" << HtmlEscape(in.title)
        << "</title><style>body{font-family:sans-serif;margin:24px;max-width:1250px}"
           "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:3px 8px;text-align:left}"
           "img{image-rendering:pixelated;margin:2px}figure{display:inline-block;margin:4px;text-align:center}"
           ".cap{font-size:12px;color:#444}</style></head><body>\n<h1>"
-       << Escape(in.title) << "</h1>\n<h2>Summary</h2><table>\n";
+       << HtmlEscape(in.title) << "</h1>\n<h2>Summary</h2><table>\n";
   for (auto it = in.summary.begin(); it != in.summary.end(); ++it)
     if (!it.value().is_structured()) {
       std::string v = it.value().is_string() ? it.value().get<std::string>() : it.value().dump();
@@ -210,9 +211,10 @@ void WriteReport(const std::filesystem::path& dir, const ReportInput& in) {
         std::snprintf(b, sizeof b, "%.4g", it.value().get<double>());
         v = b;
       }
-      html << "<tr><th>" << Escape(it.key()) << "</th><td>" << Escape(v) << "</td></tr>\n";
+      html << "<tr><th>" << HtmlEscape(it.key()) << "</th><td>" << HtmlEscape(v) << "</td></tr>\n";
     }
   html << "</table>\n";
+  html << WriteView3d(dir, in);
 
   // Plots.
   Series score{"score", "#1f77b4", {}, {}}, ms{"track ms", "#2ca02c", {}, {}}, wait{"wait ms", "#d62728", {}, {}};
@@ -254,7 +256,7 @@ void WriteReport(const std::filesystem::path& dir, const ReportInput& in) {
     WriteAtomicWith(dir / a, [&](const std::filesystem::path& p) { WritePng(p, MeshThumbnail(*m.mesh, front, 200)); });
     WriteAtomicWith(dir / b, [&](const std::filesystem::path& p) { WritePng(p, MeshThumbnail(*m.mesh, back, 200)); });
     html << "<figure><img src='" << a << "'><img src='" << b << "'><div class='cap'>v" << m.version << ": "
-         << Escape(m.label) << ", " << m.mesh->vertices_.size() << " vertices</div></figure>\n";
+         << HtmlEscape(m.label) << ", " << m.mesh->vertices_.size() << " vertices</div></figure>\n";
   }
 
   html << "<h2>Frames</h2><p class='cap'>Panels: rendered RGB, measured RGB, rendered depth, measured depth, "
@@ -262,7 +264,7 @@ void WriteReport(const std::filesystem::path& dir, const ReportInput& in) {
   for (const auto& p : in.panels) {
     const std::string name = "frame_" + std::to_string(p.im_id) + ".png";
     WriteAtomicWith(dir / name, [&](const std::filesystem::path& path) { WritePng(path, p.image); });
-    html << "<figure><img src='" << name << "'><div class='cap'>" << Escape(p.caption) << "</div></figure><br>\n";
+    html << "<figure><img src='" << name << "'><div class='cap'>" << HtmlEscape(p.caption) << "</div></figure><br>\n";
   }
   html << "</body></html>\n";
   WriteFileAtomic(dir / "index.html", html.str());

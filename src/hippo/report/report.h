@@ -3,7 +3,8 @@
 // per shown frame (rendered RGB, measured RGB, rendered depth, measured
 // depth, RGB residual, depth residual; paper Fig. 5), the mesh after each
 // update from two fixed views, and SVG plots of score, speed and, with
-// ground truth, ADD / ADD-S per frame and the accuracy-threshold curve.
+// ground truth, ADD / ADD-S per frame and the accuracy-threshold curve, and an
+// interactive 3D view of the final mesh and the camera trajectory (view3d.h).
 #include <Eigen/Geometry>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -46,6 +47,8 @@ struct ReportFrame {
   bool keyframe = false;
   int mesh_version = 0;
   double add_m = NAN, adds_m = NAN;  // NAN: no ground truth
+  bool has_pose = false;             // cam_from_obj holds the frame's pose (the 3D view's trajectory)
+  Eigen::Isometry3d cam_from_obj = Eigen::Isometry3d::Identity();
 };
 
 struct ReportMesh {
@@ -67,9 +70,16 @@ struct ReportInput {
   std::vector<ReportMesh> meshes;
   std::vector<ReportPanel> panels;
   Eigen::Matrix3d view_rotation = Eigen::Matrix3d::Identity();  // fixed mesh view (obj → view)
+  // Per-vertex colour confidence of the final mesh (meshes.back()), 0..1, one
+  // per vertex; empty: not available (the 3D view then has no toggle for it).
+  std::vector<float> confidence;
 };
 
-// Writes dir/index.html and its PNG/SVG files (dir must exist).
+// `text` with <, > and & as entities, for HTML element content.
+std::string HtmlEscape(const std::string& text);
+
+// Writes dir/index.html and its PNG/SVG files and the 3D view (view3d.h)
+// (dir must exist).
 void WriteReport(const std::filesystem::path& dir, const ReportInput& input);
 
 }  // namespace hippo
