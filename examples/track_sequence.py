@@ -6,6 +6,7 @@ frames, exactly what a live camera loop would hand it. Usage:
 
     PYTHONPATH=build/python /usr/bin/python3 examples/track_sequence.py SCENE_DIR [OBJ_ID]
 """
+import argparse
 import json
 import os
 import sys
@@ -76,8 +77,14 @@ def run(scene_dir, obj_id=1, options=None, min_mask_px=100):
 
 
 def main():
-    scene_dir = sys.argv[1]
-    obj_id = int(sys.argv[2]) if len(sys.argv) > 2 else 1
+    ap = argparse.ArgumentParser(description="Track one object through a BOP scene from Python and "
+                                 "print ADD per frame (model-free; ADD against the scene's models/).")
+    ap.add_argument("scene", help="BOP scene folder (scene_camera.json, rgb/, depth/, mask_visib/)")
+    ap.add_argument("obj_id", nargs="?", type=int, default=1, help="object id (default 1)")
+    args = ap.parse_args()
+    scene_dir, obj_id = args.scene, args.obj_id
+    if not os.path.isfile(os.path.join(scene_dir, "scene_camera.json")):
+        ap.error("%s: not a BOP scene folder (no scene_camera.json)" % scene_dir)
     cameras, gt = load_scene(scene_dir)
     t0 = time.time()
     poses, p = run(scene_dir, obj_id)

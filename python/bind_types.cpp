@@ -1,6 +1,8 @@
 // Types and I/O: intrinsics, frames, meshes from files.
 #include <cstring>
 
+#include <pybind11/stl.h>
+
 #include "convert.h"
 #include "hippo/io/mesh_io.h"
 #include "hippo/io/scene.h"

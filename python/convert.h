@@ -45,5 +45,6 @@ void BindTrack(py::module_& m);
 void BindUpdate(py::module_& m);
 void BindPipeline(py::module_& m);
 void BindEval(py::module_& m);
+void BindSegment(py::module_& m);
 
 }  // namespace hippo::py_bind

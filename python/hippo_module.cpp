@@ -14,6 +14,7 @@ PYBIND11_MODULE(hippo, m) {
   py::register_exception<hippo::InputError>(m, "InputError", PyExc_ValueError);
   BindTypes(m);
   BindGeometry(m);
+  BindSegment(m);
   BindDreamer(m);
   BindTrack(m);
   BindUpdate(m);

@@ -192,3 +192,36 @@ def test_every_hull_option_reaches_the_dreamer():
     assert p.prior.hull.mirror_tol_m == 0.004 and p.prior.hull.occlusion_aware
     with pytest.raises(ValueError, match="unknown option 'prior.hul'"):
         o.patched('{"prior": {"hul": {}}}')
+
+
+def test_scene_layouts_and_live_example(scene, tmp_path):
+    """hippo.Scene reads a converted FoundationPose folder like the BOP one; the live-camera
+    example streams a pose line per frame from it; the examples answer --help."""
+    fp = tmp_path / "fp"
+    subprocess.run([CLI, "convert", "--scene", scene, "--to", "foundationpose", "--out", str(fp)],
+                   check=True, capture_output=True)
+    a, b = hippo.Scene(scene), hippo.Scene(str(fp))
+    assert (a.layout, b.layout) == ("bop", "foundationpose")
+    assert a.image_ids() == b.image_ids() == list(range(40))
+    fa, fb = a.load_frame(7), b.load_frame(7)
+    assert np.array_equal(fa.color, fb.color)
+    assert np.max(np.abs(fa.depth - fb.depth)) < 0.00051  # BOP 0.1 mm -> FP 1 mm (rounded)
+    assert np.array_equal(a.object_mask(7, 1), b.object_mask(7, 1))
+    assert np.allclose(a.gt_pose(7, 1), b.gt_pose(7, 1))
+    assert hippo.segment_tabletop(fa) is not None
+    env = dict(os.environ, PYTHONPATH=os.path.dirname(hippo.__file__))
+    r = subprocess.run(["/usr/bin/python3", os.path.join(SOURCE, "examples", "live_camera.py"), "--scene",
+                        str(fp), "--frames", "12", "--fps", "0"], check=True, capture_output=True, text=True,
+                       env=env)
+    import json
+    lines = [json.loads(x) for x in r.stdout.splitlines()]
+    assert [x["frame"] for x in lines] == ["%06d" % i for i in range(12)]
+    assert lines[0]["status"] == "started" and all(x["status"] == "tracking" for x in lines[1:]), r.stdout
+    gt = a.gt_pose(11, 1)
+    # Model-free poses are in the dreamer's frame: compare the object's centre motion instead.
+    assert np.linalg.norm(np.asarray(lines[11]["cam_from_obj"])[:3, 3] - gt[:3, 3]) < 0.05
+    assert len(lines[5]["box_corners"]) == 8
+    for ex in ("live_camera.py", "track_sequence.py"):
+        h = subprocess.run(["/usr/bin/python3", os.path.join(SOURCE, "examples", ex), "--help"],
+                           capture_output=True, text=True, env=env)
+        assert h.returncode == 0 and "usage:" in h.stdout, (ex, h.stderr)

@@ -1,0 +1,32 @@
+// Segmentation: the weight-free tabletop segmenter (what `--mask tabletop`
+// and a live camera's first frame use).
+#include <cstring>
+
+#include <pybind11/stl.h>
+
+#include "convert.h"
+#include "hippo/segment/segment.h"
+
+namespace hippo::py_bind {
+
+void BindSegment(py::module_& m) {
+  m.def(
+      "segment_tabletop",
+      [](const RgbdFrame& frame, const py::object& prompt) -> py::object {
+        Prompt p;
+        if (!prompt.is_none()) {
+          const auto uv = prompt.cast<std::pair<int, int>>();
+          p.pixel = Eigen::Vector2i(uv.first, uv.second);
+        }
+        const TabletopResult r = SegmentTabletop(frame, p);
+        if (!r.ok()) return py::none();
+        py::array_t<uint8_t> a({r.mask.height, r.mask.width});
+        std::memcpy(a.mutable_data(), r.mask.data.data(), r.mask.data.size());
+        return std::move(a);
+      },
+      py::arg("frame"), py::arg("prompt") = py::none(),
+      "support plane removed, clusters of the rest; the one under prompt (u, v) or the most central: "
+      "HxW uint8 mask, or None when no object stands on a plane");
+}
+
+}  // namespace hippo::py_bind
