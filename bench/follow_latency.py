@@ -26,6 +26,7 @@ def main():
     ap.add_argument("live", help="live folder to create (removed first)")
     ap.add_argument("--fps", type=float, default=30.0)
     ap.add_argument("--load", type=int, default=0, help="busy processes running beside (CPU load)")
+    ap.add_argument("--latest", action="store_true", help="hippo --latest: skip frames that queued up")
     a = ap.parse_args()
     names = sorted(os.listdir(os.path.join(a.scene, "rgb")))
     shutil.rmtree(a.live, ignore_errors=True)
@@ -46,7 +47,7 @@ def main():
     out = os.path.join(os.path.dirname(os.path.abspath(a.live)), "follow_out")
     shutil.rmtree(out, ignore_errors=True)
     proc = subprocess.Popen([a.hippo, "track", "--scene", a.live, "--follow", "--idle-timeout", "2",
-                             "--stream-poses", "--no-report", "--out", out],
+                             "--stream-poses", "--no-report", "--out", out] + (["--latest"] if a.latest else []),
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, bufsize=1)
     arrived = {}
     statuses = {}
@@ -70,12 +71,14 @@ def main():
     proc.wait()
     for b in busy:
         b.kill()
-    lat = sorted((arrived[k] - complete[k]) * 1e3 for k in arrived if k in complete and k != os.path.splitext(names[0])[0])
+    lat = sorted((arrived[k] - complete[k]) * 1e3 for k in arrived
+                 if k in complete and k != os.path.splitext(names[0])[0] and statuses[k] != "skipped_stale")
     pct = lambda q: lat[min(len(lat) - 1, int(q * (len(lat) - 1) + 0.5))] if lat else float("nan")
     print(json.dumps({
-        "fps": a.fps, "load": a.load, "frames_written": len(names), "lines": len(arrived),
+        "fps": a.fps, "load": a.load, "latest": a.latest, "frames_written": len(names), "lines": len(arrived),
         "skipped": len(names) - len(arrived),
         "with_pose": sum(1 for s in statuses.values() if s in ("tracking", "uncertain")),
+        "skipped_stale": sum(1 for s in statuses.values() if s == "skipped_stale"),
         "statuses": sorted(set(statuses.values())),
         "latency_ms": {"median": round(pct(0.5), 2), "p95": round(pct(0.95), 2), "max": round(lat[-1], 2) if lat else None},
         "exit": proc.returncode,

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # `hippo track --follow --stream-poses` behind a 30 fps camera driver (issue 21): latency from a
-# frame's files being complete to its pose line, idle and beside LOAD busy processes.
+# frame's files being complete to its pose line, idle and beside LOAD busy processes, every frame
+# tracked and with --latest (frames that queued up are skipped).
 # Usage: bench/follow_latency.sh [OUT=/tmp/follow_bench]   Env: HIPPO, FRAMES (300), LOADS ("0 1")
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
@@ -14,4 +15,5 @@ if [[ ! -d $OUT/fp ]]; then
 fi
 for load in ${LOADS:-0 1}; do
   /usr/bin/python3 "$ROOT/bench/follow_latency.py" "$H" "$OUT/fp" "$OUT/live" --fps 30 --load "$load"
+  /usr/bin/python3 "$ROOT/bench/follow_latency.py" "$H" "$OUT/fp" "$OUT/live" --fps 30 --load "$load" --latest
 done

@@ -81,7 +81,7 @@ int RunTrackToDir(const TrackIo& io, RunSceneOptions o, const OutputOptions& oo,
   s["loop_s"] = more["loop_s"];
   out.Commit();
   nlohmann::json brief;
-  for (const char* k : {"status", "message", "frames", "frames_with_pose", "frames_lost", "frames_unreadable",
+  for (const char* k : {"status", "message", "frames", "frames_with_pose", "frames_lost", "frames_unreadable", "frames_skipped",
                         "keyframes", "mesh_updates", "track_fps", "first_mesh_ms", "add_auc",
                         "adds_auc", "cd_x1e3_prior", "cd_x1e3_final", "peak_rss_mib", "loop_s"})
     if (s.contains(k)) brief[k] = s[k];
@@ -121,6 +121,8 @@ void AddTrack(CLI::App& app) {
                 "take frames as they appear in the scene folder (a camera driver writing files)");
   cmd->add_option("--idle-timeout", a->o.follow.idle_timeout_s, "--follow: stop after this long without a new frame [s]")
       ->capture_default_str();
+  cmd->add_flag("--latest", a->o.follow.latest_only,
+                "--follow: when frames queue up, track the newest and skip the rest (skipped_stale)");
   cmd->add_flag("--stream-poses", a->io.stream_poses,
                 "one JSON line per frame on stdout (pose, status, score, oriented box); the summary goes to stderr");
   cmd->add_option("--prior", a->prior, "builtin | external")

@@ -252,6 +252,34 @@ std::vector<Row> Catalogue() {
       {"track_only_without_model",
        [&](auto d, auto s) { return "track-only --obj-id 4 --scene " + s.string() + o(d); }, 2,
        {"no model found", "--model"}},
+      {"layout_unknown",
+       [&](auto d, auto) {
+         fs::create_directories(d / "frames" / "rgb");
+         return "track --quiet --scene " + (d / "frames").string() + o(d);
+       },
+       2, {"{dir}/frames", "cam_K.txt", "rgb.txt", "scene_camera.json"}},
+      {"cam_k_malformed",
+       [&](auto d, auto s) {
+         const fs::path fp = d / "fp";
+         EXPECT_EQ(test::Hippo("convert --to foundationpose --scene " + s.string() + " --out " + fp.string()).code, 0);
+         WriteFileAtomic(fp / "cam_K.txt", "600 0 320\n0 600\n");
+         return "track --quiet --scene " + fp.string() + o(d);
+       },
+       2, {"{dir}/fp/cam_K.txt", "expected 9 numbers"}},
+      {"tum_line_malformed",
+       [&](auto d, auto) {
+         fs::create_directories(d / "tum");
+         WriteFileAtomic(d / "tum" / "rgb.txt", "# TUM\n1.0 rgb/1.png\n2.0\n");
+         WriteFileAtomic(d / "tum" / "depth.txt", "1.0 depth/1.png\n");
+         return "track --quiet --scene " + (d / "tum").string() + o(d);
+       },
+       2, {"{dir}/tum/rgb.txt", "line 3", "expected 'timestamp file'"}},
+      {"camera_file_missing",
+       [&](auto d, auto s) { return "track --quiet --camera /no/cam.json --scene " + s.string() + o(d); }, 2,
+       {"/no/cam.json"}},
+      {"prompt_malformed",
+       [&](auto d, auto s) { return "track --quiet --mask first --prompt 3x4 --scene " + s.string() + o(d); }, 2,
+       {"--prompt", "3x4"}},
   };
 }
 

@@ -229,5 +229,20 @@ TEST(SceneLayouts, FollowTakesFramesAsTheyAreWritten) {
   ExpectSamePoses(RunScene(Scene::Open(l.bop), Reproducible(MaskSource::kFirst)), r, "followed");
 }
 
+// --latest: with the whole sequence already waiting, the start frame is
+// tracked, then only the newest: every frame in between is skipped_stale.
+TEST(SceneLayouts, FollowLatestSkipsTheBacklog) {
+  RunSceneOptions o = Reproducible(MaskSource::kFirst);
+  o.follow.enabled = o.follow.latest_only = true;
+  o.follow.idle_timeout_s = 0.2;
+  const RunSceneResult r = RunScene(Scene::Open(Converted().fp), o);
+  ASSERT_EQ(r.frames.size(), 24u);
+  EXPECT_EQ(r.skipped, 22);
+  EXPECT_TRUE(r.frames[0].started);
+  for (int i = 1; i <= 22; ++i) EXPECT_STREQ(r.frames[size_t(i)].StatusName(), "skipped_stale") << i;
+  EXPECT_TRUE(r.frames[23].started);
+  EXPECT_NE(r.status, RunStatus::kPartial) << "skipping on purpose is not a loss: " << r.message;
+}
+
 }  // namespace
 }  // namespace hippo

@@ -72,7 +72,7 @@ nlohmann::json WriteRunOutputs(const std::filesystem::path& dir, const Scene& sc
   const double med = track_ms.empty() ? 0 : Median(track_ms);
   nlohmann::json s = {{"status", ToString(run.status)}, {"message", run.message}, {"start_im_id", run.start_im_id},
                       {"frames", run.frames.size()}, {"frames_with_pose", tracked}, {"frames_lost", lost},
-                      {"frames_unreadable", run.unreadable},
+                      {"frames_unreadable", run.unreadable}, {"frames_skipped", run.skipped},
                       {"keyframes", keyframes}, {"mesh_updates", int(run.versions.size()) - 1},
                       {"track_ms_median", med}, {"track_fps", med > 0 ? 1000 / med : 0},
                       {"wait_ms_total", std::accumulate(wait_ms.begin(), wait_ms.end(), 0.0)},

@@ -113,7 +113,10 @@ class SceneRunner {
   // Reads and tracks one frame and records it. With `may_retry`, a frame
   // that cannot be read yet is not recorded and false is returned.
   bool Step(const Scene& scene, int im, bool may_retry, int listed);
+  // Records a frame passed over for a newer one (follow.latest_only).
+  void Skip(const Scene& scene, int im, int listed);
   RunSceneResult Finish();
+  bool started() const { return pipe_.started(); }
 
  private:
   const RunSceneOptions& o_;
@@ -197,6 +200,17 @@ bool SceneRunner::Step(const Scene& scene, int im, bool may_retry, int listed) {
   return true;
 }
 
+void SceneRunner::Skip(const Scene& scene, int im, int listed) {
+  SceneFrameRecord rec;
+  rec.im_id = im;
+  rec.name = scene.FrameName(im);
+  rec.skipped = true;  // not started: the pipeline never saw it (frame indices stay dense)
+  ++res_.skipped;
+  res_.frames.push_back(std::move(rec));
+  if (cb_.frame) cb_.frame(res_.frames.back(), pipe_);
+  if (cb_.progress) cb_.progress(int(res_.frames.size()), listed);
+}
+
 RunSceneResult SceneRunner::Finish() {
   pipe_.Finish();
   RunSceneResult res = std::move(res_);
@@ -245,6 +259,11 @@ void Follow(const Scene& scene, const RunSceneOptions& o, SceneRunner* runner) {
   };
   while (true) {
     if (!queue.empty()) {
+      // Only once started: the first frame with the object must be found.
+      while (o.follow.latest_only && queue.size() > 1 && runner->started()) {
+        runner->Skip(live, queue.front().first, listed);
+        queue.pop_front();
+      }
       const auto [im, listed_at] = queue.front();
       if (runner->Step(live, im, seconds_since(listed_at) < o.follow.frame_wait_s, listed)) {
         queue.pop_front();

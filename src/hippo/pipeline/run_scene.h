@@ -36,6 +36,10 @@ struct FollowOptions {
   // A listed frame that cannot be read yet (its files still being written)
   // is retried for this long, then skipped as frame_unreadable [s].
   double frame_wait_s = 1.0;
+  // When frames queue up behind tracking (a busy computer), track the
+  // newest and skip the older ones (status skipped_stale): latency stays
+  // bounded instead of growing with the backlog.
+  bool latest_only = false;
   void Check() const;
 };
 
@@ -67,13 +71,17 @@ struct SceneFrameRecord {
   int im_id = 0;
   std::string name;         // Scene::FrameName
   bool unreadable = false;  // the frame or its mask could not be read (message says why)
+  bool skipped = false;     // follow.latest_only passed it over for a newer frame
   std::string message;
   bool started = false;   // the pipeline had started and tracked it (else result is empty)
   bool has_pose = false;  // a pose was written for this frame
   FrameResult result;     // result.status: the tracker's, once started
   // "not_started", or the tracker's status (timings.json, the report).
   const char* StatusName() const {
-    return unreadable ? "frame_unreadable" : started ? ToString(result.status) : "not_started";
+    return unreadable ? "frame_unreadable"
+           : skipped  ? "skipped_stale"
+           : started  ? ToString(result.status)
+                      : "not_started";
   }
   int mask_px = 0;
   double load_ms = 0, mask_ms = 0;
@@ -99,6 +107,7 @@ struct RunSceneResult {
   DreamerResult dream;                      // of the start frame (clouds cleared)
   std::vector<std::string> dream_attempts;  // why earlier frames did not start
   int unreadable = 0;                       // frames skipped: SceneFrameRecord::unreadable
+  int skipped = 0;                          // frames passed over: SceneFrameRecord::skipped
   std::vector<SceneFrameRecord> frames;
   std::vector<PoseResult> poses;  // BOP results, frames with a pose
   std::vector<MeshVersion> versions;
