@@ -25,6 +25,7 @@ void BindTrack(py::module_& m) {
       .def_readwrite("huber_m", &RefineOptions::huber_m)
       .def_readwrite("use_color", &RefineOptions::use_color)
       .def_readwrite("color_weight", &RefineOptions::color_weight)
+      .def_readwrite("unseen_color_weight", &RefineOptions::unseen_color_weight)
       .def_readwrite("inlier_m", &RefineOptions::inlier_m)
       .def_readwrite("silhouette_weight", &RefineOptions::silhouette_weight)
       .def_readwrite("silhouette_rotation_last", &RefineOptions::silhouette_rotation_last)

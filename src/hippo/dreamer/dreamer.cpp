@@ -1,5 +1,7 @@
 #include "hippo/dreamer/dreamer.h"
 
+#include "hippo/geometry/vertex_confidence.h"
+
 #include <chrono>
 
 #include "hippo/geometry/plane.h"
@@ -131,6 +133,12 @@ DreamerResult Dream(const RgbdFrame& frame, const MaskImage& mask, const Dreamer
     return Fail(r, DreamStatus::kMeshingFailed, "meshing produced no triangles");
   r.mesh.Transform(r.cam_from_obj.inverse().matrix());
   timer.Lap("meshing");
+  {
+    PointCloud seen = r.partial;
+    seen.Transform(r.cam_from_obj.inverse().matrix());
+    r.vertex_confidence = SeenConfidence(r.mesh, seen.points_, ConfidenceRadius(r.mesh));
+    timer.Lap("confidence");
+  }
   r.timings_ms["total"] =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return r;

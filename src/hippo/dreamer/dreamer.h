@@ -59,6 +59,9 @@ struct DreamerResult {
   std::string message;                // why, when status != kOk
   std::vector<std::string> warnings;  // e.g. the mask touches the image border
   Mesh mesh;                          // object frame, metres (empty unless kOk)
+  // Per mesh vertex: 1 where its colour was measured (the seen side), 0
+  // where the prior invented it (geometry/vertex_confidence.h).
+  std::vector<float> vertex_confidence;
   Eigen::Isometry3d cam_from_obj = Eigen::Isometry3d::Identity();
   PointCloud partial;  // measured, SOR-filtered, camera frame
   PointCloud prior;    // complete cloud, camera frame

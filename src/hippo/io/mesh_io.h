@@ -30,6 +30,9 @@ struct MeshWriteOptions {
   // With a texture: also write texture_u/v (vertices split at UV seams) and
   // the texture PNG beside the PLY, named in `comment TextureFile`.
   bool texture = true;
+  // One value per vertex in [0, 1], written as `property float confidence`
+  // (hippo's colour confidence; readers that do not know it skip it).
+  const std::vector<float>* confidence = nullptr;
 };
 
 // Writes a binary little-endian PLY atomically.

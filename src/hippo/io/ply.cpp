@@ -320,6 +320,8 @@ void WritePly(const fs::path& path, const Mesh& mesh, const MeshWriteOptions& op
     else if (HasTexture(mesh)) colors = BakeVertexColors(mesh);
   }
   const bool normals = mesh.HasVertexNormals();
+  const std::vector<float>* conf = options.confidence;
+  Require(!conf || conf->size() == mesh.vertices_.size(), where, "one confidence value per vertex needed");
   const fs::path texture_name = path.stem().string() + ".png";
 
   std::ostringstream h;
@@ -330,6 +332,7 @@ void WritePly(const fs::path& path, const Mesh& mesh, const MeshWriteOptions& op
   if (normals) h << "property float nx\nproperty float ny\nproperty float nz\n";
   if (!colors.empty()) h << "property uchar red\nproperty uchar green\nproperty uchar blue\n";
   if (textured) h << "property float texture_u\nproperty float texture_v\n";
+  if (conf) h << "property float confidence\n";
   h << "element face " << faces.size() << "\nproperty list uchar int vertex_indices\nend_header\n";
 
   std::string body = h.str();
@@ -348,6 +351,7 @@ void WritePly(const fs::path& path, const Mesh& mesh, const MeshWriteOptions& op
         put(uint8_t(std::lround(std::clamp(colors[o.src][c], 0.0, 1.0) * 255.0)));
     }
     if (textured) put(float(o.uv.x())), put(float(o.uv.y()));
+    if (conf) put(float((*conf)[o.src]));
   }
   for (const Eigen::Vector3i& f : faces) {
     put(uint8_t(3));

@@ -27,6 +27,7 @@ nlohmann::json PipelineOptions::ToJson() const {
         {"crop", r.crop.size},
         {"coarse_to_fine", r.coarse_to_fine},
         {"use_color", r.use_color},
+        {"unseen_color_weight", r.unseen_color_weight},
         {"silhouette_weight", r.silhouette_weight},
         {"silhouette_rotation_last", r.silhouette_rotation_last},
         {"lost_score", tracker.lost_score},
@@ -61,7 +62,7 @@ DreamerResult Pipeline::Start(const RgbdFrame& frame, const MaskImage& mask) {
   Finish();
   DreamerResult d = Dream(frame, mask, options_.dreamer);
   if (!d.ok()) return d;
-  tracker_ = std::make_unique<Tracker>(d.mesh, options_.tracker);
+  tracker_ = std::make_unique<Tracker>(d.mesh, options_.tracker, d.vertex_confidence);
   tracker_->Reset(d.cam_from_obj);
   sphere_.Start(d.cam_from_obj);
   prior_obj_ = d.prior;
@@ -71,6 +72,7 @@ DreamerResult Pipeline::Start(const RgbdFrame& frame, const MaskImage& mask) {
   versions_.clear();
   MeshVersion v0;
   v0.mesh = std::make_shared<const Mesh>(d.mesh);
+  v0.confidence = std::make_shared<const std::vector<float>>(d.vertex_confidence);
   versions_.push_back(std::move(v0));
   // The first frame's points are in the prior already; they join every
   // update as the first keyframe (paper: all measured points).
@@ -103,7 +105,8 @@ void Pipeline::StartJob() {
     }
     job->keyframes = *done;
     job->result = UpdateMesh(*prior, job->keyframes, uo);
-    if (job->result.ok()) job->refiner = std::make_shared<const Refiner>(job->result.mesh, ro);
+    if (job->result.ok())
+      job->refiner = std::make_shared<const Refiner>(job->result.mesh, ro, job->result.vertex_confidence);
   });
 }
 
@@ -117,6 +120,7 @@ void Pipeline::SwapIn(double* wait_ms) {
     MeshVersion v;
     v.version = int(versions_.size());
     v.mesh = std::make_shared<const Mesh>(std::move(job_->result.mesh));
+    v.confidence = std::make_shared<const std::vector<float>>(std::move(job_->result.vertex_confidence));
     job_->result.mesh = Mesh();
     v.newest_keyframe = keyframes_.empty() ? 0 : keyframes_.back()->frame_index;
     v.keyframes = int(keyframes_.size());

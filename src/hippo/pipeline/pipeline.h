@@ -59,6 +59,8 @@ struct FrameResult {
 struct MeshVersion {
   int version = 0;
   std::shared_ptr<const Mesh> mesh;   // object frame, metres
+  // Colour confidence per vertex of `mesh` (geometry/vertex_confidence.h).
+  std::shared_ptr<const std::vector<float>> confidence;
   int newest_keyframe = 0;            // frame index of its newest keyframe
   int keyframes = 0;                  // keyframes that went into it
   int started_frame = 0, swapped_frame = 0;

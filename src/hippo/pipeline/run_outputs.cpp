@@ -37,9 +37,16 @@ nlohmann::json WriteRunOutputs(const std::filesystem::path& dir, const Scene& sc
   std::vector<std::string> labels;
   for (const auto& v : run.versions)
     labels.push_back(v.version == 0 ? "prior" : "keyframe_" + BopImageName(im_of_index.at(v.newest_keyframe), ""));
+  // Each mesh with its colour confidence (a PLY vertex property).
+  const auto with_confidence = [](const MeshVersion& v) {
+    MeshWriteOptions w;
+    if (v.confidence && v.confidence->size() == v.mesh->vertices_.size()) w.confidence = v.confidence.get();
+    return w;
+  };
   for (size_t i = 0; i < run.versions.size(); ++i)
-    WritePly(dir / "meshes" / (labels[i] + ".ply"), *run.versions[i].mesh);
-  if (!run.versions.empty()) WritePly(dir / "mesh_final.ply", *run.versions.back().mesh);
+    WritePly(dir / "meshes" / (labels[i] + ".ply"), *run.versions[i].mesh, with_confidence(run.versions[i]));
+  if (!run.versions.empty())
+    WritePly(dir / "mesh_final.ply", *run.versions.back().mesh, with_confidence(run.versions.back()));
 
   // Timings.
   nlohmann::json frames = nlohmann::json::array();
@@ -121,6 +128,7 @@ nlohmann::json WriteRunOutputs(const std::filesystem::path& dir, const Scene& sc
     for (size_t i = 0; i < run.versions.size(); ++i)
       in.meshes.push_back({run.versions[i].version, labels[i], run.versions[i].mesh.get()});
     in.view_rotation = start_pose.linear();
+    if (!run.versions.empty() && run.versions.back().confidence) in.confidence = *run.versions.back().confidence;
     int n = 0;
     for (const auto& f : run.frames) {
       if (!f.started) continue;

@@ -156,6 +156,13 @@ const char* kScript = R"JS(
           document.getElementById('ramp').style.display = toggle.checked ? 'inline' : 'none';
           render();
         };
+        // A reload keeps the box ticked (and #confidence ticks it): apply it
+        // now; the first render() below draws it.
+        if (toggle.checked || location.hash === '#confidence') {
+          toggle.checked = true;
+          colour.array.set(ramped);
+          document.getElementById('ramp').style.display = 'inline';
+        }
       }
     }
 

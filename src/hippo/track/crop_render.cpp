@@ -60,9 +60,12 @@ struct Scratch {
 
 }  // namespace
 
-CropRenderer::CropRenderer(const Mesh& mesh, int texture_max_px) {
+CropRenderer::CropRenderer(const Mesh& mesh, int texture_max_px, std::vector<float> vertex_weight) {
   Require(!mesh.vertices_.empty() && !mesh.triangles_.empty(), "renderer",
           "the mesh has no vertices or no faces");
+  Require(vertex_weight.empty() || vertex_weight.size() == mesh.vertices_.size(), "renderer",
+          "one weight per vertex needed");
+  vertex_weight_ = std::move(vertex_weight);
   Mesh m = mesh;
   if (!m.HasVertexNormals()) m.ComputeVertexNormals();
   for (size_t i = 0; i < m.vertices_.size(); ++i) {
@@ -110,6 +113,8 @@ void CropRenderer::Render(const Intrinsics& K, const Eigen::Isometry3d& cam_from
   out->depth.resize(npx);
   out->normal.resize(npx);
   out->gray.resize(npx);
+  const bool weighted = !vertex_weight_.empty();
+  out->weight.resize(weighted ? npx : 0);
   for (ZBuffer& z : s.part) {
     z.depth.assign(npx, 0.f);
     z.tri.assign(npx, -1);
@@ -196,6 +201,7 @@ void CropRenderer::Render(const Intrinsics& K, const Eigen::Isometry3d& cam_from
       const ZBuffer& zb = second ? z1 : z0;
       const int f = zb.tri[i];
       out->depth[i] = 0.f, out->normal[i].setZero(), out->gray[i] = 0.f;
+      if (weighted) out->weight[i] = 0.f;
       if (f < 0) continue;
       ++n_covered;
       const int a = tri_[f][0], b = tri_[f][1], c = tri_[f][2];
@@ -208,6 +214,7 @@ void CropRenderer::Render(const Intrinsics& K, const Eigen::Isometry3d& cam_from
       if (n.dot(ray) > 0) n = -n;  // two-sided: face the camera
       const float len = n.norm();
       out->normal[i] = len > 0 ? Eigen::Vector3f(n / len) : Eigen::Vector3f::Zero();
+      if (weighted) out->weight[i] = b0 * vertex_weight_[a] + b1 * vertex_weight_[b] + b2 * vertex_weight_[c];
       if (!textured) {
         out->gray[i] = b0 * vertex_gray_[a] + b1 * vertex_gray_[b] + b2 * vertex_gray_[c];
         continue;

@@ -22,6 +22,7 @@ struct CropRender {
   std::vector<float> depth;             // camera-frame z [m]
   std::vector<Eigen::Vector3f> normal;  // unit, camera frame, facing the camera
   std::vector<float> gray;              // albedo intensity in [0, 1]
+  std::vector<float> weight;            // the photometric weight of `gray` (empty: all 1)
   int covered = 0;                      // pixels with depth > 0
 };
 
@@ -29,8 +30,9 @@ class CropRenderer {
  public:
   // Takes the geometry, vertex normals (computed if missing) and the texture
   // (converted to intensity, box-filtered to at most texture_max_px) or the
-  // vertex colours. Throws InputError for a mesh without faces.
-  CropRenderer(const Mesh& mesh, int texture_max_px);
+  // vertex colours. `vertex_weight` (one per vertex, or empty) is rendered
+  // into CropRender::weight. Throws InputError for a mesh without faces.
+  CropRenderer(const Mesh& mesh, int texture_max_px, std::vector<float> vertex_weight = {});
 
   // Renders with the square crop intrinsics K (K.width = K.height = size).
   // Triangles with a vertex nearer than near_m are dropped (the object is
@@ -45,6 +47,7 @@ class CropRenderer {
   std::vector<Eigen::Vector3f> v_, n_;
   std::vector<Eigen::Vector3i> tri_;
   std::vector<float> vertex_gray_;   // used without a texture
+  std::vector<float> vertex_weight_; // empty: no weight channel
   std::vector<Eigen::Vector2f> uv_;  // 3 per triangle, in texel units (x right, y down)
   std::vector<uint8_t> tex_;         // intensity texture
   int tex_w_ = 0, tex_h_ = 0;

@@ -1,5 +1,7 @@
 #include "hippo/track/refiner.h"
 
+#include "hippo/geometry/vertex_confidence.h"
+
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
@@ -27,6 +29,7 @@ void RefineOptions::Check() const {
   Require(max_rotation_step_deg > 0 && max_rotation_step_deg <= 180, "refine",
           "bad rotation clamp");
   Require(color_iterations >= 1, "refine", "color_iterations must be >= 1");
+  Require(unseen_color_weight >= 0 && unseen_color_weight <= 1, "refine", "unseen_color_weight must be in [0, 1]");
   Require(gate_m > 0 && huber_m > 0 && inlier_m > 0 && color_weight >= 0, "refine",
           "bad thresholds");
   Require(search_px >= 0 && search_px <= 8, "refine", "search_px must be in [0, 8]");
@@ -34,7 +37,8 @@ void RefineOptions::Check() const {
   Require(texture_max_px >= 16, "refine", "texture_max_px must be >= 16");
 }
 
-Refiner::Refiner(const Mesh& mesh, const RefineOptions& options) : mesh_(mesh), options_(options) {
+Refiner::Refiner(const Mesh& mesh, const RefineOptions& options, const std::vector<float>& vertex_confidence)
+    : mesh_(mesh), options_(options) {
   options_.Check();
   Require(!mesh_.vertices_.empty() && !mesh_.triangles_.empty(), "refiner",
           "the mesh has no vertices or no faces");
@@ -57,8 +61,17 @@ Refiner::Refiner(const Mesh& mesh, const RefineOptions& options) : mesh_(mesh), 
     coarse_mesh_ = mesh_;
   }
   for (const auto& v : mesh_.vertices_) radius_ = std::max(radius_, (v - center_).norm());
-  render_ = std::make_shared<const CropRenderer>(mesh_, options_.texture_max_px);
-  coarse_render_ = std::make_shared<const CropRenderer>(coarse_mesh_, options_.texture_max_px);
+  std::vector<float> weight, coarse_weight;
+  // Weight 1 everywhere is no weight: no extra channel to render.
+  if (!vertex_confidence.empty() && options_.unseen_color_weight < 1) {
+    Require(vertex_confidence.size() == mesh_.vertices_.size(), "refiner", "one confidence per vertex needed");
+    const double u = options_.unseen_color_weight;
+    for (float c : vertex_confidence) weight.push_back(float(u + (1 - u) * std::clamp(c, 0.f, 1.f)));
+    const bool decimated = int(mesh_.triangles_.size()) > options_.coarse_triangles;
+    coarse_weight = decimated ? NearestValues(mesh_.vertices_, weight, coarse_mesh_.vertices_) : weight;
+  }
+  render_ = std::make_shared<const CropRenderer>(mesh_, options_.texture_max_px, weight);
+  coarse_render_ = std::make_shared<const CropRenderer>(coarse_mesh_, options_.texture_max_px, coarse_weight);
 }
 
 RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& init,
@@ -369,7 +382,7 @@ RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& in
           const Eigen::Vector2d grad(0.5 * (io(x + 1, y) - io(x - 1, y)),
                                      0.5 * (io(x, y + 1) - io(x, y - 1)));
           const Eigen::Vector3d gp = ProjectionJacobian(K, p).transpose() * grad;
-          const double s = o.color_weight;
+          const double s = o.color_weight * (r.weight.empty() ? 1.0 : double(r.weight[size_t(y) * S + x]));
           const double wc = std::abs(s * ec) <= o.huber_m ? 1.0 : o.huber_m / std::abs(s * ec);
           ne.Add(s * (p - c).cross(gp), s * gp, wc, s * ec);
         }

@@ -31,6 +31,13 @@ struct RefineOptions {
   // of the object, so the same few-pixel basin is wider).
   int color_iterations = 1;
   double color_weight = 0.0005;    // metres of depth residual per unit of normalised intensity
+  // The photometric weight of colours the mesh's confidence marks as
+  // invented (0; the dreamer's unseen side), relative to measured ones (1):
+  // a mirrored label fits the flipped pose as well as the true one (issue 18).
+  // 1 (off) by default: 0.2 and 0 changed model-free ADD AUC on the tomato
+  // soup can, the potted meat can and the mustard bottle by -4 to +5 (noise)
+  // — the invented colours are not what loses the spin there.
+  double unseen_color_weight = 1.0;
   double inlier_m = 0.01;          // score: a pixel within this depth difference is an inlier [m]
   double silhouette_weight = 1.0;  // contour-to-mask-boundary term, used when a mask is given
   // In the last iteration the silhouette term slides the object only (no
@@ -84,7 +91,9 @@ class Refiner {
  public:
   // Copies the mesh (normals computed if missing). Throws InputError for a
   // mesh without vertices or faces.
-  Refiner(const Mesh& mesh, const RefineOptions& options);
+  // `vertex_confidence` (one per vertex in [0, 1], or empty = all measured)
+  // scales the photometric term (RefineOptions::unseen_color_weight).
+  Refiner(const Mesh& mesh, const RefineOptions& options, const std::vector<float>& vertex_confidence = {});
 
   RefineResult Refine(const RgbdFrame& frame, const Eigen::Isometry3d& cam_from_obj,
                       const MaskImage* mask = nullptr) const;

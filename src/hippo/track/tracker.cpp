@@ -58,10 +58,10 @@ void TrackerOptions::Check() const {
   Require(threads >= 0 && threads <= 1024, "tracker", "threads must be in [0, 1024] (0: choose)");
 }
 
-Tracker::Tracker(const Mesh& mesh, const TrackerOptions& options)
+Tracker::Tracker(const Mesh& mesh, const TrackerOptions& options, const std::vector<float>& vertex_confidence)
     : options_(options),
       team_(options.threads),
-      refiner_(std::make_shared<Refiner>(mesh, options.refine)) {
+      refiner_(std::make_shared<Refiner>(mesh, options.refine, vertex_confidence)) {
   options_.Check();
 }
 

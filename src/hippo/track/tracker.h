@@ -51,7 +51,8 @@ struct TrackResult {
 
 class Tracker {
  public:
-  Tracker(const Mesh& mesh, const TrackerOptions& options);
+  // vertex_confidence: the mesh's colour confidence (Refiner), or empty.
+  Tracker(const Mesh& mesh, const TrackerOptions& options, const std::vector<float>& vertex_confidence = {});
   // Starts (or restarts) the track at a known pose.
   void Reset(const Eigen::Isometry3d& cam_from_obj);
   // Starts the track by global registration (needs the object's mask).

@@ -1,5 +1,7 @@
 #include "hippo/update/mesh_update.h"
 
+#include "hippo/geometry/vertex_confidence.h"
+
 #include <algorithm>
 #include <chrono>
 
@@ -145,6 +147,7 @@ UpdateResult UpdateMesh(const PointCloud& prior, const std::vector<std::shared_p
     r.message = "no triangles from " + std::to_string(out.points_.size()) + " points";
     return r;
   }
+  r.vertex_confidence = SeenConfidence(r.mesh, measured.points_, ConfidenceRadius(r.mesh));
   r.status = UpdateStatus::kOk;
   return r;
 }

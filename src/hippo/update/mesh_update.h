@@ -78,6 +78,7 @@ struct UpdateResult {
   UpdateStatus status = UpdateStatus::kNotRun;
   std::string message;            // why, when status != kOk
   Mesh mesh;                      // object frame, metres, vertex colours
+  std::vector<float> vertex_confidence;  // 1: near a measured point, 0: the prior's
   PointCloud cloud;               // the updated cloud that was meshed
   size_t measured_points = 0;     // before FPS
   size_t sampled_points = 0;      // after FPS
