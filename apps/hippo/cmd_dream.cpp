@@ -151,8 +151,13 @@ void AddDream(CLI::App& app) {
       Require(model_path.has_value(), a->scene, "--eval: no GT model found; pass --model");
       const Mesh gt = ReadMesh(*model_path);
       const Eigen::Isometry3d gt0 = scene.gt().at(a->im_id)[*k].cam_from_model;
-      const MeshMetrics m =
-          CompareMeshes(TransformedCopy(r.mesh, GtFromPred(gt0, r.cam_from_obj)), gt);
+      const Mesh in_gt = TransformedCopy(r.mesh, GtFromPred(gt0, r.cam_from_obj));
+      const MeshMetrics m = CompareMeshes(in_gt, gt);
+      // Extents along the GT model's own axes: the AABB of the mesh brought into the
+      // model frame with this frame's GT pose, against the model's AABB (models_info sizes).
+      const Eigen::Vector3d ext_m = (in_gt.GetMaxBound() - in_gt.GetMinBound()) * 1e3;
+      const Eigen::Vector3d ext_gt = (gt.GetMaxBound() - gt.GetMinBound()) * 1e3;
+      const Eigen::Vector3d ext_err = ((ext_m - ext_gt).cwiseAbs().array() / ext_gt.array()).matrix();
       // The GT model's own OBB by the same method: models_info sizes are
       // axis-aligned in the model frame, which for some models (the YCB-V
       // gelatin box) is turned against the object's faces.
@@ -161,6 +166,11 @@ void AddDream(CLI::App& app) {
       j["eval"] = {{"chamfer_x1e3", m.chamfer_x1e3},
                    {"mean_sym_dist_mm", m.mean_sym_dist_m * 1e3},
                    {"fscore_5mm", m.fscore},
+                   {"precision_5mm", m.precision},
+                   {"recall_5mm", m.recall},
+                   {"extent_model_axes_mm", {ext_m.x(), ext_m.y(), ext_m.z()}},
+                   {"gt_extent_model_axes_mm", {ext_gt.x(), ext_gt.y(), ext_gt.z()}},
+                   {"extent_rel_err_model_axes", {ext_err.x(), ext_err.y(), ext_err.z()}},
                    {"gt_obb_extent_mm_sorted", {gt_obb[0], gt_obb[1], gt_obb[2]}}};
     }
     StagedDir out(a->out);

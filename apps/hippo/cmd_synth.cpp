@@ -24,7 +24,7 @@ void AddSynth(CLI::App& app) {
   cmd->add_option("--units", args->units, "mesh units: auto (PLY mm, OBJ m), mm, m")
       ->check(CLI::IsMember({"auto", "mm", "m"}));
   cmd->add_option("--out", args->out, "output scene folder")->required();
-  cmd->add_option("--trajectory", args->trajectory, "loop16 | orbit | handheld")
+  cmd->add_option("--trajectory", args->trajectory, "loop16 | orbit | handheld | views")
       ->capture_default_str();
   cmd->add_option("--frames", o.trajectory.num_frames, "frames (orbit, handheld)")->capture_default_str();
   cmd->add_option("--distance", o.trajectory.distance_m, "camera distance [m]; 0 = fit the object");
@@ -33,6 +33,17 @@ void AddSynth(CLI::App& app) {
   cmd->add_option("--height", o.height, "image height [px]; 0 = 512 (loop16) or 480");
   cmd->add_option("--focal", o.focal_px, "focal length [px]; 0 = 0.96 × width");
   cmd->add_option("--up", o.up_axis, "model axis pointing up")->capture_default_str();
+  cmd->add_option("--pose", o.pose,
+                  "upright | side (up axis laid horizontal: turned 90° about its longer horizontal axis)")
+      ->check(CLI::IsMember({"upright", "side"}))
+      ->capture_default_str();
+  cmd->add_option("--azimuths", o.trajectory.view_azimuths,
+                  "views: azimuths per elevation, 360°/N apart from 0° (12 = every 30°)")
+      ->capture_default_str();
+  cmd->add_option("--elevations", o.trajectory.view_elevations_deg,
+                  "views: elevations [deg], comma separated; frame k = elevation (k / azimuths), azimuth (k % azimuths)")
+      ->delimiter(',')
+      ->capture_default_str();
   cmd->add_option("--obj-id", o.obj_id, "BOP object id")->capture_default_str();
   cmd->add_flag("--noise", args->noise, "D435-like depth noise and RGB noise");
   cmd->add_flag("!--no-table", o.table, "no table plane");
@@ -67,6 +78,16 @@ void AddSynth(CLI::App& app) {
                         {"frames", r.num_frames},
                         {"render_ms_mean", r.render_ms_mean},
                         {"total_s", r.total_s}};
+    if (opt.trajectory.kind == TrajectoryKind::kViews) {
+      nlohmann::json views = nlohmann::json::array();
+      for (int k = 0; k < r.num_frames; ++k) {
+        double az, el;
+        ViewAngles(opt.trajectory, k, &az, &el);
+        views.push_back({{"im_id", k}, {"azimuth_deg", az}, {"elevation_deg", el}});
+      }
+      j["pose"] = opt.pose;
+      j["views"] = views;
+    }
     std::cout << j.dump(1) << "\n";
   });
 }

@@ -44,6 +44,7 @@ void SynthOptions::Check() const {
   Require(up_axis == "x" || up_axis == "y" || up_axis == "z" || up_axis == "-x" ||
               up_axis == "-y" || up_axis == "-z",
           "synth", "up_axis must be one of x y z -x -y -z");
+  Require(pose == "upright" || pose == "side", "synth", "pose must be upright or side");
   Require(obj_id > 0, "synth", "obj_id must be > 0");
   Require(depth_scale > 0, "synth", "depth_scale must be > 0");
   Require(threads >= 1 && threads <= 64, "synth", "threads must be in [1, 64]");
@@ -113,6 +114,32 @@ ModelInfo ComputeModelInfo(const Mesh& m) {
 
 }  // namespace
 
+Eigen::Isometry3d WorldFromModel(const Mesh& model, const SynthOptions& o) {
+  auto world_box = [&](const Eigen::Matrix3d& R, Eigen::Vector3d* lo, Eigen::Vector3d* hi) {
+    *lo = Eigen::Vector3d::Constant(1e30), *hi = -*lo;
+    for (const auto& v : model.vertices_) {
+      const Eigen::Vector3d w = R * v;
+      *lo = lo->cwiseMin(w), *hi = hi->cwiseMax(w);
+    }
+  };
+  Eigen::Matrix3d R = UpRotation(o.up_axis);
+  Eigen::Vector3d lo, hi;
+  if (o.pose == "side") {
+    // Lay the up axis down (the lower of the two turns): about the longer horizontal axis, so
+    // that the shorter horizontal extent becomes the height (x longer: y goes
+    // up and the up axis to -y; else x goes down and the up axis to +x).
+    world_box(R, &lo, &hi);
+    const Eigen::Vector3d size = hi - lo;
+    const Eigen::Vector3d axis = size.x() >= size.y() ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+    R = Eigen::AngleAxisd(M_PI / 2, axis).toRotationMatrix() * R;
+  }
+  world_box(R, &lo, &hi);
+  Eigen::Isometry3d world_from_model = Eigen::Isometry3d::Identity();
+  world_from_model.linear() = R;
+  world_from_model.translation() = Eigen::Vector3d(-0.5 * (lo.x() + hi.x()), -0.5 * (lo.y() + hi.y()), -lo.z());
+  return world_from_model;
+}
+
 SynthResult SynthesizeScene(const Mesh& model, const SynthOptions& in, const fs::path& out_dir) {
   Require(!model.vertices_.empty() && !model.triangles_.empty(), "synth",
           "the model mesh is empty (no vertices or no faces)");
@@ -137,19 +164,10 @@ SynthResult SynthesizeScene(const Mesh& model, const SynthOptions& in, const fs:
   cam.width = o.width;
   cam.height = o.height;
 
-  // Stand the object on the table: its up axis along world z, base at z = 0.
+  // Stand (or lay) the object on the table, base at z = 0.
   Mesh render_model = model;
   if (!render_model.HasVertexNormals()) render_model.ComputeVertexNormals();
-  Eigen::Isometry3d world_from_model = Eigen::Isometry3d::Identity();
-  world_from_model.linear() = UpRotation(o.up_axis);
-  {
-    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e30), hi = -lo;
-    for (const auto& v : model.vertices_) {
-      const Eigen::Vector3d w = world_from_model.linear() * v;
-      lo = lo.cwiseMin(w), hi = hi.cwiseMax(w);
-    }
-    world_from_model.translation() = Eigen::Vector3d(-0.5 * (lo.x() + hi.x()), -0.5 * (lo.y() + hi.y()), -lo.z());
-  }
+  const Eigen::Isometry3d world_from_model = WorldFromModel(model, o);
   const Eigen::Vector3d target = world_from_model * (0.5 * (model.GetMinBound() + model.GetMaxBound()));
   const auto world_from_cams = MakeTrajectory(o.trajectory, target);
   const int n = int(world_from_cams.size());

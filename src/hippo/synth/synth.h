@@ -39,6 +39,13 @@ struct SynthOptions {
   bool table = true;             // textured table plane under the object
   double table_size_m = 1.2;
   std::string up_axis = "z";     // model axis that points up: x y z -x -y -z
+  // How the object rests on the table: "upright" (on its base, `up_axis` up) or "side"
+  // (the up axis laid horizontal: from upright, turned +90° about the longer of its two
+  // horizontal AABB axes, the lower of the two such turns, so that the shorter horizontal
+  // extent becomes the height; the up axis ends along world -y or +x; see WorldFromModel).
+  // A tall object (a bottle, a box on its end) then lies on its broadest side; a flat one
+  // whose up axis is its thin axis (YCB-V scissors, banana, gelatin box) stands on its long edge.
+  std::string pose = "upright";
   int obj_id = 1;
   double depth_scale = 0.1;      // BOP depth unit [mm per PNG count]
   DepthNoiseOptions depth_noise;
@@ -61,6 +68,11 @@ struct SynthResult {
 // into `out_dir`, which appears only when everything was written.
 SynthResult SynthesizeScene(const Mesh& model, const SynthOptions& options,
                             const std::filesystem::path& out_dir);
+
+// Where synth puts the model: up axis and pose as in `options`, centred over the world
+// origin in x and y, lowest point at z = 0 (the table plane). The GT poses are
+// cam_from_world × this.
+Eigen::Isometry3d WorldFromModel(const Mesh& model, const SynthOptions& options);
 
 // The model's bounding-sphere radius about its AABB centre [m].
 double BoundingRadius(const Mesh& mesh);

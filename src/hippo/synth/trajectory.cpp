@@ -9,7 +9,8 @@
 namespace hippo {
 
 HIPPO_ENUM_NAMES(TrajectoryKind, "trajectory", {TrajectoryKind::kLoop16, "loop16"},
-                 {TrajectoryKind::kOrbit, "orbit"}, {TrajectoryKind::kHandheld, "handheld"})
+                 {TrajectoryKind::kOrbit, "orbit"}, {TrajectoryKind::kHandheld, "handheld"},
+                 {TrajectoryKind::kViews, "views"})
 
 void TrajectoryOptions::Check() const {
   Require(num_frames > 0 && num_frames <= 100000, "trajectory", "num_frames must be in [1, 100000]");
@@ -19,6 +20,26 @@ void TrajectoryOptions::Check() const {
           "elevation swing reaches the pole");
   Require(distance_amp >= 0 && distance_amp < 0.9, "trajectory", "distance_amp must be in [0, 0.9)");
   Require(jitter_m >= 0 && jitter_roll_deg >= 0, "trajectory", "jitter must be >= 0");
+  if (kind == TrajectoryKind::kViews) {
+    Require(view_azimuths >= 1 && view_azimuths <= 3600, "trajectory", "views: azimuths must be in [1, 3600]");
+    Require(!view_elevations_deg.empty() && view_elevations_deg.size() <= 1000, "trajectory",
+            "views: give 1 to 1000 elevations");
+    for (double e : view_elevations_deg)
+      Require(std::isfinite(e) && e > -89 && e < 89, "trajectory", "views: elevations must be in (-89, 89) deg");
+  }
+}
+
+int TrajectoryOptions::NumFrames() const {
+  if (kind == TrajectoryKind::kLoop16) return 16;
+  if (kind == TrajectoryKind::kViews) return view_azimuths * int(view_elevations_deg.size());
+  return num_frames;
+}
+
+void ViewAngles(const TrajectoryOptions& o, int k, double* azimuth_deg, double* elevation_deg) {
+  Require(o.kind == TrajectoryKind::kViews && k >= 0 && k < o.NumFrames(), "trajectory",
+          "ViewAngles needs a views trajectory and a frame in range");
+  *azimuth_deg = 360.0 * (k % o.view_azimuths) / o.view_azimuths;
+  *elevation_deg = o.view_elevations_deg[k / o.view_azimuths];
 }
 
 Eigen::Isometry3d LookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target) {
@@ -38,7 +59,8 @@ std::vector<Eigen::Isometry3d> MakeTrajectory(const TrajectoryOptions& o,
   o.Check();
   const double deg = M_PI / 180.0;
   const bool loop = o.kind == TrajectoryKind::kLoop16;
-  const int n = loop ? 16 : o.num_frames;
+  const bool views = o.kind == TrajectoryKind::kViews;
+  const int n = o.NumFrames();
   std::mt19937 rng(o.seed);
   std::normal_distribution<double> gauss(0.0, 1.0);
   // Low-pass (AR(1)) jitter: a hand shakes smoothly, not independently per frame.
@@ -48,9 +70,13 @@ std::vector<Eigen::Isometry3d> MakeTrajectory(const TrajectoryOptions& o,
   std::vector<Eigen::Isometry3d> out;
   for (int k = 0; k < n; ++k) {
     const double phase = double(k) / n;
-    const double az = 2 * M_PI * phase;
+    double az = 2 * M_PI * phase;
     double el = o.elevation_deg * deg, dist = o.distance_m;
-    if (!loop) {
+    if (views) {
+      double az_deg, el_deg;
+      ViewAngles(o, k, &az_deg, &el_deg);
+      az = az_deg * deg, el = el_deg * deg;
+    } else if (!loop) {
       el += o.elevation_amp_deg * deg * std::sin(4 * M_PI * phase);
       dist *= 1 + o.distance_amp * std::sin(2 * M_PI * phase + 0.5);
     }
