@@ -15,10 +15,8 @@ struct CliRun {
 // `with_stderr`: capture stderr with stdout (for error messages), else
 // stdout only (for JSON results). `shell_prefix` runs first in the same shell
 // (e.g. "ulimit -f 100; ").
-inline CliRun Hippo(const std::string& args, bool with_stderr = true,
-                    const std::string& shell_prefix = "") {
-  const std::string cmd = shell_prefix + std::string(HIPPO_CLI_PATH) + " " + args +
-                          (with_stderr ? " 2>&1" : " 2>/dev/null");
+// Runs a shell command line; returns its exit code and stdout.
+inline CliRun RunShell(const std::string& cmd) {
   CliRun r;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;
@@ -28,6 +26,12 @@ inline CliRun Hippo(const std::string& args, bool with_stderr = true,
   const int status = pclose(p);
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
+}
+
+inline CliRun Hippo(const std::string& args, bool with_stderr = true,
+                    const std::string& shell_prefix = "") {
+  return RunShell(shell_prefix + std::string(HIPPO_CLI_PATH) + " " + args +
+                  (with_stderr ? " 2>&1" : " 2>/dev/null"));
 }
 
 }  // namespace hippo::test

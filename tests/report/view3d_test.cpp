@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "../cli_runner.h"
 #include "../test_data.h"
 #include "hippo/report/report.h"
 #include "hippo/synth/procedural.h"
@@ -162,22 +163,9 @@ TEST(View3d, NothingToShowWritesNoView) {
   EXPECT_FALSE(IsFile(dir / "view3d.html"));
 }
 
-struct ShellRun {
-  int code = -1;
-  std::string out;
-};
+using ShellRun = test::CliRun;
 
-ShellRun Shell(const std::string& cmd) {
-  ShellRun r;
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+ShellRun Shell(const std::string& cmd) { return test::RunShell(cmd + " 2>&1"); }
 
 ShellRun Check(const fs::path& report) {
   return Shell("bash " + std::string(HIPPO_SOURCE_DIR) + "/scripts/check_report_3d.sh " +
