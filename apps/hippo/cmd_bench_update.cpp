@@ -17,6 +17,7 @@
 #include "hippo/report/report.h"
 #include "hippo/synth/procedural.h"
 #include "hippo/synth/synth.h"
+#include "hippo/testing/tsdf_baseline.h"
 #include "hippo/track/refiner.h"
 #include "hippo/update/mesh_update.h"
 #include "hippo/util/error.h"
@@ -130,7 +131,7 @@ void AddBenchUpdate(CLI::App* bench) {
   struct Recon {
     std::string mesh, poses = "gt", mode = "carve", save;
     std::vector<int> counts{1, 4, 8, 12, 16};
-    double support = 0.02, radius = 0.003;
+    double support = 0.02, radius = 0.003, tsdf_voxel = 0.002;
     int resolution = 96, weak_band = 4;
   };
   auto r = std::make_shared<Recon>();
@@ -144,6 +145,9 @@ void AddBenchUpdate(CLI::App* bench) {
   rc->add_option("--radius", r->radius, "carve: replace radius [m]")->capture_default_str();
   rc->add_option("--resolution", r->resolution, "re-meshing grid")->capture_default_str();
   rc->add_option("--weak-band", r->weak_band, "carve: prior splat reach [cells]")->capture_default_str();
+  rc->add_option("--tsdf-voxel", r->tsdf_voxel,
+                 "measurement-only baseline: the same masked views fused by Open3D TSDF, this voxel [m] (0: off)")
+      ->capture_default_str();
   rc->add_option("--save", r->save, "write each mesh (PLY, mm) and two views (PNG) here");
   rc->callback([r] {
     TempFolder tmp("bench_recon");
@@ -168,6 +172,9 @@ void AddBenchUpdate(CLI::App* bench) {
     };
     std::vector<std::shared_ptr<const Keyframe>> kfs;
     std::vector<Eigen::Isometry3d> poses{d.cam_from_obj};
+    std::vector<RgbdFrame> views;  // for the TSDF baseline, with their masks and poses
+    std::vector<MaskImage> view_masks;
+    std::vector<Eigen::Isometry3d> view_poses;
     std::unique_ptr<Refiner> refiner;
     if (r->poses == "tracked") refiner = std::make_unique<Refiner>(d.mesh, RefineOptions());
     double keyframe_ms = 0;
@@ -190,6 +197,7 @@ void AddBenchUpdate(CLI::App* bench) {
           rot_err_max = std::max(rot_err_max, err.angle() * 180 / M_PI);
         }
         poses.push_back(pose);
+        if (r->tsdf_voxel > 0) views.push_back(f), view_masks.push_back(mask), view_poses.push_back(pose);
         const auto tk = Clock::now();
         kfs.push_back(std::make_shared<const Keyframe>(MakeKeyframe(f, mask, pose, id, uo)));
         keyframe_ms += MsSince(tk);
@@ -209,6 +217,18 @@ void AddBenchUpdate(CLI::App* bench) {
         if (refiner) refiner = std::make_unique<Refiner>(u.mesh, RefineOptions());
       }
       row["cd_x1e3"] = value;
+      if (r->tsdf_voxel > 0) {
+        // The same views and poses, measurements only (no prior, nothing
+        // where no view looked).
+        const auto tt = Clock::now();
+        const Mesh fused = FuseViewsTsdf(views, view_masks, view_poses, r->tsdf_voxel);
+        row["tsdf_ms"] = MsSince(tt);
+        if (!fused.triangles_.empty()) {
+          const double base = cd(fused);
+          row["tsdf_cd_x1e3"] = base;
+          row["ratio_to_tsdf"] = value / base;
+        }
+      }
       if (!r->save.empty()) {
         const Mesh& m = count > 1 && !last.triangles_.empty() ? last : d.mesh;
         fs::create_directories(r->save);

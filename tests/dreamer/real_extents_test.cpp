@@ -50,7 +50,7 @@ TEST(RealFrameDream, ExtentsWithinTenPercentOnTheModelsOwnAxes) {
   }
 }
 
-TEST(RealFrameDream, MugExtentsBesideItsHiddenHandle) {
+TEST(RealFrameDream, MugExtentsBesideItsLostHandle) {
   HIPPO_REQUIRE_SHARED("ycbv_real");
   HIPPO_REQUIRE_SHARED("ycbv_models");
   const Scene scene = Scene::Open(test::SharedData() / "ycbv_real");
