@@ -132,7 +132,7 @@ void AddBenchUpdate(CLI::App* bench) {
     std::string mesh, poses = "gt", mode = "carve", save;
     std::vector<int> counts{1, 4, 8, 12, 16};
     double support = 0.02, radius = 0.003, tsdf_voxel = 0.002;
-    int resolution = 96, weak_band = 4;
+    int resolution = 96, weak_band = 4, far_carve_views = UpdateOptions().far_carve_views;
   };
   auto r = std::make_shared<Recon>();
   auto* rc = bench->add_subcommand("recon", "Chamfer distance after 1/4/8/12/16 loop16 frames (paper Table II)");
@@ -145,6 +145,9 @@ void AddBenchUpdate(CLI::App* bench) {
   rc->add_option("--radius", r->radius, "carve: replace radius [m]")->capture_default_str();
   rc->add_option("--resolution", r->resolution, "re-meshing grid")->capture_default_str();
   rc->add_option("--weak-band", r->weak_band, "carve: prior splat reach [cells]")->capture_default_str();
+  rc->add_option("--far-carve-views", r->far_carve_views,
+                 "carve: prior points far from measurements go when this many keyframes saw them free (0: never)")
+      ->capture_default_str();
   rc->add_option("--tsdf-voxel", r->tsdf_voxel,
                  "measurement-only baseline: the same masked views fused by Open3D TSDF, this voxel [m] (0: off)")
       ->capture_default_str();
@@ -166,6 +169,7 @@ void AddBenchUpdate(CLI::App* bench) {
     uo.replace_radius_m = r->radius;
     uo.meshing.resolution = r->resolution;
     uo.meshing.weak_band = r->weak_band;
+    uo.far_carve_views = r->far_carve_views;
     const auto& gt0 = l.scene.gt().at(0)[0].cam_from_model;
     auto cd = [&](const Mesh& m) {
       return CompareMeshes(TransformedCopy(m, GtFromPred(gt0, d.cam_from_obj)), l.model).chamfer_x1e3;

@@ -196,6 +196,46 @@ TEST(MeshUpdate, FpsCapsTheMeasuredPoints) {
   EXPECT_LT(dist[dist.size() / 2], 0.0015);
 }
 
+// A fin of prior points 6 cm off the box's side, in space every loop16 view
+// sees to be empty (beyond carve_support_m of any measurement): two views
+// that saw it free carve it; with far carving off, or one view only, it stays.
+TEST(MeshUpdate, FarPriorFinInSeenFreeSpaceIsCarved) {
+  const test::SceneFrame& s = test::DemoLoop16();
+  const Scene scene = Scene::Open(s.dir);
+  const DreamerResult d = Dream(s.frame, s.mask, DreamerOptions());
+  ASSERT_TRUE(d.ok());
+  PointCloud prior = d.prior;
+  prior.Transform(d.cam_from_obj.inverse().matrix());
+  // The fin: a 2 x 4 cm square of points beside the box, along the object
+  // frame's x beyond the box's extent.
+  const Eigen::Vector3d lo = prior.GetMinBound(), hi = prior.GetMaxBound();
+  const size_t n_box = prior.points_.size();
+  for (int a = 0; a < 20; ++a)
+    for (int b = 0; b < 40; ++b) {
+      prior.points_.push_back({hi.x() + 0.06, 0.5 * (lo.y() + hi.y()) - 0.01 + 0.001 * a,
+                               0.5 * (lo.z() + hi.z()) - 0.02 + 0.001 * b});
+      prior.normals_.push_back(Eigen::Vector3d::UnitX());
+      prior.colors_.push_back(Eigen::Vector3d::Constant(0.5));
+    }
+  const auto fin_kept = [&](int far_views, int keyframes) {
+    UpdateOptions o;
+    o.far_carve_views = far_views;
+    std::vector<std::shared_ptr<const Keyframe>> kfs;
+    for (int id = 0; id < keyframes; ++id)
+      kfs.push_back(std::make_shared<const Keyframe>(MakeKeyframe(
+          scene.LoadFrame(id * 4), scene.LoadMask(id * 4, 0), GtRelative(scene, id * 4, d.cam_from_obj), id, o)));
+    const UpdateResult u = UpdateMesh(prior, kfs, o);
+    EXPECT_TRUE(u.ok());
+    int kept = 0;
+    for (const auto& p : u.cloud.points_) kept += p.x() > hi.x() + 0.05;
+    return kept;
+  };
+  ASSERT_GT(n_box, 1000u);
+  EXPECT_EQ(fin_kept(0, 4), 800) << "far carving off keeps the whole fin";
+  EXPECT_EQ(fin_kept(2, 4), 0) << "four views around the box all see the fin's space empty";
+  EXPECT_EQ(fin_kept(2, 1), 800) << "one view is not enough";
+}
+
 TEST(MeshUpdate, NoPointsIsAStatus) {
   PointCloud prior;
   prior.points_ = {Eigen::Vector3d::Zero()};

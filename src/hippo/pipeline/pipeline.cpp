@@ -44,6 +44,7 @@ nlohmann::json PipelineOptions::ToJson() const {
         {"stride", update.stride},
         {"replace_radius_m", update.replace_radius_m},
         {"free_space_tol_m", update.free_space_tol_m},
+        {"far_carve_views", update.far_carve_views},
         {"mesh_resolution", update.meshing.resolution},
         {"swap_after_frames", swap_after_frames},
         {"threads", update_threads}}}};

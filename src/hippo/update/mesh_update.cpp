@@ -29,6 +29,7 @@ void UpdateOptions::Check() const {
   Require(replace_radius_m >= 0 && replace_radius_m < 0.1, "update", "replace_radius_m must be in [0, 0.1)");
   Require(free_space_tol_m > 0, "update", "free_space_tol_m must be > 0");
   Require(carve_support_m >= 0, "update", "carve_support_m must be >= 0");
+  Require(far_carve_views >= 0, "update", "far_carve_views must be >= 0");
   meshing.Check();
 }
 
@@ -128,9 +129,14 @@ UpdateResult UpdateMesh(const PointCloud& prior, const std::vector<std::shared_p
       tree.knnSearch(prior.points_[i].data(), 1, &idx, &d2);
       if (d2 < r2) continue;
       bool free = false;
-      if (o.free_space && d2 < support2)
+      if (o.free_space && d2 < support2) {
         for (const auto& kf : keyframes)
           if ((free = InFreeSpace(prior.points_[i], *kf, o.free_space_tol_m))) break;
+      } else if (o.free_space && o.far_carve_views > 0) {
+        int views = 0;
+        for (const auto& kf : keyframes)
+          if (InFreeSpace(prior.points_[i], *kf, o.free_space_tol_m) && (free = ++views >= o.far_carve_views)) break;
+      }
       if (free) continue;
       Append(&out, prior, i);
       ++r.prior_kept;

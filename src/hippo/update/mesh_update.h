@@ -45,6 +45,14 @@ struct UpdateOptions {
   bool free_space = true;
   double free_space_tol_m = 0.01;
   double carve_support_m = 0.02;
+  // Farther than carve_support_m from every measurement, a prior point goes
+  // when at least this many keyframes saw it in free space (0: never). A
+  // fin of the prior sticking out into seen space (a mirrored spout or
+  // handle) is then carved, while one pose error alone carves nothing.
+  // 2: chosen on the even-id half of `bench recon` (GT poses, 16 frames: the
+  // YCB-V mug 6.73 → 6.50, the others within 1 %); held out, LINEMOD 5
+  // (watering can) 36.0 → 6.9, the others unchanged.
+  int far_carve_views = 2;
   MeshingOptions meshing;           // re-meshing of the updated cloud
   UpdateOptions() { meshing.resolution = 96; }
   void Check() const;
