@@ -129,6 +129,13 @@ TEST(FarthestPointSample, EdgeCases) {
   }
 }
 
+// The dreamer's complete cloud in its object frame: what UpdateMesh takes.
+PointCloud PriorInObjectFrame(const DreamerResult& d) {
+  PointCloud prior = d.prior;
+  prior.Transform(d.cam_from_obj.inverse().matrix());
+  return prior;
+}
+
 // Keyframe k of a loop16 scene in the dreamer's object frame (GT relative pose).
 Eigen::Isometry3d GtRelative(const Scene& s, int k, const Eigen::Isometry3d& cam0_from_obj) {
   return s.gt().at(k)[0].cam_from_model * s.gt().at(0)[0].cam_from_model.inverse() * cam0_from_obj;
@@ -141,8 +148,7 @@ TEST(MeshUpdate, ChamferDoesNotGrowWithFrames) {
   const Scene scene = Scene::Open(s.dir);
   const DreamerResult d = Dream(s.frame, s.mask, DreamerOptions());
   ASSERT_TRUE(d.ok()) << d.message;
-  PointCloud prior = d.prior;
-  prior.Transform(d.cam_from_obj.inverse().matrix());
+  PointCloud prior = PriorInObjectFrame(d);
   for (ReplaceMode mode : {ReplaceMode::kCarve, ReplaceMode::kNearest}) {
     UpdateOptions o;
     o.mode = mode;
@@ -171,9 +177,8 @@ TEST(MeshUpdate, FpsCapsTheMeasuredPoints) {
   const test::SceneFrame& s = test::DemoLoop16();
   const Scene scene = Scene::Open(s.dir);
   const DreamerResult d = Dream(s.frame, s.mask, DreamerOptions());
-  ASSERT_TRUE(d.ok());
-  PointCloud prior = d.prior;
-  prior.Transform(d.cam_from_obj.inverse().matrix());
+  ASSERT_TRUE(d.ok()) << d.message;
+  PointCloud prior = PriorInObjectFrame(d);
   UpdateOptions o;
   o.stride = 1;
   o.max_points = 2000;
@@ -203,9 +208,8 @@ TEST(MeshUpdate, FarPriorFinInSeenFreeSpaceIsCarved) {
   const test::SceneFrame& s = test::DemoLoop16();
   const Scene scene = Scene::Open(s.dir);
   const DreamerResult d = Dream(s.frame, s.mask, DreamerOptions());
-  ASSERT_TRUE(d.ok());
-  PointCloud prior = d.prior;
-  prior.Transform(d.cam_from_obj.inverse().matrix());
+  ASSERT_TRUE(d.ok()) << d.message;
+  PointCloud prior = PriorInObjectFrame(d);
   // The fin: a 2 x 4 cm square of points beside the box, along the object
   // frame's x beyond the box's extent.
   const Eigen::Vector3d lo = prior.GetMinBound(), hi = prior.GetMaxBound();
