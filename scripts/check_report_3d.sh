@@ -12,12 +12,13 @@
 #
 # Usage: scripts/check_report_3d.sh REPORT_DIR OUT.png [--header 64] [--min-colours 64]
 #        [--min-percent 0.5] [--size 1000,700]
-# Exit 0: drawn; 1: blank or no page; 2: cannot check (no chromium, bad usage).
+# Exit 0: drawn; 1: blank or no page; 2: cannot check (no chromium, a chromium
+# that gives no WebGL on this machine, bad usage).
 # $CHROMIUM overrides the browser.
 set -euo pipefail
 
 usage() {
-  sed -n '13,16p' "$0" | sed 's/^# \{0,1\}//' >&2
+  sed -n '13,17p' "$0" | sed 's/^# \{0,1\}//' >&2
   exit 2
 }
 (($# >= 2)) || usage
@@ -61,9 +62,28 @@ flags=(
 )
 # Chromium's sandbox refuses to run as root (CI).
 [[ $(id -u) -ne 0 ]] || flags+=(--no-sandbox)
-rm -f "$out"
 log="$profile/chromium.log"
-url=$(/usr/bin/python3 -c 'import pathlib, sys; print(pathlib.Path(sys.argv[1]).as_uri())' "$page")
+as_uri() { /usr/bin/python3 -c 'import pathlib, sys; print(pathlib.Path(sys.argv[1]).as_uri())' "$1"; }
+
+# The canary: a page that only clears a WebGL canvas to pure red. If this
+# chromium cannot draw that here (no SwiftShader, a blocked GPU process), the
+# machine cannot check a 3D view at all: exit 2, not a failed report.
+canary="$profile/canary.html"
+cat >"$canary" <<'HTML'
+<!doctype html><html><body style="margin:0;background:#fff"><canvas id="c" width="64" height="64"></canvas>
+<script>var gl = document.getElementById('c').getContext('webgl', {preserveDrawingBuffer: true});
+if (gl) { gl.clearColor(1, 0, 0, 1); gl.clear(gl.COLOR_BUFFER_BIT); }</script></body></html>
+HTML
+canary_png="$profile/canary.png"
+if ! timeout 120 "$browser" "${flags[@]/--screenshot=*/--screenshot=$canary_png}" "$(as_uri "$canary")" >"$log" 2>&1 ||
+    ! /usr/bin/python3 -c 'import sys; from PIL import Image; sys.exit(Image.open(sys.argv[1]).convert("RGB").getpixel((32, 32)) != (255, 0, 0))' "$canary_png" 2>/dev/null; then
+  tail -n 5 "$log" >&2
+  echo "check_report_3d: cannot check: this chromium draws no WebGL canvas here" >&2
+  exit 2
+fi
+
+rm -f "$out"
+url=$(as_uri "$page")
 if ! timeout 120 "$browser" "${flags[@]}" "$url" >"$log" 2>&1 || [[ ! -s $out ]]; then
   tail -n 20 "$log" >&2
   echo "check_report_3d: FAILED: chromium wrote no screenshot $out" >&2

@@ -184,6 +184,8 @@ TEST(View3d, ChromiumDrawsTheViewAndTheCheckFailsOnBrokenData) {
   const fs::path dir = test::TempDir("view3d_chromium");
   WriteReport(dir, f.in);
   const ShellRun good = Check(dir);
+  if (good.code == 2 && Contains(good.out, "draws no WebGL"))
+    GTEST_SKIP() << "this machine's chromium gives no WebGL, so no 3D view can be checked: " << good.out;
   EXPECT_EQ(good.code, 0) << good.out;
   EXPECT_TRUE(Contains(good.out, "check_report_3d: ok")) << good.out;
 
