@@ -20,6 +20,7 @@
 #include "hippo/testing/tsdf_baseline.h"
 #include "hippo/track/refiner.h"
 #include "hippo/update/mesh_update.h"
+#include "hippo/update/update_gate.h"
 #include "hippo/util/error.h"
 #include "hippo/util/files.h"
 #include "hippo/util/stats.h"
@@ -133,6 +134,7 @@ void AddBenchUpdate(CLI::App* bench) {
     std::vector<int> counts{1, 4, 8, 12, 16};
     double support = 0.02, radius = 0.003, tsdf_voxel = 0.002;
     int resolution = 96, weak_band = 4, far_carve_views = UpdateOptions().far_carve_views;
+    bool gate = GateOptions().enabled;
   };
   auto r = std::make_shared<Recon>();
   auto* rc = bench->add_subcommand("recon", "Chamfer distance after 1/4/8/12/16 loop16 frames (paper Table II)");
@@ -148,6 +150,8 @@ void AddBenchUpdate(CLI::App* bench) {
   rc->add_option("--far-carve-views", r->far_carve_views,
                  "carve: prior points far from measurements go when this many keyframes saw them free (0: never)")
       ->capture_default_str();
+  rc->add_flag("--gate,!--no-gate", r->gate,
+               "quality gate: keep the previous mesh when an update explains the recent keyframes' depth worse");
   rc->add_option("--tsdf-voxel", r->tsdf_voxel,
                  "measurement-only baseline: the same masked views fused by Open3D TSDF, this voxel [m] (0: off)")
       ->capture_default_str();
@@ -213,12 +217,20 @@ void AddBenchUpdate(CLI::App* bench) {
         const UpdateResult u = UpdateMesh(prior, kfs, uo);
         row["update_ms"] = MsSince(tu);
         ms += keyframe_ms + MsSince(tu);
-        if (u.ok()) value = cd(u.mesh);
-        last = u.mesh;
+        GateOptions go;
+        go.enabled = r->gate;
+        const Mesh& current = last.triangles_.empty() ? d.mesh : last;
+        const auto tg = Clock::now();
+        const GateResult g = u.ok() ? GateUpdate(current, u.mesh, kfs, go) : GateResult();
+        row["gate_ms"] = MsSince(tg);
+        row["gate"] = {{"current", g.current}, {"candidate", g.candidate}, {"accepted", g.accepted}};
+        const bool take = u.ok() && g.accepted;
+        value = cd(take ? u.mesh : current);
+        if (take) last = u.mesh;
         row["ok"] = u.ok();
         row["measured_points"] = u.measured_points;
         row["prior_kept"] = u.prior_kept;
-        if (refiner) refiner = std::make_unique<Refiner>(u.mesh, RefineOptions());
+        if (refiner && take) refiner = std::make_unique<Refiner>(u.mesh, RefineOptions());
       }
       row["cd_x1e3"] = value;
       if (r->tsdf_voxel > 0) {

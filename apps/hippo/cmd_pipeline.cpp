@@ -139,6 +139,8 @@ void AddTrack(CLI::App& app) {
   cmd->add_option("--update-mode", a->mode, "nearest (paper) | carve")
       ->check(CLI::IsMember({"nearest", "carve"}));
   cmd->add_flag("--no-update", a->no_update, "keep the dreamer's mesh");
+  cmd->add_flag("!--no-gate", a->o.pipeline.gate.enabled,
+                "swap in every update, also one that explains the recent keyframes' depth worse than the mesh in use");
   cmd->add_option("--threads", a->o.pipeline.tracker.threads,
                   "tracker threads per frame (0: one or all, whichever has cost less lately)")
       ->capture_default_str();

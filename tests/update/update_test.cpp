@@ -9,6 +9,7 @@
 #include "hippo/dreamer/dreamer.h"
 #include "hippo/update/fps.h"
 #include "hippo/update/mesh_update.h"
+#include "hippo/update/update_gate.h"
 #include "hippo/update/viewpoint_sphere.h"
 
 namespace hippo {
@@ -238,6 +239,47 @@ TEST(MeshUpdate, FarPriorFinInSeenFreeSpaceIsCarved) {
   EXPECT_EQ(fin_kept(0, 4), 800) << "far carving off keeps the whole fin";
   EXPECT_EQ(fin_kept(2, 4), 0) << "four views around the box all see the fin's space empty";
   EXPECT_EQ(fin_kept(2, 1), 800) << "one view is not enough";
+}
+
+// The gate: the same mesh always passes; the same mesh without its top (a
+// lid lost, as the tomato soup can's was) explains the views from above
+// worse and is kept out.
+TEST(UpdateGate, KeepsOutAnUpdateThatLosesSeenSurface) {
+  const test::SceneFrame& s = test::DemoLoop16();
+  const Scene scene = Scene::Open(s.dir);
+  const DreamerResult d = Dream(s.frame, s.mask, DreamerOptions());
+  ASSERT_TRUE(d.ok());
+  UpdateOptions o;
+  std::vector<std::shared_ptr<const Keyframe>> kfs;
+  for (int id = 0; id < 16; id += 2)
+    kfs.push_back(std::make_shared<const Keyframe>(MakeKeyframe(
+        scene.LoadFrame(id), scene.LoadMask(id, 0), GtRelative(scene, id, d.cam_from_obj), id, o)));
+  const UpdateResult u = UpdateMesh(PriorInObjectFrame(d), kfs, o);
+  ASSERT_TRUE(u.ok());
+  const GateOptions go;
+  const GateResult same = GateUpdate(u.mesh, u.mesh, kfs, go);
+  EXPECT_TRUE(same.accepted);
+  EXPECT_GT(same.current, 0.9) << "the update explains its own keyframes";
+  EXPECT_EQ(same.current, same.candidate);
+  // Cut the top: drop triangles whose vertices lie in the highest 15 % along
+  // the camera's up direction (object frame).
+  const Eigen::Vector3d up = -(d.cam_from_obj.linear().transpose() * Eigen::Vector3d::UnitY());
+  double lo = 1e9, hi = -1e9;
+  for (const auto& v : u.mesh.vertices_) lo = std::min(lo, v.dot(up)), hi = std::max(hi, v.dot(up));
+  Mesh open = u.mesh;
+  open.triangles_.clear();
+  for (const auto& t : u.mesh.triangles_) {
+    bool top = false;
+    for (int k = 0; k < 3; ++k) top |= u.mesh.vertices_[t[k]].dot(up) > hi - 0.15 * (hi - lo);
+    if (!top) open.triangles_.push_back(t);
+  }
+  ASSERT_LT(open.triangles_.size(), u.mesh.triangles_.size());
+  const GateResult cut = GateUpdate(u.mesh, open, kfs, go);
+  std::cout << "[ measured ] explained: update " << cut.current << ", without its top " << cut.candidate << "\n";
+  EXPECT_FALSE(cut.accepted);
+  GateOptions off;
+  off.enabled = false;
+  EXPECT_TRUE(GateUpdate(u.mesh, open, kfs, off).accepted);
 }
 
 TEST(MeshUpdate, NoPointsIsAStatus) {

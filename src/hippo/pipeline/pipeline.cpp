@@ -10,6 +10,7 @@
 namespace hippo {
 
 void PipelineOptions::Check() const {
+  gate.Check();
   dreamer.Check();
   tracker.Check();
   viewpoints.Check();
@@ -47,7 +48,9 @@ nlohmann::json PipelineOptions::ToJson() const {
         {"far_carve_views", update.far_carve_views},
         {"mesh_resolution", update.meshing.resolution},
         {"swap_after_frames", swap_after_frames},
-        {"threads", update_threads}}}};
+        {"threads", update_threads},
+        {"gate", gate.enabled},
+        {"gate_tolerance", gate.tolerance}}}};
 }
 
 Pipeline::Pipeline(const PipelineOptions& options)
@@ -96,7 +99,8 @@ void Pipeline::StartJob() {
   const UpdateOptions uo = options_.update;
   const RefineOptions ro = options_.tracker.refine;
   const int threads = options_.update_threads;
-  job_->done = std::async(std::launch::async, [job, raw, done, mesh, prior, uo, ro, threads] {
+  const GateOptions go = options_.gate;
+  job_->done = std::async(std::launch::async, [job, raw, done, mesh, prior, uo, ro, threads, go] {
     if (threads > 0) omp_set_num_threads(threads);  // this thread's OpenMP teams only
     for (const RawKeyframe& k : *raw) {
       const MaskImage mask =
@@ -106,7 +110,8 @@ void Pipeline::StartJob() {
     }
     job->keyframes = *done;
     job->result = UpdateMesh(*prior, job->keyframes, uo);
-    if (job->result.ok())
+    if (job->result.ok()) job->gate = GateUpdate(*mesh, job->result.mesh, job->keyframes, go);
+    if (job->result.ok() && job->gate.accepted)
       job->refiner = std::make_shared<const Refiner>(job->result.mesh, ro, job->result.vertex_confidence);
   });
 }
@@ -116,7 +121,9 @@ void Pipeline::SwapIn(double* wait_ms) {
   job_->done.get();
   if (wait_ms) *wait_ms += MsSince(t);
   keyframes_ = std::move(job_->keyframes);
-  if (job_->result.ok()) {
+  if (job_->result.ok() && !job_->gate.accepted)
+    gated_.push_back({job_->started_frame, next_frame_, job_->gate});
+  if (job_->result.ok() && job_->gate.accepted) {
     tracker_->SwapRefiner(job_->refiner);
     MeshVersion v;
     v.version = int(versions_.size());

@@ -14,6 +14,7 @@
 #include "hippo/dreamer/dreamer.h"
 #include "hippo/track/tracker.h"
 #include "hippo/update/mesh_update.h"
+#include "hippo/update/update_gate.h"
 #include "hippo/update/viewpoint_sphere.h"
 
 namespace hippo {
@@ -35,6 +36,9 @@ struct PipelineOptions {
   // whose fine-grained loops stall whenever a core is taken (issue 20's
   // load bench); 0 = all of OpenMP's.
   int update_threads = 1;
+  // An update is swapped in only when it explains the recent keyframes'
+  // depth about as well as the mesh in use (update/update_gate.h).
+  GateOptions gate;
   void Check() const;
   nlohmann::json ToJson() const;
 };
@@ -90,6 +94,12 @@ class Pipeline {
   bool started() const { return tracker_ != nullptr; }
   std::shared_ptr<const Mesh> mesh() const { return versions_.empty() ? nullptr : versions_.back().mesh; }
   const std::vector<MeshVersion>& versions() const { return versions_; }
+  // Updates the gate kept out (their stats; the tracker kept its mesh).
+  struct GatedUpdate {
+    int started_frame = 0, gated_frame = 0;
+    GateResult gate;
+  };
+  const std::vector<GatedUpdate>& gated() const { return gated_; }
   const PointCloud& prior() const { return prior_obj_; }  // object frame
   const PipelineOptions& options() const { return options_; }
   int frames() const { return next_frame_; }
@@ -107,6 +117,7 @@ class Pipeline {
     // Filled by the worker:
     std::vector<std::shared_ptr<const Keyframe>> keyframes;
     UpdateResult result;
+    GateResult gate;
     std::shared_ptr<const Refiner> refiner;
   };
   void StartJob();
@@ -121,6 +132,7 @@ class Pipeline {
   std::vector<RawKeyframe> pending_;
   std::unique_ptr<Job> job_;
   std::vector<MeshVersion> versions_;
+  std::vector<GatedUpdate> gated_;
   int next_frame_ = 0;
   FrameResult first_;
 };

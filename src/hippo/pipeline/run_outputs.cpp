@@ -80,11 +80,15 @@ nlohmann::json WriteRunOutputs(const std::filesystem::path& dir, const Scene& sc
   nlohmann::json s = {{"status", ToString(run.status)}, {"message", run.message}, {"start_im_id", run.start_im_id},
                       {"frames", run.frames.size()}, {"frames_with_pose", tracked}, {"frames_lost", lost},
                       {"frames_unreadable", run.unreadable}, {"frames_skipped", run.skipped},
+                      {"updates_gated", run.gated.size()},
                       {"keyframes", keyframes}, {"mesh_updates", int(run.versions.size()) - 1},
                       {"track_ms_median", med}, {"track_fps", med > 0 ? 1000 / med : 0},
                       {"wait_ms_total", std::accumulate(wait_ms.begin(), wait_ms.end(), 0.0)},
                       {"first_mesh_ms", run.dream.timings_ms.count("total") ? run.dream.timings_ms.at("total") : 0.0},
                       {"peak_rss_mib", PeakRssMiB()}};
+  for (const auto& g : run.gated)
+    s["gated_updates"].push_back({{"started_frame_index", g.started_frame}, {"gated_frame_index", g.gated_frame},
+                                  {"explained_current", g.gate.current}, {"explained_candidate", g.gate.candidate}});
   if (!run.dream_attempts.empty()) s["dream_attempts"] = run.dream_attempts;
   if (!run.dream.warnings.empty()) s["dreamer_warnings"] = run.dream.warnings;
   std::vector<FramePoseError> errors;

@@ -215,6 +215,7 @@ RunSceneResult SceneRunner::Finish() {
   pipe_.Finish();
   RunSceneResult res = std::move(res_);
   res.versions = pipe_.versions();
+  res.gated = pipe_.gated();
   if (!pipe_.started()) {
     if (res.status != RunStatus::kPriorFailed) {
       res.status = res.dream_attempts.empty() ? RunStatus::kObjectNeverSeen : RunStatus::kDreamFailed;

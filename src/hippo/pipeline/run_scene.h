@@ -111,6 +111,7 @@ struct RunSceneResult {
   std::vector<SceneFrameRecord> frames;
   std::vector<PoseResult> poses;  // BOP results, frames with a pose
   std::vector<MeshVersion> versions;
+  std::vector<Pipeline::GatedUpdate> gated;  // updates the quality gate kept out
 };
 
 struct RunSceneCallbacks {
