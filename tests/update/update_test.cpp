@@ -142,6 +142,13 @@ Eigen::Isometry3d GtRelative(const Scene& s, int k, const Eigen::Isometry3d& cam
   return s.gt().at(k)[0].cam_from_model * s.gt().at(0)[0].cam_from_model.inverse() * cam0_from_obj;
 }
 
+// Loop16 image `id` as a keyframe at its GT pose in the dreamer's frame.
+std::shared_ptr<const Keyframe> GtKeyframe(const Scene& scene, int id, const DreamerResult& d, const UpdateOptions& o,
+                                           int frame_index) {
+  return std::make_shared<const Keyframe>(MakeKeyframe(scene.LoadFrame(id), scene.LoadMask(id, 0),
+                                                       GtRelative(scene, id, d.cam_from_obj), frame_index, o));
+}
+
 // Paper Table II protocol on one object: the Chamfer distance must not grow as
 // frames are added, and 16 frames must beat the single-frame prior clearly.
 TEST(MeshUpdate, ChamferDoesNotGrowWithFrames) {
@@ -159,8 +166,7 @@ TEST(MeshUpdate, ChamferDoesNotGrowWithFrames) {
     for (int count : {4, 8, 12, 16}) {
       while (int(kfs.size()) < count) {
         const int id = int(kfs.size());
-        kfs.push_back(std::make_shared<const Keyframe>(MakeKeyframe(
-            scene.LoadFrame(id), scene.LoadMask(id, 0), GtRelative(scene, id, d.cam_from_obj), id, o)));
+        kfs.push_back(GtKeyframe(scene, id, d, o, id));
       }
       const UpdateResult u = UpdateMesh(prior, kfs, o);
       ASSERT_TRUE(u.ok()) << ToString(u.status);
@@ -184,8 +190,7 @@ TEST(MeshUpdate, FpsCapsTheMeasuredPoints) {
   o.stride = 1;
   o.max_points = 2000;
   std::vector<std::shared_ptr<const Keyframe>> kfs;
-  for (int id : {0, 4}) kfs.push_back(std::make_shared<const Keyframe>(MakeKeyframe(
-      scene.LoadFrame(id), scene.LoadMask(id, 0), GtRelative(scene, id, d.cam_from_obj), id, o)));
+  for (int id : {0, 4}) kfs.push_back(GtKeyframe(scene, id, d, o, id));
   const UpdateResult u = UpdateMesh(prior, kfs, o);
   ASSERT_TRUE(u.ok());
   EXPECT_GT(u.measured_points, 2000u);
@@ -226,9 +231,7 @@ TEST(MeshUpdate, FarPriorFinInSeenFreeSpaceIsCarved) {
     UpdateOptions o;
     o.far_carve_views = far_views;
     std::vector<std::shared_ptr<const Keyframe>> kfs;
-    for (int id = 0; id < keyframes; ++id)
-      kfs.push_back(std::make_shared<const Keyframe>(MakeKeyframe(
-          scene.LoadFrame(id * 4), scene.LoadMask(id * 4, 0), GtRelative(scene, id * 4, d.cam_from_obj), id, o)));
+    for (int id = 0; id < keyframes; ++id) kfs.push_back(GtKeyframe(scene, id * 4, d, o, id));
     const UpdateResult u = UpdateMesh(prior, kfs, o);
     EXPECT_TRUE(u.ok());
     int kept = 0;
@@ -251,9 +254,7 @@ TEST(UpdateGate, KeepsOutAnUpdateThatLosesSeenSurface) {
   ASSERT_TRUE(d.ok());
   UpdateOptions o;
   std::vector<std::shared_ptr<const Keyframe>> kfs;
-  for (int id = 0; id < 16; id += 2)
-    kfs.push_back(std::make_shared<const Keyframe>(MakeKeyframe(
-        scene.LoadFrame(id), scene.LoadMask(id, 0), GtRelative(scene, id, d.cam_from_obj), id, o)));
+  for (int id = 0; id < 16; id += 2) kfs.push_back(GtKeyframe(scene, id, d, o, id));
   const UpdateResult u = UpdateMesh(PriorInObjectFrame(d), kfs, o);
   ASSERT_TRUE(u.ok());
   const GateOptions go;
