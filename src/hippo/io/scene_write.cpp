@@ -7,6 +7,7 @@
 #include "hippo/io/scene.h"
 #include "hippo/util/error.h"
 #include "hippo/util/files.h"
+#include "hippo/util/json_file.h"
 
 namespace hippo {
 
@@ -26,12 +27,13 @@ Image<uint16_t> Rescaled(const Image<uint16_t>& raw, double from_mm, double to_m
   return out;
 }
 
-std::string Matrix4Text(const Eigen::Isometry3d& T) {
+// Rows of full-precision numbers (cam_K.txt, annotated_poses/*.txt).
+std::string MatrixText(const Eigen::MatrixXd& m) {
   std::string s;
-  char buf[64];
-  for (int r = 0; r < 4; ++r) {
-    for (int c = 0; c < 4; ++c) {
-      std::snprintf(buf, sizeof buf, "%.17g%s", T.matrix()(r, c), c < 3 ? " " : "\n");
+  char buf[32];
+  for (int r = 0; r < m.rows(); ++r) {
+    for (int c = 0; c < m.cols(); ++c) {
+      std::snprintf(buf, sizeof buf, "%.17g%s", m(r, c), c + 1 < m.cols() ? " " : "\n");
       s += buf;
     }
   }
@@ -86,7 +88,7 @@ void WriteSceneAs(const Scene& scene, const std::vector<int>& im_ids, int obj_id
       if (k) {
         fs::create_directories(dir / "annotated_poses");
         WriteFileAtomic(dir / "annotated_poses" / (name + ".txt"),
-                        Matrix4Text(scene.gt().at(im)[size_t(*k)].cam_from_model));
+                        MatrixText(scene.gt().at(im)[size_t(*k)].cam_from_model.matrix()));
       }
     }
     if (mask && !mask_dir.empty()) {
@@ -94,21 +96,17 @@ void WriteSceneAs(const Scene& scene, const std::vector<int>& im_ids, int obj_id
       WritePng(mask_dir / BopImageName(layout == SceneLayout::kBop ? im : int(n)), *mask);
     }
   }
-  char line[160];
   if (layout == SceneLayout::kBop) {
     WriteSceneCamera(dir / "scene_camera.json", cameras);
     if (!gt.empty()) WriteSceneGt(dir / "scene_gt.json", gt);
   } else if (layout == SceneLayout::kFoundationPose) {
-    std::snprintf(line, sizeof line, "%.17g %.17g %.17g\n%.17g %.17g %.17g\n%.17g %.17g %.17g\n", K0(0, 0),
-                  K0(0, 1), K0(0, 2), K0(1, 0), K0(1, 1), K0(1, 2), K0(2, 0), K0(2, 1), K0(2, 2));
-    WriteFileAtomic(dir / "cam_K.txt", line);
+    WriteFileAtomic(dir / "cam_K.txt", MatrixText(K0));
   } else {
     WriteFileAtomic(dir / "rgb.txt", rgb_list);
     WriteFileAtomic(dir / "depth.txt", depth_list);
     // Not part of TUM: the intrinsics for --camera (TUM's own default is 525/319.5).
-    std::snprintf(line, sizeof line, "{\"fx\": %.17g, \"fy\": %.17g, \"cx\": %.17g, \"cy\": %.17g, \"depth_scale\": 0.2}\n",
-                  K0(0, 0), K0(1, 1), K0(0, 2), K0(1, 2));
-    WriteFileAtomic(dir / "camera.json", line);
+    WriteJsonFile(dir / "camera.json",
+                  {{"fx", K0(0, 0)}, {"fy", K0(1, 1)}, {"cx", K0(0, 2)}, {"cy", K0(1, 2)}, {"depth_scale", 0.2}});
   }
 }
 
