@@ -153,16 +153,9 @@ Scene Scene::Open(const fs::path& dir, const SceneOptions& options) {
     s.scene_id_ = 0;  // a folder not named by its id (e.g. ycbv_real) is scene 0
   }
   if (s.layout_ == SceneLayout::kBop) {
-    s.cameras_ = ReadSceneCamera(dir / "scene_camera.json");
     if (IsFile(dir / "scene_gt.json")) s.gt_ = ReadSceneGt(dir / "scene_gt.json");
     if (IsFile(dir / "scene_gt_info.json")) s.gt_info_ = ReadSceneGtInfo(dir / "scene_gt_info.json");
-    if (!options.camera_file.empty()) {
-      const BopCamera c = ReadCameraFile(options.camera_file, 1.0);
-      for (auto& [id, cam] : s.cameras_) cam = c;
-    }
-    return s;
-  }
-  if (s.layout_ == SceneLayout::kFoundationPose) {
+  } else if (s.layout_ == SceneLayout::kFoundationPose) {
     const std::vector<double> K = ReadNumbers(dir / "cam_K.txt", 9);
     for (int i = 0; i < 9; ++i) s.camera_.K(i / 3, i % 3) = K[i];
     s.camera_.depth_scale = 1.0;
@@ -170,6 +163,7 @@ Scene Scene::Open(const fs::path& dir, const SceneOptions& options) {
     s.camera_.K << kTumF, 0, kTumCx, 0, kTumF, kTumCy, 0, 0, 1;
     s.camera_.depth_scale = kTumDepthScaleMm;
   }
+  // Read once: every frame listed now or later takes it (BOP's own per frame otherwise).
   if (!options.camera_file.empty()) s.camera_ = ReadCameraFile(options.camera_file, s.camera_.depth_scale);
   s.Refresh();
   return s;
@@ -180,13 +174,8 @@ std::vector<int> Scene::Refresh() {
   if (layout_ == SceneLayout::kBop) {
     // The driver rewrites scene_camera.json; a torn copy keeps the last list.
     try {
-      FrameMap all = ReadSceneCamera(dir_ / "scene_camera.json");
-      for (auto& [id, cam] : all) {
-        if (cameras_.count(id)) continue;
-        cameras_[id] = cam;
-      }
-      if (!options_.camera_file.empty())
-        for (auto& [id, cam] : cameras_) cam = ReadCameraFile(options_.camera_file, 1.0);
+      for (const auto& [id, cam] : ReadSceneCamera(dir_ / "scene_camera.json"))
+        if (!cameras_.count(id)) cameras_[id] = options_.camera_file.empty() ? cam : camera_;
     } catch (const InputError&) {
       if (before.empty()) throw;
     }
@@ -347,11 +336,6 @@ fs::path Scene::MaskPath(int im_id, int obj_id) const {
   }
   auto it = files_.find(im_id);
   return it == files_.end() ? fs::path() : it->second.mask;
-}
-
-bool Scene::HasObjectMask(int im_id, int obj_id) const {
-  const fs::path p = MaskPath(im_id, obj_id);
-  return !p.empty() && IsFile(p);
 }
 
 std::optional<MaskImage> Scene::ObjectMask(int im_id, int obj_id) const {

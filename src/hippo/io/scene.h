@@ -70,7 +70,6 @@ class Scene {
   // object per sequence, so any obj_id). nullopt when there is none (TUM:
   // never).
   std::optional<MaskImage> ObjectMask(int im_id, int obj_id) const;
-  bool HasObjectMask(int im_id, int obj_id) const;
   // Index of obj_id in gt()[im_id], or nullopt when absent. Single-object
   // layouts (FoundationPose) answer for any obj_id.
   std::optional<int> GtIndex(int im_id, int obj_id) const;
@@ -102,7 +101,7 @@ class Scene {
   SceneOptions options_;
   std::filesystem::path dir_;
   int scene_id_ = 0;
-  BopCamera camera_;  // FoundationPose and TUM: every frame's
+  BopCamera camera_;  // FoundationPose and TUM: every frame's; BOP: the --camera file's, when given
   FrameMap cameras_;
   GtMap gt_;
   GtInfoMap gt_info_;
