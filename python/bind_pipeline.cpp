@@ -29,8 +29,7 @@ class PyPipeline {
     py::object model = std::move(fn);
     options_.dreamer.prior_callback = [model](const RgbdFrame& f, const MaskImage& m) {
       py::gil_scoped_acquire gil;
-      py::array_t<uint8_t> mask({f.camera.height, f.camera.width});
-      std::memcpy(mask.mutable_data(), m.data.data(), m.data.size());
+      const py::array_t<uint8_t> mask = MaskArray(m);
       F64 K({3, 3});
       double* k = K.mutable_data();
       const double vals[9] = {f.camera.fx, 0, f.camera.cx, 0, f.camera.fy, f.camera.cy, 0, 0, 1};

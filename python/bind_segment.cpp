@@ -1,6 +1,5 @@
 // Segmentation: the weight-free tabletop segmenter (what `--mask tabletop`
 // and a live camera's first frame use).
-#include <cstring>
 
 #include <pybind11/stl.h>
 
@@ -20,9 +19,7 @@ void BindSegment(py::module_& m) {
         }
         const TabletopResult r = SegmentTabletop(frame, p);
         if (!r.ok()) return py::none();
-        py::array_t<uint8_t> a({r.mask.height, r.mask.width});
-        std::memcpy(a.mutable_data(), r.mask.data.data(), r.mask.data.size());
-        return std::move(a);
+        return MaskArray(r.mask);
       },
       py::arg("frame"), py::arg("prompt") = py::none(),
       "support plane removed, clusters of the rest; the one under prompt (u, v) or the most central: "

@@ -1,5 +1,4 @@
 // Types and I/O: intrinsics, frames, meshes from files.
-#include <cstring>
 
 #include <pybind11/stl.h>
 
@@ -43,9 +42,7 @@ void BindTypes(py::module_& m) {
           [](const Scene& s, int im_id, int obj_id) -> py::object {
             const std::optional<MaskImage> m = s.ObjectMask(im_id, obj_id);
             if (!m) return py::none();
-            py::array_t<uint8_t> a({m->height, m->width});
-            std::memcpy(a.mutable_data(), m->data.data(), m->data.size());
-            return std::move(a);
+            return MaskArray(*m);
           },
           py::arg("im_id"), py::arg("obj_id") = 1, "HxW uint8, or None when the layout has no mask there")
       .def(

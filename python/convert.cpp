@@ -156,6 +156,11 @@ py::array_t<uint8_t> ColorArray(const RgbdFrame& f) {
   std::memcpy(a.mutable_data(), f.color.data.data(), f.color.data.size());
   return a;
 }
+py::array_t<uint8_t> MaskArray(const MaskImage& m) {
+  py::array_t<uint8_t> a({m.height, m.width});
+  std::memcpy(a.mutable_data(), m.data.data(), m.data.size());
+  return a;
+}
 py::array_t<float> DepthArray(const RgbdFrame& f) {
   py::array_t<float> a({f.camera.height, f.camera.width});
   std::memcpy(a.mutable_data(), f.depth.data.data(), f.depth.data.size() * sizeof(float));

@@ -35,6 +35,7 @@ RgbdFrame MakeFrame(const py::array& color, const py::array& depth, const py::ar
 MaskImage MakeMask(const py::object& obj, const RgbdFrame& f, const std::string& arg = "mask");
 py::array_t<uint8_t> ColorArray(const RgbdFrame& f);
 py::array_t<float> DepthArray(const RgbdFrame& f);
+py::array_t<uint8_t> MaskArray(const MaskImage& m);  // HxW, one channel
 
 // One function per stage binds that stage's options, results and calls
 // (bind_<stage>.cpp), called in this order by hippo_module.cpp.

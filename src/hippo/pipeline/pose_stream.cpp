@@ -6,6 +6,8 @@ namespace hippo {
 
 namespace {
 
+nlohmann::json Vector(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
 nlohmann::json RowMajor(const Eigen::MatrixXd& m) {
   nlohmann::json rows = nlohmann::json::array();
   for (int r = 0; r < m.rows(); ++r) {
@@ -40,9 +42,9 @@ nlohmann::ordered_json PoseStream::Line(const SceneFrameRecord& f, const Pipelin
     return j;
   }
   const Eigen::Isometry3d& T = f.result.cam_from_obj;
-  j["box"] = {{"center", RowMajor((T * box_.center).transpose())[0]},
+  j["box"] = {{"center", Vector(T * box_.center)},
               {"cam_from_box", RowMajor(T.linear() * box_.axes)},
-              {"size", RowMajor(box_.extent.transpose())[0]}};
+              {"size", Vector(box_.extent)}};
   return j;
 }
 

@@ -119,6 +119,8 @@ class SceneRunner {
   bool started() const { return pipe_.started(); }
 
  private:
+  // Keeps the record and tells the callbacks.
+  void Record(SceneFrameRecord rec, int listed);
   const RunSceneOptions& o_;
   const RunSceneCallbacks& cb_;
   Pipeline pipe_;
@@ -148,9 +150,7 @@ bool SceneRunner::Step(const Scene& scene, int im, bool may_retry, int listed) {
     rec.message = e.what();
     ++res_.unreadable;
     SampleProcess(&rec);
-    res_.frames.push_back(std::move(rec));
-    if (cb_.frame) cb_.frame(res_.frames.back(), pipe_);
-    if (cb_.progress) cb_.progress(int(res_.frames.size()), listed);
+    Record(std::move(rec), listed);
     return true;
   }
   rec.mask_px = CountMask(mask);
@@ -194,9 +194,7 @@ bool SceneRunner::Step(const Scene& scene, int im, bool may_retry, int listed) {
     }
   }
   SampleProcess(&rec);
-  res_.frames.push_back(std::move(rec));
-  if (cb_.frame) cb_.frame(res_.frames.back(), pipe_);
-  if (cb_.progress) cb_.progress(int(res_.frames.size()), listed);
+  Record(std::move(rec), listed);
   return true;
 }
 
@@ -206,6 +204,10 @@ void SceneRunner::Skip(const Scene& scene, int im, int listed) {
   rec.name = scene.FrameName(im);
   rec.skipped = true;  // not started: the pipeline never saw it (frame indices stay dense)
   ++res_.skipped;
+  Record(std::move(rec), listed);
+}
+
+void SceneRunner::Record(SceneFrameRecord rec, int listed) {
   res_.frames.push_back(std::move(rec));
   if (cb_.frame) cb_.frame(res_.frames.back(), pipe_);
   if (cb_.progress) cb_.progress(int(res_.frames.size()), listed);

@@ -46,7 +46,8 @@ Refiner::Refiner(const Mesh& mesh, const RefineOptions& options, const std::vect
     Require(v.allFinite(), "refiner", "mesh vertex is not finite");
   if (!mesh_.HasVertexNormals()) mesh_.ComputeVertexNormals();
   center_ = 0.5 * (mesh_.GetMinBound() + mesh_.GetMaxBound());
-  if (int(mesh_.triangles_.size()) > options_.coarse_triangles) {
+  const bool decimated = int(mesh_.triangles_.size()) > options_.coarse_triangles;
+  if (decimated) {
     // Quadric decimation keeps the shape; colours come along per vertex.
     Mesh colored = mesh_;
     if (!colored.HasVertexColors() && HasTexture(colored))
@@ -67,7 +68,6 @@ Refiner::Refiner(const Mesh& mesh, const RefineOptions& options, const std::vect
     Require(vertex_confidence.size() == mesh_.vertices_.size(), "refiner", "one confidence per vertex needed");
     const double u = options_.unseen_color_weight;
     for (float c : vertex_confidence) weight.push_back(float(u + (1 - u) * std::clamp(c, 0.f, 1.f)));
-    const bool decimated = int(mesh_.triangles_.size()) > options_.coarse_triangles;
     coarse_weight = decimated ? NearestValues(mesh_.vertices_, weight, coarse_mesh_.vertices_) : weight;
   }
   render_ = std::make_shared<const CropRenderer>(mesh_, options_.texture_max_px, weight);
