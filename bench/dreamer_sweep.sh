@@ -26,15 +26,7 @@ AZ_STEP=${AZ_STEP:-1}
 JOBS=${JOBS:-2}
 NICE=${NICE:-10}
 AZIMUTHS=12 ELEVATIONS=15,35,60 NEL=3
-if [[ -z ${OBJECTS:-} ]]; then
-  OBJECTS=""
-  for d in "$DATA"/ycb_textured/*/; do [[ -d $d ]] && OBJECTS+=" ycb:$(basename "$d")"; done
-  for set in ycbv lm; do
-    for f in "$DATA/${set}_models"/obj_*.ply; do
-      [[ -f $f ]] && OBJECTS+=" $set:$((10#$(basename "$f" .ply | cut -c5-)))"
-    done
-  done
-fi
+source "$ROOT/bench/objects.sh"
 mkdir -p "$OUT"/{bin,scenes,views,runs,logs}
 if [[ -z ${TABLE_ONLY:-} ]]; then
   # Private copy of the binary: a rebuild in the tree during the run cannot change it.
@@ -48,11 +40,7 @@ if [[ -z ${TABLE_ONLY:-} ]]; then
   JOBLIST=$OUT/jobs.txt
   : > "$JOBLIST"
   for o in $OBJECTS; do
-    set_=${o%%:*} name=${o#*:}
-    case $set_ in
-      ycb) mesh=(--mesh "$(ls "$DATA/ycb_textured/$name"/*.obj | head -1)"); id=$((10#${name:0:3})) ;;
-      *) mesh=(--mesh "$DATA/${set_}_models/$(printf 'obj_%06d.ply' "$name")" --paint); id=$name ;;
-    esac
+    object_mesh "$o"
     for pose in $POSES; do
       s=${set_}_${name}_$pose
       S=$OUT/scenes/$s

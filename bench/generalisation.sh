@@ -18,22 +18,10 @@ DATA=${HIPPO_DATA_DIR:-$ROOT/../shared/data}
 OUT=${1:-/tmp/generalisation}
 SEQS=${SEQS:-"orbit1.2 orbit3.4 orbit6.8 handheld"}
 MASKS=${MASKS:-gt}
-if [[ -z ${OBJECTS:-} ]]; then
-  OBJECTS=""
-  for d in "$DATA"/ycb_textured/*/; do [[ -d $d ]] && OBJECTS+=" ycb:$(basename "$d")"; done
-  for set in ycbv lm; do
-    for f in "$DATA/${set}_models"/obj_*.ply; do
-      [[ -f $f ]] && OBJECTS+=" $set:$((10#$(basename "$f" .ply | cut -c5-)))"
-    done
-  done
-fi
+source "$ROOT/bench/objects.sh"
 mkdir -p "$OUT"
 for o in $OBJECTS; do
-  set_=${o%%:*} name=${o#*:}
-  case $set_ in
-    ycb) mesh=(--mesh "$(ls "$DATA/ycb_textured/$name"/*.obj | head -1)"); id=$((10#${name:0:3})) ;;
-    *) mesh=(--mesh "$DATA/${set_}_models/$(printf 'obj_%06d.ply' "$name")" --paint); id=$name ;;
-  esac
+  object_mesh "$o"
   for seq in $SEQS; do
     case $seq in
       orbit1.2) traj=(--trajectory orbit --frames 300) ;;
