@@ -19,6 +19,9 @@ void BindTrack(py::module_& m) {
       .def_readwrite("crop", &RefineOptions::crop)
       .def_readwrite("coarse_to_fine", &RefineOptions::coarse_to_fine)
       .def_readwrite("max_rotation_step_deg", &RefineOptions::max_rotation_step_deg)
+      .def_readwrite("fine_rotation_step_deg", &RefineOptions::fine_rotation_step_deg)
+      .def_readwrite("color_levels", &RefineOptions::color_levels)
+      .def_readwrite("level_iterations", &RefineOptions::level_iterations)
       .def_readwrite("gate_m", &RefineOptions::gate_m)
       .def_readwrite("search_px", &RefineOptions::search_px)
       .def_readwrite("normal_cos", &RefineOptions::normal_cos)
@@ -28,7 +31,7 @@ void BindTrack(py::module_& m) {
       .def_readwrite("unseen_color_weight", &RefineOptions::unseen_color_weight)
       .def_readwrite("inlier_m", &RefineOptions::inlier_m)
       .def_readwrite("silhouette_weight", &RefineOptions::silhouette_weight)
-      .def_readwrite("silhouette_rotation_last", &RefineOptions::silhouette_rotation_last)
+      .def_readwrite("silhouette_rotates", &RefineOptions::silhouette_rotates)
       .def_readwrite("coarse_crop_max", &RefineOptions::coarse_crop_max)
       .def_readwrite("coarse_triangles", &RefineOptions::coarse_triangles)
       .def_readwrite("texture_max_px", &RefineOptions::texture_max_px)
@@ -41,7 +44,7 @@ void BindTrack(py::module_& m) {
       .def_readwrite("coarse_iterations", &RegisterOptions::coarse_iterations)
       .def_readwrite("keep", &RegisterOptions::keep)
       .def_readwrite("fine_iterations", &RegisterOptions::fine_iterations)
-      .def_readwrite("silhouette_rotation_last", &RegisterOptions::silhouette_rotation_last);
+      .def_readwrite("silhouette_rotates", &RegisterOptions::silhouette_rotates);
   py::class_<TrackerOptions>(m, "TrackerOptions")
       .def(py::init<>())
       .def_readwrite("refine", &TrackerOptions::refine)

@@ -35,13 +35,30 @@ void AddTrackOnly(CLI::App& app) {
   cmd->add_option("--iterations", a->o.tracker.refine.iterations, "refiner iterations per frame")
       ->capture_default_str();
   cmd->add_option("--color-iterations", a->o.tracker.refine.color_iterations,
-                  "the photometric term runs in the last N iterations")
+                  "the appearance term runs in the last N iterations")
       ->capture_default_str();
+  cmd->add_option("--color-levels", a->o.tracker.refine.color_levels,
+                  "pyramid levels of the appearance term (1: the crop only)")
+      ->capture_default_str();
+  cmd->add_option("--level-iterations", a->o.tracker.refine.level_iterations,
+                  "Gauss-Newton steps on each pyramid level per render")
+      ->capture_default_str();
+  cmd->add_option("--color-weight", a->o.tracker.refine.color_weight,
+                  "metres of depth residual per unit of normalised intensity")
+      ->capture_default_str();
+  cmd->add_option("--max-rotation-step", a->o.tracker.refine.max_rotation_step_deg,
+                  "rotation clamp of a render's first Gauss-Newton step [deg]")
+      ->capture_default_str();
+  cmd->add_option("--fine-rotation-step", a->o.tracker.refine.fine_rotation_step_deg,
+                  "rotation clamp of its later steps [deg]")
+      ->capture_default_str();
+  cmd->add_flag("--silhouette-rotates", a->o.tracker.refine.silhouette_rotates,
+                "the silhouette term also turns the pose");
   cmd->add_flag("!--no-coarse", a->o.tracker.refine.coarse_to_fine,
                 "all iterations at the full crop size");
   cmd->add_option("--crop", a->o.tracker.refine.crop.size, "crop side [px]")->capture_default_str();
   cmd->add_flag("--color,!--no-color", a->o.tracker.refine.use_color,
-                "photometric term (default on)");
+                "appearance term (default on)");
   cmd->add_option("--threads", a->o.tracker.threads,
                   "tracker threads per frame (0: one or all, whichever has cost less lately)")
       ->capture_default_str();
@@ -76,6 +93,11 @@ void AddTrackOnly(CLI::App& app) {
                                                 {"iterations", a->o.tracker.refine.iterations},
                                                 {"crop", a->o.tracker.refine.crop.size},
                                                 {"use_color", a->o.tracker.refine.use_color},
+                                                {"color_levels", a->o.tracker.refine.color_levels},
+                                                {"level_iterations", a->o.tracker.refine.level_iterations},
+                                                {"color_weight", a->o.tracker.refine.color_weight},
+                                                {"max_rotation_step_deg", a->o.tracker.refine.max_rotation_step_deg},
+                                                {"fine_rotation_step_deg", a->o.tracker.refine.fine_rotation_step_deg},
                                                 {"velocity_gain", a->o.tracker.velocity_gain},
                                                 {"threads", a->o.tracker.threads},
                                                 {"gt_mask", a->o.use_gt_mask},

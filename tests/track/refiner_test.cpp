@@ -156,12 +156,12 @@ TEST(TrackRefiner, AWrongUnseenDepthDoesNotTurnThePose) {
   o.use_gt_mask = true;
   const SequenceResult r = TrackSceneFromGt(scene, thin, o);
   const double worst = MaxRotationErrorDeg(scene, r);
-  o.tracker.refine.silhouette_rotation_last = true;
+  o.tracker.refine.silhouette_rotates = true;
   const double worst_rotating = MaxRotationErrorDeg(scene, TrackSceneFromGt(scene, thin, o));
   std::cout << "[ measured ] demo box, mesh 25 % thin, 120-frame orbit: max rotation error "
             << worst << " deg (" << worst_rotating
-            << " deg with the silhouette rotating in the last iteration)\n";
-  // Measured: 1.4° (4.6° when the silhouette rotates in the last iteration).
+            << " deg with the silhouette turning the pose)\n";
+  // Measured: 1.1° (5.0° when the silhouette turns the pose).
   EXPECT_LT(worst, 2.5);
   // The ablation: the switch is what holds it (a test that cannot tell the
   // two settings apart would not test the switch).
@@ -282,6 +282,9 @@ double MeanAddOfDemoTrack(const std::string& trajectory, int frames, bool consta
   SequenceOptions o;
   o.use_gt_mask = true;
   o.tracker.velocity_gain = constant_velocity ? TrackerOptions().velocity_gain : 0.0;
+  // One depth-only Gauss–Newton step per render, so that where a frame starts shows: the
+  // full refiner converges from the previous pose at 24° a frame.
+  o.tracker.refine.color_levels = 1, o.tracker.refine.level_iterations = 1, o.tracker.refine.use_color = false;
   const SequenceResult r = TrackSceneFromGt(scene, model, o);
   const PoseErrorModel err(ModelPointsForMetrics(model));
   double sum = 0;
@@ -295,8 +298,9 @@ double MeanAddOfDemoTrack(const std::string& trajectory, int frames, bool consta
   return sum / r.poses.size();
 }
 
-// A whole turn in 30 frames (12° a frame): starting each frame from half the
-// last frame's motion lands far nearer than the previous pose does, and the
+// A whole turn in 30 frames (12° a frame), one refiner step a frame:
+// starting each frame from the last frame's motion lands far nearer than the
+// previous pose does, and the
 // composed rotations stay rotations (before they were re-projected, their
 // error doubled every frame and the track turned away after 35 frames).
 TEST(TrackTracker, ConstantVelocityFollowsAFastOrbit) {
@@ -320,36 +324,60 @@ TEST(TrackTracker, ConstantVelocityCostsNothingOnAShakingHand) {
   EXPECT_LT(with, 1.1 * without);
 }
 
-// Max rotation error [deg] over a noisy orbit of the tomato soup can.
-double MaxRotationErrorOnCan(bool color, const std::filesystem::path& dir) {
-  const Scene scene = Scene::Open(dir);
+struct SpinResult {
+  double max_rot_deg = 0, add_auc = 0;
+};
+
+SpinResult TrackCan(const Scene& scene, const Mesh& can, const RefineOptions& refine) {
   SequenceOptions o;
   o.use_gt_mask = true;
-  o.tracker.refine.use_color = color;
-  const Mesh model = ReadMesh(*scene.FindModel(1));
-  return MaxRotationErrorDeg(scene, TrackSceneFromGt(scene, model, o));
+  o.tracker.refine = refine;
+  o.tracker.threads = 1;
+  const SequenceResult r = TrackSceneFromGt(scene, can, o);
+  return {MaxRotationErrorDeg(scene, r), EvaluatePoses(scene.gt(), r.poses, can, PoseEvalOptions{}).add_auc};
 }
 
-// Depth alone cannot see a can spin about its axis; the colour term must
-// hold the rotation error below 5° in every frame of a 300-frame noisy orbit
-// (the issue's protocol). Returns {with colour, depth only} [deg].
-std::pair<double, double> SpinErrorsOnCan(const Mesh& can, const std::string& name) {
-  const auto dir = test::TempDir("track_" + name) / "scene";
-  SynthOptions so;
-  so.trajectory.num_frames = 300;
-  so.depth_noise.enabled = so.color_noise.enabled = true;
-  SynthesizeScene(can, so, dir);
-  return {MaxRotationErrorOnCan(true, dir), MaxRotationErrorOnCan(false, dir)};
+// Depth alone cannot see a can spin about its axis; the appearance term must
+// hold the rotation error below 5° in every frame of a noisy orbit at 1.2°,
+// 3.4° and 6.8° a frame (300, 106 and 53 frames: issue 18's protocol), with
+// ADD AUC ≥ 99 at 3.4° and ≥ 97 at 6.8°. The ablation `without` (the
+// appearance term off, or on the crop only) breaks the bound on the same 6.8°
+// sequence, so the term and its pyramid are what hold it.
+void ExpectSpinHeld(const Mesh& can, const std::string& name, const RefineOptions& without_options,
+                    const std::string& without_name) {
+  const int frames[3] = {300, 106, 53};
+  const double min_auc[3] = {99, 99, 97};
+  for (int k = 0; k < 3; ++k) {
+    const auto dir = test::TempDir("track_" + name + std::to_string(frames[k])) / "scene";
+    SynthOptions so;
+    so.trajectory.num_frames = frames[k];
+    so.depth_noise.enabled = so.color_noise.enabled = true;
+    SynthesizeScene(can, so, dir);
+    const Scene scene = Scene::Open(dir);
+    const SpinResult with = TrackCan(scene, can, TrackerOptions().refine);
+    std::cout << "[ measured ] " << name << ", " << 360.0 / frames[k] << " deg a frame, noisy: max rotation error "
+              << with.max_rot_deg << " deg, ADD AUC " << with.add_auc;
+    EXPECT_LT(with.max_rot_deg, 5.0) << frames[k] << " frames";
+    EXPECT_GE(with.add_auc, min_auc[k]) << frames[k] << " frames";
+    if (k == 2) {
+      const SpinResult without = TrackCan(scene, can, without_options);
+      std::cout << "; " << without_name << ": " << without.max_rot_deg << " deg, ADD AUC " << without.add_auc;
+      EXPECT_GT(without.max_rot_deg, 5.0) << without_name << " held the spin too: the ablation shows nothing";
+    }
+    std::cout << "\n";
+  }
 }
 
 TEST(TrackTracker, ColourHoldsTheSpinOfACan) {
   const std::filesystem::path mesh =
       "ycb_textured/005_tomato_soup_can/005_tomato_soup_can_textured.obj";
   HIPPO_REQUIRE_SHARED(mesh);
-  const auto [with, without] = SpinErrorsOnCan(ReadMesh(test::SharedData() / mesh), "can");
-  std::cout << "[ measured ] tomato soup can, 300 noisy frames: max rotation error " << with
-            << " deg with colour, " << without << " deg depth only\n";
-  EXPECT_LT(with, 5.0);
+  // The fine geometry of this scan (its seam and rims) holds the spin with
+  // depth alone (2.2° at 6.8° a frame); the appearance term on the crop only,
+  // with its few-pixel basin, pulls it away (179°): the pyramid is needed.
+  RefineOptions crop_only = TrackerOptions().refine;
+  crop_only.color_levels = 1;
+  ExpectSpinHeld(ReadMesh(test::SharedData() / mesh), "tomato soup can", crop_only, "appearance on the crop only");
 }
 
 // The issue's second can, 002 master chef can: ../shared holds its geometry
@@ -371,10 +399,9 @@ TEST(TrackTracker, ColourHoldsTheSpinOfAPaintedChefCan) {
         0.5 + 0.25 * std::sin(4 * az) + 0.2 * std::sin(9 * az + 2 + 40 * p.z()), 0.05, 0.95);
     can.vertex_colors_[i] = {l, 0.9 * l, 0.7 * l};
   }
-  const auto [with, without] = SpinErrorsOnCan(can, "chef_can");
-  std::cout << "[ measured ] master chef can (painted), 300 noisy frames: max rotation error "
-            << with << " deg with colour, " << without << " deg depth only\n";
-  EXPECT_LT(with, 5.0);
+  RefineOptions depth_only = TrackerOptions().refine;
+  depth_only.use_color = false;
+  ExpectSpinHeld(can, "master chef can (painted)", depth_only, "depth only");
 }
 
 }  // namespace

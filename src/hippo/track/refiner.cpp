@@ -1,14 +1,13 @@
 #include "hippo/track/refiner.h"
 
 #include "hippo/geometry/vertex_confidence.h"
-
-#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "hippo/geometry/distance_transform.h"
 #include "hippo/io/mesh_io.h"
+#include "hippo/track/align.h"
 #include "hippo/util/enum_names.h"
 #include "hippo/util/error.h"
 #include "hippo/util/parallel.h"
@@ -26,9 +25,15 @@ HIPPO_ENUM_NAMES(RefineStatus, "refine status", {RefineStatus::kNotRun, "not_run
 void RefineOptions::Check() const {
   crop.Check();
   Require(iterations >= 0 && iterations <= 100, "refine", "iterations must be in [0, 100]");
-  Require(max_rotation_step_deg > 0 && max_rotation_step_deg <= 180, "refine",
-          "bad rotation clamp");
+  Require(max_rotation_step_deg > 0 && max_rotation_step_deg <= 180 && fine_rotation_step_deg > 0 &&
+              fine_rotation_step_deg <= 180,
+          "refine", "bad rotation clamp");
   Require(color_iterations >= 1, "refine", "color_iterations must be >= 1");
+  Require(color_levels >= 1 && color_levels <= 5, "refine", "color_levels must be in [1, 5]");
+  Require(level_iterations >= 1 && level_iterations <= 20,
+          "refine", "level_iterations must be in [1, 20]");
+  Require(color_window_px >= 1 && color_window_px <= 8, "refine", "color_window_px must be in [1, 8]");
+  Require(color_sigma0 > 0, "refine", "color_sigma0 must be > 0");
   Require(unseen_color_weight >= 0 && unseen_color_weight <= 1, "refine", "unseen_color_weight must be in [0, 1]");
   Require(gate_m > 0 && huber_m > 0 && inlier_m > 0 && color_weight >= 0, "refine",
           "bad thresholds");
@@ -80,86 +85,9 @@ RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& in
 }
 
 namespace {
-
-// d(pixel)/d(point) of the pinhole projection at camera-frame point p.
-Eigen::Matrix<double, 2, 3> ProjectionJacobian(const Intrinsics& K, const Eigen::Vector3d& p) {
-  Eigen::Matrix<double, 2, 3> J;
-  J << K.fx / p.z(), 0, -K.fx * p.x() / (p.z() * p.z()), 0, K.fy / p.z(),
-      -K.fy * p.y() / (p.z() * p.z());
-  return J;
-}
-
 struct Stats {
   double mean = 0, std = 1;
 };
-
-// Gauss–Newton normal equations H δ = -g accumulated as weighted rank-one
-// updates on the upper triangle (Eigen's 6×6 outer products with their
-// temporaries were a tenth of a tracked frame).
-struct NormalEquations {
-  double h[6][6] = {};
-  double g[6] = {};
-  void Add(const double* J, double w, double e) {
-    for (int i = 0; i < 6; ++i) {
-      const double wj = w * J[i];
-      g[i] += wj * e;
-      for (int k = i; k < 6; ++k) h[i][k] += wj * J[k];
-    }
-  }
-  void Add(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double w, double e) {
-    const double J[6] = {a.x(), a.y(), a.z(), b.x(), b.y(), b.z()};
-    Add(J, w, e);
-  }
-  void Add(const NormalEquations& o) {
-    for (int i = 0; i < 6; ++i) {
-      g[i] += o.g[i];
-      for (int k = i; k < 6; ++k) h[i][k] += o.h[i][k];
-    }
-  }
-  Eigen::Matrix<double, 6, 6> H() const {
-    Eigen::Matrix<double, 6, 6> m;
-    for (int i = 0; i < 6; ++i)
-      for (int k = i; k < 6; ++k) m(i, k) = m(k, i) = h[i][k];
-    return m;
-  }
-  Eigen::Matrix<double, 6, 1> G() const { return Eigen::Map<const Eigen::Matrix<double, 6, 1>>(g); }
-};
-
-// Observed camera-frame points and normals of the crop, computed once per
-// crop rather than once per association candidate.
-struct ObservedSurface {
-  std::vector<Eigen::Vector3d> xyz;     // zero where there is no depth
-  std::vector<Eigen::Vector3d> normal;  // facing the camera; zero where not computable
-};
-
-void ComputeObservedSurface(const CropObservation& obs, const Intrinsics& K, ObservedSurface* out) {
-  const int S = K.width;
-  out->xyz.resize(size_t(S) * S);
-  out->normal.resize(size_t(S) * S);
-  ParallelBlocks(S, kCropBlocks, [&](int, int y0, int y1) {
-    for (int y = y0; y < y1; ++y)
-      for (int x = 0; x < S; ++x) {
-        const float z = obs.depth.at(x, y);
-        out->xyz[size_t(y) * S + x] = z > 0 ? K.Backproject(x, y, z) : Eigen::Vector3d::Zero();
-      }
-  });
-  ParallelBlocks(S, kCropBlocks, [&](int, int y0, int y1) {
-    for (int y = y0; y < y1; ++y)
-      for (int x = 0; x < S; ++x) {
-        const size_t i = size_t(y) * S + x;
-        out->normal[i].setZero();
-        if (x == 0 || y == 0 || x == S - 1 || y == S - 1) continue;
-        const auto &l = out->xyz[i - 1], &r = out->xyz[i + 1], &u = out->xyz[i - S],
-                   &d = out->xyz[i + S];
-        if (out->xyz[i].z() <= 0 || l.z() <= 0 || r.z() <= 0 || u.z() <= 0 || d.z() <= 0) continue;
-        Eigen::Vector3d n = (d - u).cross(r - l);
-        if (!(n.norm() > 0)) continue;
-        n.normalize();
-        if (n.dot(out->xyz[i]) > 0) n = -n;  // face the camera, like the rendered normals
-        out->normal[i] = n;
-      }
-  });
-}
 
 // Sums over the crop for the fit score and the photometric normalisation.
 struct OverlapSums {
@@ -268,200 +196,60 @@ RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& in
     res.iterations = it;
     if (o.iterations == 0) break;
 
-    // Gauss–Newton normal equations in δ = (ω, v), rotating about the object
-    // centre c (camera frame) so that rotation and translation decouple:
-    // p' = c + R(ω)(p − c) + v ≈ p + ω × (p − c) + v.
-    const Eigen::Vector3d c = T * center_;
-    NormalEquations ne;
-    int used = 0;
-    // Photometric term only once the geometry is close (the last iteration):
-    // its basin is a few pixels wide, and far from it texture misleads.
+    // Gauss–Newton on this render (align.h): δ = (ω, v) rotates about the
+    // object centre c (camera frame) so that rotation and translation
+    // decouple: p' = c + R(ω)(p − c) + v ≈ p + ω × (p − c) + v.
     const bool last = it + 1 == o.iterations;
-    const bool color = o.use_color && it + o.color_iterations >= o.iterations && n_pair > 50 &&
-                       !frame.color.empty();
+    AlignSettings as;
+    as.color = o.use_color && it + o.color_iterations >= o.iterations && n_pair > 50 && !frame.color.empty();
     // The window pulls from afar but prefers the nearest of several noisy
     // depths (a bias): the last iteration associates pixel to pixel.
-    const int search = it + 1 == o.iterations && o.iterations > 1 ? 0 : o.search_px;
-    // Photometric residuals on locally zero-mean intensities: subtracting a
-    // 7×7 mean removes the per-face shading that an albedo render lacks.
-    Image<float> lo, lr;
-    if (color) {
+    as.search_px = last && o.iterations > 1 ? 0 : o.search_px;
+    as.silhouette_rotates = o.silhouette_rotates;
+    as.gate_m = o.gate_m, as.normal_cos = o.normal_cos, as.huber_m = o.huber_m;
+    as.color_weight = o.color_weight, as.silhouette_weight = o.silhouette_weight;
+    as.max_rotation_step = max_rot, as.max_translation_step = 0.5 * radius_;
+    as.fine_rotation_step = o.fine_rotation_step_deg * M_PI / 180.0;
+    as.schedule_levels.clear(), as.schedule_iterations.clear();
+    thread_local AppearancePyramid obs_pyr, ren_pyr;
+    AlignInput in;
+    // Coarse to fine: the appearance basin of each level is 2× the one
+    // below it; the depth term runs on every level (subsampled on the
+    // coarse ones), so it takes several projective ICP steps per render.
+    int levels = 1;
+    while (levels < o.color_levels && (S >> levels) >= 16) ++levels;
+    for (int l = levels - 1; l >= 0; --l)
+      as.schedule_levels.push_back(l), as.schedule_iterations.push_back(o.level_iterations);
+    if (as.color) {
+      std::vector<uint8_t> valid(size_t(S) * S);
+      for (size_t i = 0; i < valid.size(); ++i) valid[i] = r.depth[i] > 0;
       Image<float> rg(S, S, 1, 0.f);
-      for (int y = 0; y < S; ++y)
-        for (int x = 0; x < S; ++x) rg.at(x, y) = r.gray[size_t(y) * S + x];
-      // Box means over the rendered pixels by summed-area tables: O(pixels).
-      thread_local std::vector<double> sat[3];  // reused: 200 kB each at 160 px
-      std::vector<double>&sum_o = sat[0], &sum_r = sat[1], &cnt = sat[2];
-      sum_o.assign(size_t(S + 1) * (S + 1), 0.0), sum_r.assign(sum_o.size(), 0.0),
-          cnt.assign(sum_o.size(), 0.0);
-      auto at = [S](std::vector<double>& v, int x, int y) -> double& {
-        return v[size_t(y) * (S + 1) + x];
-      };
-      for (int y = 0; y < S; ++y)
-        for (int x = 0; x < S; ++x) {
-          const bool in = rdepth(x, y) > 0;
-          at(sum_o, x + 1, y + 1) = (in ? obs.gray.at(x, y) : 0.0) + at(sum_o, x, y + 1) +
-                                    at(sum_o, x + 1, y) - at(sum_o, x, y);
-          at(sum_r, x + 1, y + 1) = (in ? rg.at(x, y) : 0.0) + at(sum_r, x, y + 1) +
-                                    at(sum_r, x + 1, y) - at(sum_r, x, y);
-          at(cnt, x + 1, y + 1) =
-              (in ? 1.0 : 0.0) + at(cnt, x, y + 1) + at(cnt, x + 1, y) - at(cnt, x, y);
-        }
-      auto local = [&](const Image<float>& im, std::vector<double>& sums) {
-        Image<float> out(S, S, 1, 0.f);
-        const int h = 3;
-        ParallelBlocks(S, kCropBlocks, [&](int, int ya, int yb) {
-          for (int y = ya; y < yb; ++y)
-            for (int x = 0; x < S; ++x) {
-              const int x0 = std::max(0, x - h), y0 = std::max(0, y - h),
-                        x1 = std::min(S, x + h + 1), y1 = std::min(S, y + h + 1);
-              const double n =
-                  at(cnt, x1, y1) - at(cnt, x0, y1) - at(cnt, x1, y0) + at(cnt, x0, y0);
-              if (n <= 0) continue;
-              const double sum =
-                  at(sums, x1, y1) - at(sums, x0, y1) - at(sums, x1, y0) + at(sums, x0, y0);
-              out.at(x, y) = float((im.at(x, y) - sum / n) / os.std);
-            }
-        });
-        return out;
-      };
-      lo = local(obs.gray, sum_o);
-      lr = local(rg, sum_r);
+      std::copy(r.gray.begin(), r.gray.end(), rg.data.begin());
+      BuildPyramid(LocalNormalize(obs.gray, {}, o.color_window_px, o.color_sigma0), levels, &obs_pyr);
+      BuildPyramid(LocalNormalize(rg, valid, o.color_window_px, o.color_sigma0), levels, &ren_pyr);
+      as.color_margin_px = o.color_window_px + 1;
+      in.observed = &obs_pyr, in.rendered = &ren_pyr;
     }
-    // Depth and photometric terms: one set of normal equations per row
-    // block, summed in block order.
-    NormalEquations block_ne[kCropBlocks];
-    int block_used[kCropBlocks] = {};
-    ParallelBlocks(S - 2, kCropBlocks, [&](int b, int r0, int r1) {
-      NormalEquations ne;  // local: neighbouring blocks' sums would share cache lines
-      int used = 0;
-      for (int y = 1 + r0; y < 1 + r1; ++y)
-        for (int x = 1; x < S - 1; ++x) {
-          const float zr = rdepth(x, y);
-          if (zr <= 0) continue;
-          const Eigen::Vector3d p = K.Backproject(x, y, zr);
-          // Association: the nearest observed point among the pixels within
-          // search_px of the projection (projective association widened a
-          // little, so that points at edges pull the object sideways too).
-          size_t qi = 0;
-          double best = o.gate_m * o.gate_m;
-          bool found = false;
-          for (int dy = -search; dy <= search; ++dy)
-            for (int dx = -search; dx <= search; ++dx) {
-              const int xx = x + dx, yy = y + dy;
-              if (xx < 0 || yy < 0 || xx >= S || yy >= S) continue;
-              const size_t j = size_t(yy) * S + xx;
-              if (surf.xyz[j].z() <= 0) continue;
-              const double d2 = (surf.xyz[j] - p).squaredNorm();
-              if (d2 < best) best = d2, qi = j, found = true;
-            }
-          if (!found) continue;
-          const Eigen::Vector3d& q = surf.xyz[qi];
-          {
-            // Normal compatibility: a side of the object must not latch onto
-            // the table it stands on. Observed normal from the crop's depth.
-            const Eigen::Vector3d& no = surf.normal[qi];
-            if (no.z() != 0 || no.x() != 0 || no.y() != 0) {
-              const Eigen::Vector3d nr = r.normal[size_t(y) * S + x].cast<double>();
-              if (no.dot(nr) < o.normal_cos) continue;
-            }
-            if (!obs.mask.empty() && !obs.mask.data[qi]) continue;  // only the object's pixels
-          }
-          const Eigen::Vector3d n = r.normal[size_t(y) * S + x].cast<double>();
-          if (n.squaredNorm() < 0.5) continue;
-          // Point-to-plane depth term.
-          const double e = n.dot(p - q);
-          const double w = std::abs(e) <= o.huber_m ? 1.0 : o.huber_m / std::abs(e);
-          ne.Add((p - c).cross(n), n, w, e);
-          ++used;
-          if (!color) continue;
-          // Photometric term: normalised observed intensity at the moved
-          // point's projection against the normalised rendered intensity.
-          auto io = [&](int xx, int yy) { return double(lo.at(xx, yy)); };
-          const double ec = io(x, y) - lr.at(x, y) * os.std / rs.std;
-          const Eigen::Vector2d grad(0.5 * (io(x + 1, y) - io(x - 1, y)),
-                                     0.5 * (io(x, y + 1) - io(x, y - 1)));
-          const Eigen::Vector3d gp = ProjectionJacobian(K, p).transpose() * grad;
-          const double s = o.color_weight * (r.weight.empty() ? 1.0 : double(r.weight[size_t(y) * S + x]));
-          const double wc = std::abs(s * ec) <= o.huber_m ? 1.0 : o.huber_m / std::abs(s * ec);
-          ne.Add(s * (p - c).cross(gp), s * gp, wc, s * ec);
-        }
-      block_ne[b] = ne, block_used[b] = used;
-    });
-    for (int b = 0; b < kCropBlocks; ++b) ne.Add(block_ne[b]), used += block_used[b];
-    // Silhouette term (with a mask): the rendered occluding contour should lie
-    // on the mask's boundary. Residual = signed distance to that boundary at
-    // the contour point's projection (pixels → metres by z / f); this is what
-    // pins sliding along faces seen head-on, which depth cannot see.
-    if (!obs.mask.empty() && o.silhouette_weight > 0) {
-      if (sil_size != S) {
-        sil = SignedDistancePx(obs.mask);
-        sil_size = S;
-      }
-      const bool sil_rotates = !last || o.silhouette_rotation_last;
-      NormalEquations sil_ne[kCropBlocks];
-      ParallelBlocks(S - 2, kCropBlocks, [&](int b, int r0, int r1) {
-        NormalEquations ne;
-        for (int y = 1 + r0; y < 1 + r1; ++y)
-          for (int x = 1; x < S - 1; ++x) {
-            const float zr = rdepth(x, y);
-            if (zr <= 0) continue;
-            const bool contour = rdepth(x - 1, y) <= 0 || rdepth(x + 1, y) <= 0 ||
-                                 rdepth(x, y - 1) <= 0 || rdepth(x, y + 1) <= 0;
-            if (!contour) continue;
-            const Eigen::Vector3d p = K.Backproject(x, y, zr);
-            const double m_per_px = zr / K.fx;
-            // A contour pixel of a perfect render is itself a boundary pixel of
-            // the mask, whose signed distance is -0.5 px: that is the target.
-            const double e = o.silhouette_weight * (sil.at(x, y) + 0.5) * m_per_px;
-            const Eigen::Vector2d grad(0.5 * (sil.at(x + 1, y) - sil.at(x - 1, y)),
-                                       0.5 * (sil.at(x, y + 1) - sil.at(x, y - 1)));
-            const Eigen::Vector3d gp =
-                o.silhouette_weight * m_per_px * (ProjectionJacobian(K, p).transpose() * grad);
-            const double ws = std::abs(e) <= o.huber_m ? 1.0 : o.huber_m / std::abs(e);
-            const Eigen::Vector3d rot = sil_rotates ? (p - c).cross(gp) : Eigen::Vector3d::Zero();
-            ne.Add(rot, gp, ws, e);
-          }
-        sil_ne[b] = ne;
-      });
-      for (const NormalEquations& b : sil_ne) ne.Add(b);
+    if (!obs.mask.empty() && o.silhouette_weight > 0 && sil_size != S) {
+      sil = SignedDistancePx(obs.mask);
+      sil_size = S;
     }
-    if (used < 20) {
+    in.K = &K, in.render = &r, in.surface = &surf, in.mask = &obs.mask;
+    in.silhouette = obs.mask.empty() ? nullptr : &sil;
+    in.center = T * center_;
+    const AlignResult a = AlignRender(in, as);
+    if (a.iterations == 0 && a.correspondences < 20) {
       res.status = RefineStatus::kTooFewCorrespondences;
-      res.message = "iteration " + std::to_string(it + 1) + ": " + std::to_string(used) +
+      res.message = "iteration " + std::to_string(it + 1) + ": " + std::to_string(a.correspondences) +
                     " correspondences";
       break;
     }
-    // Damping keeps weakly constrained directions still (a face seen head-on
-    // says nothing about sliding along it): a Marquardt term plus a floor of
-    // 1 % of the mean rotation / translation curvature.
-    Eigen::Matrix<double, 6, 6> H = ne.H();
-    const Eigen::Matrix<double, 6, 1> g = ne.G();
-    const double rot_floor = 1e-2 * H.diagonal().head<3>().mean() + 1e-12;
-    const double trans_floor = 1e-2 * H.diagonal().tail<3>().mean() + 1e-12;
-    H.diagonal() *= 1.0 + 1e-3;
-    H.diagonal().head<3>().array() += rot_floor;
-    H.diagonal().tail<3>().array() += trans_floor;
-    const Eigen::Matrix<double, 6, 1> delta = -H.ldlt().solve(g);
-    if (!delta.allFinite()) {
+    if (a.iterations == 0 && a.degenerate) {
       res.status = RefineStatus::kDegenerateSystem;
       res.message = "iteration " + std::to_string(it + 1);
       break;
     }
-    Eigen::Vector3d omega = delta.head<3>();
-    const double angle = omega.norm();
-    if (angle > max_rot) omega *= max_rot / angle;  // clamp each step's rotation
-    Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
-    if (omega.norm() > 0)
-      R = Eigen::AngleAxisd(omega.norm(), omega.normalized()).toRotationMatrix();
-    Eigen::Isometry3d step = Eigen::Isometry3d::Identity();
-    step.linear() = R;
-    // Clamp the translation too: a step longer than half the object is a
-    // sign of a weakly constrained system, not of a real motion.
-    Eigen::Vector3d v = delta.tail<3>();
-    if (v.norm() > 0.5 * radius_) v *= 0.5 * radius_ / v.norm();
-    step.translation() = c + v - R * c;
-    T = step * T;
+    T = a.delta * T;
     res.cam_from_obj = T;
     res.iterations = it + 1;
   }

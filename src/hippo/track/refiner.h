@@ -1,9 +1,10 @@
 #pragma once
 // The classical render-and-compare refiner standing in for FoundationPose's
 // refiner network (paper §III-B): render the mesh at the current pose into
-// the object crop, associate rendered and observed pixels projectively, and
-// take Gauss–Newton steps on point-to-plane depth residuals plus a
-// photometric term, with the rotation of each step clamped. Updates are
+// the object crop, then align the rendered pixels to the observed crop by
+// Gauss–Newton on point-to-plane depth residuals, a coarse-to-fine
+// appearance term and the silhouette (align.h), with the rotation of each
+// step clamped. Updates are
 // applied in the camera frame: cam_from_obj ← exp(δ) · cam_from_obj.
 #include <Eigen/Geometry>
 #include <memory>
@@ -20,17 +21,29 @@ struct RefineOptions {
   int iterations = 2;  // 2 when tracking, 5 when registering
   CropOptions crop;
   bool coarse_to_fine = true;  // the first half of the iterations at half the crop size
+  // The rotation of a render's first Gauss–Newton step is clamped to this
+  // (it follows the motion since the last frame), of its later steps to
+  // fine_rotation_step_deg (a trust region, align.h).
   double max_rotation_step_deg = 20;
+  double fine_rotation_step_deg = 2;
   double gate_m = 0.03;            // points further apart are not associated [m]
   int search_px = 2;               // association window half size [crop px]
   double normal_cos = 0.7;         // rendered and observed normals must agree (cos ≥ this)
   double huber_m = 0.005;          // Huber threshold of the depth residual [m]
-  bool use_color = true;           // photometric term in the last iteration (holds a can's spin)
-  // The photometric term runs in the last `color_iterations` iterations (an
-  // experiment of issue 18: in the coarse first half a crop pixel spans more
-  // of the object, so the same few-pixel basin is wider).
-  int color_iterations = 1;
-  double color_weight = 0.0005;    // metres of depth residual per unit of normalised intensity
+  bool use_color = true;           // appearance term (holds a can's spin, issue 18)
+  // Each render is followed by Gauss–Newton steps without rendering again
+  // (align.h), coarse to fine over `color_levels` pyramid levels of the crop
+  // with `level_iterations` steps on each: each level doubles the
+  // appearance basin. The appearance term runs in the last
+  // `color_iterations` renders (all of them when tracking).
+  int color_iterations = 2;
+  int color_levels = 3;
+  int level_iterations = 2;
+  // Zero-mean normalised patches: window half side [crop px] and the
+  // intensity floor of their standard deviation (intensity in [0, 1]).
+  int color_window_px = 3;
+  double color_sigma0 = 0.03;
+  double color_weight = 0.002;     // metres of depth residual per unit of normalised intensity
   // The photometric weight of colours the mesh's confidence marks as
   // invented (0; the dreamer's unseen side), relative to measured ones (1):
   // a mirrored label fits the flipped pose as well as the true one (issue 18).
@@ -40,11 +53,12 @@ struct RefineOptions {
   double unseen_color_weight = 1.0;
   double inlier_m = 0.01;          // score: a pixel within this depth difference is an inlier [m]
   double silhouette_weight = 1.0;  // contour-to-mask-boundary term, used when a mask is given
-  // In the last iteration the silhouette term slides the object only (no
-  // rotation) unless this is set: the outline's pull on rotation depends on
-  // the mesh's extent where no camera has looked yet (a prior's guessed
-  // depth). Earlier iterations keep the full term (docs/tracker-tuning.md).
-  bool silhouette_rotation_last = false;
+  // The silhouette term slides the object only (no rotation) unless this is
+  // set: the outline's pull on rotation depends on the mesh's extent where no
+  // camera has looked yet (a prior's guessed depth), and when tracking, depth
+  // and appearance hold the rotation (docs/tracker-tuning.md). Registration
+  // sets it.
+  bool silhouette_rotates = false;
   int coarse_crop_max = 96;     // crops up to this size render a decimated mesh [px]
   int coarse_triangles = 2000;  // triangle budget of that mesh
   int texture_max_px = 512;  // textures are box-filtered down to this side (a crop minifies them)

@@ -85,7 +85,7 @@ RegisterResult Register(const Refiner& refiner, const RgbdFrame& frame, const Ma
   coarse.crop.size = o.coarse_crop;
   coarse.iterations = o.coarse_iterations;
   coarse.coarse_to_fine = false;
-  coarse.silhouette_rotation_last = o.silhouette_rotation_last;
+  coarse.silhouette_rotates = o.silhouette_rotates;
   struct Candidate {
     Eigen::Isometry3d pose;
     double score;
@@ -114,7 +114,7 @@ RegisterResult Register(const Refiner& refiner, const RgbdFrame& frame, const Ma
   cands.resize(std::min<size_t>(cands.size(), size_t(o.keep)));
   RefineOptions fine = refiner.options();
   fine.iterations = o.fine_iterations;
-  fine.silhouette_rotation_last = o.silhouette_rotation_last;
+  fine.silhouette_rotates = o.silhouette_rotates;
   RefineOptions score_only = fine;
   score_only.iterations = 0;
   const auto t_fine = SteadyClock::now();

@@ -18,11 +18,10 @@ struct RegisterOptions {
   int coarse_iterations = 2;
   int keep = 12;  // hypotheses refined at full resolution
   int fine_iterations = 5;
-  // The silhouette also turns the pose in the last iteration (see
-  // RefineOptions::silhouette_rotation_last): a hypothesis starts up to 30°
-  // off, where the outline is the strongest cue to rotation
-  // (docs/tracker-tuning.md).
-  bool silhouette_rotation_last = true;
+  // The silhouette also turns the pose (see RefineOptions::silhouette_rotates):
+  // a hypothesis starts up to 30° off, where the outline is the strongest cue
+  // to rotation (docs/tracker-tuning.md).
+  bool silhouette_rotates = true;
   void Check() const;
 };
 
