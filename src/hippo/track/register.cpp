@@ -86,6 +86,10 @@ RegisterResult Register(const Refiner& refiner, const RgbdFrame& frame, const Ma
   coarse.iterations = o.coarse_iterations;
   coarse.coarse_to_fine = false;
   coarse.silhouette_rotates = o.silhouette_rotates;
+  // One Gauss–Newton step per render: the coarse pass only screens the
+  // hypotheses, and its cost is per hypothesis (the tracker's 3 levels × 2
+  // steps made registration 2.4× slower).
+  coarse.color_levels = 1, coarse.level_iterations = 1;
   struct Candidate {
     Eigen::Isometry3d pose;
     double score;
@@ -115,6 +119,7 @@ RegisterResult Register(const Refiner& refiner, const RgbdFrame& frame, const Ma
   RefineOptions fine = refiner.options();
   fine.iterations = o.fine_iterations;
   fine.silhouette_rotates = o.silhouette_rotates;
+  fine.level_iterations = 1;  // several renders already: one step on each pyramid level
   RefineOptions score_only = fine;
   score_only.iterations = 0;
   const auto t_fine = SteadyClock::now();
