@@ -316,9 +316,6 @@ AlignResult AlignRender(const AlignInput& in, const AlignSettings& s) {
   bool first = true;
   for (size_t stage = 0; stage < s.schedule_levels.size(); ++stage) {
     const int L = s.schedule_levels[stage];
-    // A coarse level with few points is skipped: on a thin object (scissors)
-    // the quarter-resolution sampling kept too few to hold the pose.
-    if (L > 0 && int(level_points[L].size()) < s.min_level_points) continue;
     const bool color = s.color && L < levels && L < kMaxLevels;
     for (int k = 0; k < s.schedule_iterations[stage]; ++k) {
       Pass cur;
