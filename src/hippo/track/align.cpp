@@ -316,6 +316,11 @@ AlignResult AlignRender(const AlignInput& in, const AlignSettings& s) {
   bool first = true;
   for (size_t stage = 0; stage < s.schedule_levels.size(); ++stage) {
     const int L = s.schedule_levels[stage];
+    // A coarse level with few points is skipped: on a thin object (scissors,
+    // 20–40 points on the quarter-resolution level of the 80 px crop) its
+    // steps lost the pose. 50, not more: the sugar box converging from 10°
+    // and 2 cm needs its coarse levels of 50–100 points (70 failed).
+    if (L > 0 && int(level_points[L].size()) < s.min_level_points) continue;
     const bool color = s.color && L < levels && L < kMaxLevels;
     for (int k = 0; k < s.schedule_iterations[stage]; ++k) {
       Pass cur;
