@@ -164,8 +164,8 @@ AlignResult AlignRender(const AlignInput& in, const AlignSettings& s) {
   // render's coverage), so that the outline's background stays out of both.
   thread_local std::vector<int> cover_buffer;
   std::vector<int>& cover = cover_buffer;
-  const int levels = s.color && in.observed ? in.observed->levels() : 0;
-  if (levels > 0) {
+  const int color_levels = s.color && in.observed ? std::min({s.levels, in.observed->levels(), kMaxLevels}) : 0;
+  if (color_levels > 0) {
     cover.assign(size_t(S + 1) * (S + 1), 0);
     for (int y = 0; y < S; ++y)
       for (int x = 0; x < S; ++x)
@@ -192,7 +192,8 @@ AlignResult AlignRender(const AlignInput& in, const AlignSettings& s) {
       TemplatePoint t;
       t.p = K.Backproject(x, y, zr), t.n = n, t.x = x, t.y = y;
       t.contour = r.depth[i - 1] <= 0 || r.depth[i + 1] <= 0 || r.depth[i - S] <= 0 || r.depth[i + S] <= 0;
-      for (int l = 0; l < levels && l < kMaxLevels; ++l) {
+      // Level-l values only for the points level l samples (below).
+      for (int l = 0; l < color_levels && ((x | y) & ((1 << l) - 1)) == 0; ++l) {
         double g;
         const double scale = 1.0 / (1 << l);
         if (all_rendered(x, y, s.color_margin_px + (2 << l)) &&
@@ -202,13 +203,11 @@ AlignResult AlignRender(const AlignInput& in, const AlignSettings& s) {
       if (!r.weight.empty()) t.weight = r.weight[i];
       tpl.push_back(t);
     }
-  // Each level's points: every step-th pixel of each step-th row.
-  int max_level = 0;
-  for (int l : s.schedule_levels) max_level = std::max(max_level, l);
+  // Each level's points: every 2^l-th pixel of each 2^l-th row.
   thread_local std::vector<std::vector<int>> level_points_buffer;
   std::vector<std::vector<int>>& level_points = level_points_buffer;
-  level_points.resize(max_level + 1);
-  for (int l = 0; l <= max_level; ++l) {
+  level_points.resize(s.levels);
+  for (int l = 0; l < s.levels; ++l) {
     level_points[l].clear();
     const int mask = (1 << l) - 1;
     for (int i = 0; i < int(tpl.size()); ++i)
@@ -314,15 +313,14 @@ AlignResult AlignRender(const AlignInput& in, const AlignSettings& s) {
   // (docs/tracker-tuning.md).
   Eigen::Isometry3d D = Eigen::Isometry3d::Identity();
   bool first = true;
-  for (size_t stage = 0; stage < s.schedule_levels.size(); ++stage) {
-    const int L = s.schedule_levels[stage];
+  for (int L = s.levels - 1; L >= 0; --L) {
     // A coarse level with few points is skipped: on a thin object (scissors,
     // 20–40 points on the quarter-resolution level of the 80 px crop) its
     // steps lost the pose. 50, not more: the sugar box converging from 10°
     // and 2 cm needs its coarse levels of 50–100 points (70 failed).
     if (L > 0 && int(level_points[L].size()) < s.min_level_points) continue;
-    const bool color = s.color && L < levels && L < kMaxLevels;
-    for (int k = 0; k < s.schedule_iterations[stage]; ++k) {
+    const bool color = L < color_levels;
+    for (int k = 0; k < s.level_iterations; ++k) {
       Pass cur;
       evaluate(D, L, first ? s.search_px : 0, color, &cur);
       const double max_rot = first ? s.max_rotation_step : s.fine_rotation_step;

@@ -70,9 +70,10 @@ Image<float> LocalNormalize(const Image<float>& gray, const std::vector<uint8_t>
 void BuildPyramid(const Image<float>& level0, int levels, AppearancePyramid* out);
 
 struct AlignSettings {
-  // Pyramid levels (coarse first) and Gauss–Newton iterations at each.
-  std::vector<int> schedule_levels{0};
-  std::vector<int> schedule_iterations{1};
+  // Pyramid levels, run from levels − 1 down to 0, and the Gauss–Newton
+  // steps on each.
+  int levels = 1;
+  int level_iterations = 1;
   bool color = false;       // the appearance term is on
   int search_px = 0;        // association window of the first iteration
   bool silhouette_rotates = true;

@@ -210,7 +210,6 @@ RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& in
     as.color_weight = o.color_weight, as.silhouette_weight = o.silhouette_weight;
     as.max_rotation_step = max_rot, as.max_translation_step = 0.5 * radius_;
     as.fine_rotation_step = o.fine_rotation_step_deg * M_PI / 180.0;
-    as.schedule_levels.clear(), as.schedule_iterations.clear();
     thread_local AppearancePyramid obs_pyr, ren_pyr;
     AlignInput in;
     // Coarse to fine: the appearance basin of each level is 2× the one
@@ -218,8 +217,7 @@ RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& in
     // coarse ones), so it takes several projective ICP steps per render.
     int levels = 1;
     while (levels < o.color_levels && (S >> levels) >= 16) ++levels;
-    for (int l = levels - 1; l >= 0; --l)
-      as.schedule_levels.push_back(l), as.schedule_iterations.push_back(o.level_iterations);
+    as.levels = levels, as.level_iterations = o.level_iterations;
     if (as.color) {
       std::vector<uint8_t> valid(size_t(S) * S);
       for (size_t i = 0; i < valid.size(); ++i) valid[i] = r.depth[i] > 0;
