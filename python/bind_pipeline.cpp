@@ -93,6 +93,15 @@ class PyPipeline {
 }  // namespace
 
 void BindPipeline(py::module_& m) {
+  py::class_<ColorFusionOptions>(m, "ColorFusionOptions")
+      .def(py::init<>())
+      .def_readwrite("enabled", &ColorFusionOptions::enabled)
+      .def_readwrite("every_frames", &ColorFusionOptions::every_frames)
+      .def_readwrite("depth_tol_m", &ColorFusionOptions::depth_tol_m)
+      .def_readwrite("min_cos", &ColorFusionOptions::min_cos)
+      .def_readwrite("max_weight", &ColorFusionOptions::max_weight)
+      .def_readwrite("refresh_fused", &ColorFusionOptions::refresh_fused)
+      .def("check", &ColorFusionOptions::Check);
   py::class_<PipelineOptions>(m, "PipelineOptions")
       .def(py::init<>())
       .def_readwrite("dreamer", &PipelineOptions::dreamer)
@@ -102,6 +111,9 @@ void BindPipeline(py::module_& m) {
       .def_readwrite("updates", &PipelineOptions::updates)
       .def_readwrite("swap_after_frames", &PipelineOptions::swap_after_frames)
       .def_readwrite("update_threads", &PipelineOptions::update_threads)
+      .def_readwrite("fusion", &PipelineOptions::fusion)
+      .def_readwrite("new_surface_share", &PipelineOptions::new_surface_share)
+      .def_readwrite("new_surface_gap", &PipelineOptions::new_surface_gap)
       .def("check", &PipelineOptions::Check)
       .def("to_json", [](const PipelineOptions& o) { return o.ToJson().dump(); });
 
@@ -118,7 +130,12 @@ void BindPipeline(py::module_& m) {
       .def_readonly("mesh_version", &FrameResult::mesh_version)
       .def_readonly("track_ms", &FrameResult::track_ms)
       .def_readonly("threads", &FrameResult::threads)
-      .def_readonly("wait_ms", &FrameResult::wait_ms);
+      .def_readonly("wait_ms", &FrameResult::wait_ms)
+      .def_readonly("fuse_ms", &FrameResult::fuse_ms)
+      .def_readonly("new_surface_share", &FrameResult::new_surface_share)
+      .def_readonly("color_residual", &FrameResult::color_residual)
+      .def_readonly("surface_keyframe", &FrameResult::surface_keyframe)
+      .def_readonly("ambiguous", &FrameResult::ambiguous);
   py::class_<MeshVersion>(m, "MeshVersion")
       .def_readonly("version", &MeshVersion::version)
       .def_readonly("newest_keyframe", &MeshVersion::newest_keyframe)

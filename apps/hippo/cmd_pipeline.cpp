@@ -141,6 +141,16 @@ void AddTrack(CLI::App& app) {
   cmd->add_flag("--no-update", a->no_update, "keep the dreamer's mesh");
   cmd->add_flag("!--no-gate", a->o.pipeline.gate.enabled,
                 "swap in every update, also one that explains the recent keyframes' depth worse than the mesh in use");
+  cmd->add_flag("!--no-color-fusion", a->o.pipeline.fusion.enabled,
+                "keep the mesh's colours (do not paint the tracked frames' colours onto it)");
+  cmd->add_option("--fuse-every", a->o.pipeline.fusion.every_frames, "fuse the colours of every n-th tracked frame")
+      ->capture_default_str();
+  cmd->add_option("--fuse-refresh", a->o.pipeline.fusion.refresh_fused,
+                  "hand the fused colours to the tracker every n-th fused frame")
+      ->capture_default_str();
+  cmd->add_option("--new-surface-share", a->o.pipeline.new_surface_share,
+                  "a frame seeing this share of surface no keyframe measured becomes a keyframe (0: off)")
+      ->capture_default_str();
   cmd->add_option("--threads", a->o.pipeline.tracker.threads,
                   "tracker threads per frame (0: one or all, whichever has cost less lately)")
       ->capture_default_str();

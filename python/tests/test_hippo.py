@@ -158,6 +158,9 @@ def test_segmenter_and_prior_model_hooks(scene):
     assert abs(p.last_dream.scale - 3.0) < 0.06  # s = g_max / r_max (Eq. 1)
     r = p.track(track_sequence.read_frame(scene, 1, cameras[1]))
     assert r.status != hippo.TrackStatus.lost and calls["seg"] == 2
+    # Colour fusion ran on the tracked frame (or it was not its turn: -1).
+    assert r.fuse_ms >= 0 and -1 <= r.new_surface_share <= 1 and isinstance(r.surface_keyframe, bool)
+    assert hippo.PipelineOptions().fusion.enabled
 
     def failing(color, depth, m, K):
         raise RuntimeError("model weights not found")

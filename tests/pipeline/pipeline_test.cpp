@@ -2,7 +2,9 @@
 #include <gtest/gtest.h>
 
 #include "../test_data.h"
+#include "hippo/eval/mesh_metrics.h"
 #include "hippo/eval/sequence_eval.h"
+#include "hippo/geometry/vertex_confidence.h"
 #include "hippo/pipeline/run_scene.h"
 #include "hippo/synth/procedural.h"
 #include "hippo/synth/synth.h"
@@ -29,10 +31,11 @@ const std::filesystem::path& Orbit() {
 TEST(Pipeline, TracksAndUpdatesAnOrbit) {
   const Scene scene = Scene::Open(Orbit());
   RunSceneOptions o;
-  // At a live camera's rate. Replayed as fast as tracking runs (90 frames in
-  // about half a second), the asynchronous updates had not landed by the last
-  // frame in one loaded ctest -j2 run (mesh_version 0 there).
-  o.camera_fps = 30;
+  // Swaps at a fixed frame lag: whether an asynchronous update lands before
+  // the last frame depends on the machine's load (at 30 FPS it had not, in
+  // about one loaded ctest -j2 run of five); AsyncSwapsNeverWait covers the
+  // live mode and `hippo bench` its timing.
+  o.pipeline.swap_after_frames = 10;
   const RunSceneResult r = RunScene(scene, o);
   EXPECT_EQ(r.status, RunStatus::kOk) << r.message;
   ASSERT_EQ(r.poses.size(), 90u);
@@ -47,6 +50,58 @@ TEST(Pipeline, TracksAndUpdatesAnOrbit) {
   const PoseEvalResult e = EvaluatePoses(scene.gt(), r.poses, MakeDemoObject(), po);
   EXPECT_GT(e.add_auc, 93.0);
   EXPECT_GT(e.adds_auc, 95.0);
+}
+
+// Tracked frames paint the dreamer's mesh: with updates off, the final mesh's
+// colours on the side the first frame did not see come closer to the GT
+// surface's than the prior's invented ones, and without fusion they stay.
+TEST(Pipeline, ColourFusionPaintsTheUnseenSide) {
+  const Scene scene = Scene::Open(Orbit());
+  const Mesh gt = MakeDemoObject();
+  auto unseen_error = [&](bool fusion) {
+    RunSceneOptions o;
+    o.pipeline.updates = false;
+    o.pipeline.fusion.enabled = fusion;
+    const RunSceneResult r = RunScene(scene, o);
+    EXPECT_EQ(r.status, RunStatus::kOk) << r.message;
+    const Eigen::Isometry3d gt_from_pred =
+        GtFromPred(scene.gt().at(r.start_im_id)[0].cam_from_model, r.frames.front().result.cam_from_obj);
+    std::vector<Eigen::Vector3d> seen;
+    for (size_t i = 0; i < r.dream.vertex_confidence.size(); ++i)
+      if (r.dream.vertex_confidence[i] > 0.5f) seen.push_back(gt_from_pred * r.dream.mesh.vertices_[i]);
+    const double radius = ConfidenceRadius(r.dream.mesh);
+    const ColorError prior = CompareVertexColors(TransformedCopy(r.dream.mesh, gt_from_pred), gt, seen, radius);
+    const ColorError last = CompareVertexColors(TransformedCopy(*r.versions.back().mesh, gt_from_pred), gt, seen, radius);
+    std::cout << "[ measured ] fusion " << fusion << ": unseen-side RGB error " << prior.unseen << " -> "
+              << last.unseen << ", seen side " << prior.seen << " -> " << last.seen << "\n";
+    EXPECT_GT(prior.unseen_vertices, 100);
+    return std::make_pair(prior.unseen, last.unseen);
+  };
+  const auto [prior, fused] = unseen_error(true);
+  EXPECT_LT(fused, 0.8 * prior);
+  const auto [prior2, kept] = unseen_error(false);
+  EXPECT_DOUBLE_EQ(kept, prior2);
+}
+
+// A keyframe also comes when the frame sees surface no keyframe measured,
+// even where the viewpoint sphere gives none (here: a tolerance no view
+// meets).
+TEST(Pipeline, NewSurfaceBringsKeyframesTheSphereDoesNot) {
+  const Scene scene = Scene::Open(Orbit());
+  auto keyframes = [&](double share) {
+    RunSceneOptions o;
+    o.pipeline.viewpoints.tolerance_deg = 1e-3;
+    o.pipeline.new_surface_share = share;
+    o.pipeline.swap_after_frames = 10;
+    const RunSceneResult r = RunScene(scene, o);
+    EXPECT_EQ(r.status, RunStatus::kOk) << r.message;
+    int n = 0, surface = 0;
+    for (const auto& f : r.frames) n += f.result.keyframe, surface += f.result.surface_keyframe;
+    EXPECT_EQ(n, surface);
+    return n;
+  };
+  EXPECT_GE(keyframes(0.3), 2);
+  EXPECT_EQ(keyframes(0), 0);
 }
 
 // swap_after_frames >= 0: the same frames see the same meshes, so two runs

@@ -124,5 +124,67 @@ TEST(TrackRegister, SameResultOnOneAndTwoThreads) {
   EXPECT_EQ(one.fit.score, two.fit.score);
 }
 
+// A box's flips fit depth and outline equally: registration says so, and
+// the prior pose (where the object was last seen) picks among the tied
+// answers. Colours that break the symmetry leave no tie.
+TEST(TrackRegister, TiesAreFlaggedAndThePriorDecides) {
+  Mesh box = *Mesh::CreateBox(0.05, 0.08, 0.13);
+  box = *box.SubdivideMidpoint(3);  // enough vertices for colours and renders
+  box.ComputeVertexNormals();
+  Intrinsics K;
+  K.width = 640, K.height = 480, K.fx = K.fy = 615, K.cx = 319.5, K.cy = 239.5;
+  const Eigen::Vector3d c(0.025, 0.04, 0.065);
+  Eigen::Isometry3d gt = Eigen::Isometry3d::Identity();
+  gt.linear() = (Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitY()))
+                    .toRotationMatrix();
+  gt.translation() = Eigen::Vector3d(0.02, 0.01, 0.6) - gt.linear() * c;
+  // The same box turned 180 degrees about its long axis (through its centre).
+  Eigen::Isometry3d flip = Eigen::Isometry3d::Identity();
+  flip.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  flip.translation() = c - flip.linear() * c;
+  const Eigen::Isometry3d flipped = gt * flip;
+  auto rot_err = [](const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+    return Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle() * 180 / M_PI;
+  };
+  auto frame_of = [&](const Mesh& m) {
+    Rasterizer raster(K);
+    raster.Add(m, gt);
+    const RenderResult rr = raster.Resolve();
+    RgbdFrame f;
+    f.camera = K, f.color = rr.color, f.depth = rr.depth;
+    return std::make_pair(f, raster.Coverage(0));
+  };
+  {
+    Mesh grey = box;
+    grey.vertex_colors_.assign(grey.vertices_.size(), Eigen::Vector3d::Constant(0.6));
+    const auto [f, mask] = frame_of(grey);
+    const Refiner refiner(grey, RefineOptions{});
+    // Near the truth or near the flip (each 15 degrees off): the answer follows.
+    const Eigen::Isometry3d near_gt = gt * Eigen::AngleAxisd(0.26, Eigen::Vector3d::UnitY());
+    const Eigen::Isometry3d near_flip = flipped * Eigen::AngleAxisd(0.26, Eigen::Vector3d::UnitY());
+    const RegisterResult a = Register(refiner, f, mask, RegisterOptions{}, &near_gt);
+    const RegisterResult b = Register(refiner, f, mask, RegisterOptions{}, &near_flip);
+    ASSERT_TRUE(a.ok() && b.ok());
+    EXPECT_TRUE(a.ambiguous);
+    EXPECT_TRUE(b.ambiguous);
+    EXPECT_GT(a.runner_up_deg, 30);
+    EXPECT_LT(rot_err(a.cam_from_obj, gt), 5);
+    EXPECT_LT(rot_err(b.cam_from_obj, flipped), 5);
+  }
+  {
+    // Brightness varies across the long axis, which the flip reverses.
+    Mesh painted = box;
+    for (const auto& v : painted.vertices_)
+      painted.vertex_colors_.push_back(Eigen::Vector3d::Constant(0.15 + 8 * v.x() + 0.3 * (v.y() > 0.04)));
+    const auto [f, mask] = frame_of(painted);
+    const Refiner refiner(painted, RefineOptions{});
+    const Eigen::Isometry3d near_flip = flipped * Eigen::AngleAxisd(0.26, Eigen::Vector3d::UnitY());
+    const RegisterResult r = Register(refiner, f, mask, RegisterOptions{}, &near_flip);
+    ASSERT_TRUE(r.ok());
+    EXPECT_FALSE(r.ambiguous) << "runner-up " << r.runner_up_score << " vs " << r.fit.score;
+    EXPECT_LT(rot_err(r.cam_from_obj, gt), 5);
+  }
+}
+
 }  // namespace
 }  // namespace hippo

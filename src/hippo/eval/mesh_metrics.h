@@ -58,6 +58,21 @@ MeshMetrics ComparePointSamples(const std::vector<Eigen::Vector3d>& pred_samples
 Eigen::Isometry3d GtFromPred(const Eigen::Isometry3d& gt0_cam_from_model,
                              const Eigen::Isometry3d& pred0_cam_from_model);
 
+// Colour fidelity of a predicted mesh (issue 18): mean absolute RGB error
+// (0..255, averaged over the three channels) of the predicted vertex colours
+// against the GT surface colour at the nearest GT vertex (the texture baked
+// per vertex), split into the side seen in the first frame (vertices within
+// seen_radius_m of a first-frame measured point) and the rest. -1 where a
+// side has no vertex.
+struct ColorError {
+  double seen = -1, unseen = -1;
+  int seen_vertices = 0, unseen_vertices = 0;
+};
+// Throws InputError when either mesh lacks colours (GT: texture or vertex
+// colours) or vertices.
+ColorError CompareVertexColors(const Mesh& pred_in_gt_frame, const Mesh& gt,
+                               const std::vector<Eigen::Vector3d>& seen_in_gt_frame, double seen_radius_m);
+
 // A copy of `mesh` with vertices (and normals) mapped by `gt_from_pred`.
 Mesh TransformedCopy(const Mesh& mesh, const Eigen::Isometry3d& gt_from_pred);
 

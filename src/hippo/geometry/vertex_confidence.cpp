@@ -29,19 +29,26 @@ std::vector<float> SeenConfidence(const Mesh& mesh, const std::vector<Eigen::Vec
   return conf;
 }
 
-std::vector<float> NearestValues(const std::vector<Eigen::Vector3d>& from, const std::vector<float>& values,
-                                 const std::vector<Eigen::Vector3d>& to) {
-  Require(from.size() == values.size() && !from.empty(), "confidence", "one value per point needed");
+std::vector<int> NearestIndices(const std::vector<Eigen::Vector3d>& from, const std::vector<Eigen::Vector3d>& to) {
+  Require(!from.empty(), "confidence", "no points to search");
   PointsAdaptor adaptor{&from};
   KdTree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(10));
   tree.buildIndex();
-  std::vector<float> out(to.size());
+  std::vector<int> out(to.size());
   for (size_t i = 0; i < to.size(); ++i) {
     size_t idx = 0;
     double d2 = 0;
     tree.knnSearch(to[i].data(), 1, &idx, &d2);
-    out[i] = values[idx];
+    out[i] = int(idx);
   }
+  return out;
+}
+
+std::vector<float> NearestValues(const std::vector<Eigen::Vector3d>& from, const std::vector<float>& values,
+                                 const std::vector<Eigen::Vector3d>& to) {
+  Require(from.size() == values.size() && !from.empty(), "confidence", "one value per point needed");
+  std::vector<float> out;
+  for (int i : NearestIndices(from, to)) out.push_back(values[i]);
   return out;
 }
 

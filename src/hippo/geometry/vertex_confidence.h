@@ -20,6 +20,9 @@ double ConfidenceRadius(const Mesh& mesh);
 std::vector<float> SeenConfidence(const Mesh& mesh, const std::vector<Eigen::Vector3d>& measured,
                                   double radius_m);
 
+// For each point of `to`, the index of its nearest point in `from`.
+std::vector<int> NearestIndices(const std::vector<Eigen::Vector3d>& from, const std::vector<Eigen::Vector3d>& to);
+
 // For each point of `to`, the value of its nearest point in `from` (the
 // refiner's decimated mesh takes the full mesh's confidence this way).
 std::vector<float> NearestValues(const std::vector<Eigen::Vector3d>& from, const std::vector<float>& values,

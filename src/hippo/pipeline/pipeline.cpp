@@ -4,6 +4,7 @@
 
 #include <chrono>
 
+#include "hippo/geometry/vertex_confidence.h"
 #include "hippo/util/error.h"
 #include "hippo/util/timer.h"
 
@@ -17,6 +18,9 @@ void PipelineOptions::Check() const {
   update.Check();
   Require(swap_after_frames >= -1, "pipeline", "swap_after_frames must be >= -1");
   Require(update_threads >= 0, "pipeline", "update_threads must be >= 0");
+  fusion.Check();
+  Require(new_surface_share >= 0 && new_surface_share <= 1, "pipeline", "new_surface_share must be in [0, 1]");
+  Require(new_surface_gap >= 1, "pipeline", "new_surface_gap must be >= 1");
 }
 
 nlohmann::json PipelineOptions::ToJson() const {
@@ -55,7 +59,16 @@ nlohmann::json PipelineOptions::ToJson() const {
         {"swap_after_frames", swap_after_frames},
         {"threads", update_threads},
         {"gate", gate.enabled},
-        {"gate_tolerance", gate.tolerance}}}};
+        {"gate_tolerance", gate.tolerance},
+        {"new_surface_share", new_surface_share},
+        {"new_surface_gap", new_surface_gap}}},
+      {"fusion",
+       {{"enabled", fusion.enabled},
+        {"every_frames", fusion.every_frames},
+        {"depth_tol_m", fusion.depth_tol_m},
+        {"min_cos", fusion.min_cos},
+        {"max_weight", fusion.max_weight},
+        {"refresh_fused", fusion.refresh_fused}}}};
 }
 
 Pipeline::Pipeline(const PipelineOptions& options)
@@ -83,6 +96,11 @@ DreamerResult Pipeline::Start(const RgbdFrame& frame, const MaskImage& mask) {
   v0.mesh = std::make_shared<const Mesh>(d.mesh);
   v0.confidence = std::make_shared<const std::vector<float>>(d.vertex_confidence);
   versions_.push_back(std::move(v0));
+  fusion_ = options_.fusion.enabled && !HasTexture(d.mesh)
+                ? ColorFusion(d.mesh, d.vertex_confidence, options_.fusion)
+                : ColorFusion();
+  fused_frames_ = 0;
+  last_keyframe_ = 0;
   // The first frame's points are in the prior already; they join every
   // update as the first keyframe (paper: all measured points).
   first_ = TrackOnly(frame, &mask);
@@ -105,7 +123,9 @@ void Pipeline::StartJob() {
   const RefineOptions ro = options_.tracker.refine;
   const int threads = options_.update_threads;
   const GateOptions go = options_.gate;
-  job_->done = std::async(std::launch::async, [job, raw, done, mesh, prior, uo, ro, threads, go] {
+  // The colours fused so far go over to the new mesh (a copy: fusion goes on).
+  auto fused = std::make_shared<const ColorFusion>(fusion_);
+  job_->done = std::async(std::launch::async, [job, raw, done, mesh, prior, uo, ro, threads, go, fused] {
     if (threads > 0) omp_set_num_threads(threads);  // this thread's OpenMP teams only
     for (const RawKeyframe& k : *raw) {
       const MaskImage mask =
@@ -115,9 +135,14 @@ void Pipeline::StartJob() {
     }
     job->keyframes = *done;
     job->result = UpdateMesh(*prior, job->keyframes, uo);
-    if (job->result.ok()) job->gate = GateUpdate(*mesh, job->result.mesh, job->keyframes, go);
-    if (job->result.ok() && job->gate.accepted)
-      job->refiner = std::make_shared<const Refiner>(job->result.mesh, ro, job->result.vertex_confidence);
+    if (!job->result.ok()) return;
+    job->color_confidence = job->result.vertex_confidence;
+    if (!fused->empty())
+      job->color_confidence = TransferColors(*fused, ConfidenceRadius(job->result.mesh), &job->result.mesh,
+                                             job->result.vertex_confidence);
+    job->gate = GateUpdate(*mesh, job->result.mesh, job->keyframes, go);
+    if (job->gate.accepted)
+      job->refiner = std::make_shared<const Refiner>(job->result.mesh, ro, job->color_confidence);
   });
 }
 
@@ -130,10 +155,14 @@ void Pipeline::SwapIn(double* wait_ms) {
     gated_.push_back({job_->started_frame, next_frame_, job_->gate});
   if (job_->result.ok() && job_->gate.accepted) {
     tracker_->SwapRefiner(job_->refiner);
+    StoreFusedColors();
     MeshVersion v;
     v.version = int(versions_.size());
     v.mesh = std::make_shared<const Mesh>(std::move(job_->result.mesh));
-    v.confidence = std::make_shared<const std::vector<float>>(std::move(job_->result.vertex_confidence));
+    if (!fusion_.empty())
+      fusion_ = ColorFusion(*v.mesh, job_->result.vertex_confidence, options_.fusion, job_->color_confidence);
+    fused_frames_ = 0;
+    v.confidence = std::make_shared<const std::vector<float>>(std::move(job_->color_confidence));
     job_->result.mesh = Mesh();
     v.newest_keyframe = keyframes_.empty() ? 0 : keyframes_.back()->frame_index;
     v.keyframes = int(keyframes_.size());
@@ -157,6 +186,7 @@ FrameResult Pipeline::TrackOnly(const RgbdFrame& frame, const MaskImage* mask) {
   out.status = tr.status;
   out.message = tr.message;
   out.fit = tr.fit;
+  out.ambiguous = tr.ambiguous;
   out.mesh_version = versions_.back().version;
   return out;
 }
@@ -179,14 +209,23 @@ FrameResult Pipeline::Track(const RgbdFrame& frame, const MaskImage* mask) {
   FrameResult out = TrackOnly(frame, mask);
   out.wait_ms = wait_ms;
   out.waited = waited;
+  if (out.status == TrackStatus::kTracking) Fuse(frame, mask, &out);
 
   // Viewpoint sphere (§III-C): only a confident track adds measurements.
   if (options_.updates && out.status == TrackStatus::kTracking) {
-    const int v = sphere_.Keyframe(out.cam_from_obj);
+    int v = sphere_.Keyframe(out.cam_from_obj);
+    if (v < 0 && options_.new_surface_share > 0 && out.new_surface_share >= options_.new_surface_share &&
+        next_frame_ - last_keyframe_ >= options_.new_surface_gap) {
+      v = sphere_.Nearest(out.cam_from_obj);
+      out.surface_keyframe = true;
+    }
     if (v >= 0) {
       sphere_.Occupy(v);
       out.keyframe = true;
       out.viewpoint = v;
+      last_keyframe_ = next_frame_;
+      // The surface it sees is measured from now on (its update is coming).
+      if (out.new_surface_share >= 0) fusion_.MarkLastVisibleMeasured();
       pending_.push_back({frame, mask ? *mask : MaskImage(), out.cam_from_obj, next_frame_});
       if (!job_) StartJob();
     }
@@ -195,14 +234,37 @@ FrameResult Pipeline::Track(const RgbdFrame& frame, const MaskImage* mask) {
   return out;
 }
 
+void Pipeline::Fuse(const RgbdFrame& frame, const MaskImage* mask, FrameResult* out) {
+  if (fusion_.empty() || next_frame_ % options_.fusion.every_frames != 0) return;
+  const auto t = SteadyClock::now();
+  const ColorFusionResult f = fusion_.Fuse(frame, out->cam_from_obj, mask);
+  out->new_surface_share = f.newly_seen_share;
+  out->color_residual = f.residual;
+  // The refiner renders the fused colours from the next frame on.
+  if (++fused_frames_ % options_.fusion.refresh_fused == 0)
+    tracker_->SwapColors(fusion_.colors(), fusion_.confidence());
+  out->fuse_ms = MsSince(t);
+}
+
+void Pipeline::StoreFusedColors() {
+  if (fusion_.empty() || versions_.empty()) return;
+  MeshVersion& v = versions_.back();
+  auto mesh = std::make_shared<Mesh>(*v.mesh);
+  mesh->vertex_colors_ = fusion_.colors();
+  v.mesh = std::move(mesh);
+  v.confidence = std::make_shared<const std::vector<float>>(fusion_.confidence());
+}
+
 void Pipeline::Finish() {
-  if (!job_) return;
-  SwapIn(nullptr);
-  // Keyframes that arrived while that update ran get their own update.
-  if (!pending_.empty() && pending_.size() + keyframes_.size() > 1 && options_.updates) {
-    StartJob();
+  if (job_) {
     SwapIn(nullptr);
+    // Keyframes that arrived while that update ran get their own update.
+    if (!pending_.empty() && pending_.size() + keyframes_.size() > 1 && options_.updates) {
+      StartJob();
+      SwapIn(nullptr);
+    }
   }
+  StoreFusedColors();
 }
 
 }  // namespace hippo

@@ -13,6 +13,7 @@
 
 #include "hippo/dreamer/dreamer.h"
 #include "hippo/track/tracker.h"
+#include "hippo/update/color_fusion.h"
 #include "hippo/update/mesh_update.h"
 #include "hippo/update/update_gate.h"
 #include "hippo/update/viewpoint_sphere.h"
@@ -39,6 +40,16 @@ struct PipelineOptions {
   // An update is swapped in only when it explains the recent keyframes'
   // depth about as well as the mesh in use (update/update_gate.h).
   GateOptions gate;
+  // Tracked frames paint their colours onto the mesh (issue 18; a textured
+  // mesh is left as it is).
+  ColorFusionOptions fusion;
+  // A confidently tracked frame also becomes a keyframe when at least this
+  // share of the mesh vertices it sees was never measured by a keyframe
+  // (their geometry is still the prior's), at most once every
+  // `new_surface_gap` frames: a spin the viewpoint sphere does not register
+  // (a drifting turn about a symmetry axis) still brings updates. 0: off.
+  double new_surface_share = 0.3;
+  int new_surface_gap = 10;
   void Check() const;
   nlohmann::json ToJson() const;
 };
@@ -57,13 +68,21 @@ struct FrameResult {
   int threads = 0;              // the tracker's team this frame (TrackerOptions::threads)
   double wait_ms = 0;           // time spent waiting for an update to swap in
   bool waited = false;          // the swap had to wait for an unfinished update
+  // Colour fusion (PipelineOptions::fusion), when this frame was fused:
+  double fuse_ms = 0;           // its time (on the tracking thread, after the pose)
+  double new_surface_share = -1;  // share of the seen vertices no keyframe measured (-1: not fused)
+  double color_residual = -1;   // mean |observed − fused| intensity on confident vertices (-1: none)
+  bool surface_keyframe = false;  // the keyframe came from new_surface_share, not the sphere
+  bool ambiguous = false;       // TrackResult::ambiguous (a re-registration among tied answers)
 };
 
 // One mesh the tracker used, and how it came about.
 struct MeshVersion {
   int version = 0;
   std::shared_ptr<const Mesh> mesh;   // object frame, metres
-  // Colour confidence per vertex of `mesh` (geometry/vertex_confidence.h).
+  // Colour confidence per vertex of `mesh` (geometry/vertex_confidence.h),
+  // in [0, 1]. The mesh's colours and this confidence are those fused from
+  // the tracked frames until the next version replaced it.
   std::shared_ptr<const std::vector<float>> confidence;
   int newest_keyframe = 0;            // frame index of its newest keyframe
   int keyframes = 0;                  // keyframes that went into it
@@ -119,10 +138,13 @@ class Pipeline {
     UpdateResult result;
     GateResult gate;
     std::shared_ptr<const Refiner> refiner;
+    std::vector<float> color_confidence;  // after TransferColors
   };
   void StartJob();
   FrameResult TrackOnly(const RgbdFrame& frame, const MaskImage* mask);
   void SwapIn(double* wait_ms);
+  void Fuse(const RgbdFrame& frame, const MaskImage* mask, FrameResult* out);
+  void StoreFusedColors();  // into versions_.back()
 
   PipelineOptions options_;
   std::unique_ptr<Tracker> tracker_;
@@ -135,6 +157,8 @@ class Pipeline {
   std::vector<GatedUpdate> gated_;
   int next_frame_ = 0;
   FrameResult first_;
+  ColorFusion fusion_;  // empty: no fusion (off, or a textured mesh)
+  int fused_frames_ = 0, last_keyframe_ = 0;
 };
 
 }  // namespace hippo

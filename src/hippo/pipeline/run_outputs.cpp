@@ -6,6 +6,7 @@
 
 #include "hippo/eval/mesh_metrics.h"
 #include "hippo/eval/sequence_eval.h"
+#include "hippo/geometry/vertex_confidence.h"
 #include "hippo/io/mesh_io.h"
 #include "hippo/report/report.h"
 #include "hippo/util/json_file.h"
@@ -50,17 +51,22 @@ nlohmann::json WriteRunOutputs(const std::filesystem::path& dir, const Scene& sc
 
   // Timings.
   nlohmann::json frames = nlohmann::json::array();
-  std::vector<double> track_ms, wait_ms;
-  int keyframes = 0, lost = 0, tracked = 0;
+  std::vector<double> track_ms, wait_ms, with_fusion_ms;
+  int keyframes = 0, lost = 0, tracked = 0, surface_keyframes = 0;
   for (const auto& f : run.frames) {
     frames.push_back({{"im_id", f.im_id}, {"status", f.StatusName()}, {"message", f.message}, {"score", f.result.score},
                       {"track_ms", f.result.track_ms}, {"threads", f.result.threads}, {"wait_ms", f.result.wait_ms}, {"waited", f.result.waited}, {"load_ms", f.load_ms}, {"rss_mib", f.rss_mib}, {"open_files", f.open_files}, {"threads_in_process", f.process_threads},
                       {"mask_ms", f.mask_ms}, {"mask_px", f.mask_px}, {"keyframe", f.result.keyframe},
-                      {"viewpoint", f.result.viewpoint}, {"mesh_version", f.result.mesh_version}});
+                      {"viewpoint", f.result.viewpoint}, {"mesh_version", f.result.mesh_version},
+                      {"surface_keyframe", f.result.surface_keyframe}, {"fuse_ms", f.result.fuse_ms},
+                      {"new_surface_share", f.result.new_surface_share}, {"color_residual", f.result.color_residual},
+                      {"ambiguous", f.result.ambiguous}});
     if (!f.started) continue;
     track_ms.push_back(f.result.track_ms);
     wait_ms.push_back(f.result.wait_ms);
+    with_fusion_ms.push_back(f.result.track_ms + f.result.fuse_ms);
     keyframes += f.result.keyframe;
+    surface_keyframes += f.result.surface_keyframe;
     lost += f.result.status == TrackStatus::kLost;
     tracked += f.has_pose;
   }
@@ -82,7 +88,9 @@ nlohmann::json WriteRunOutputs(const std::filesystem::path& dir, const Scene& sc
                       {"frames_unreadable", run.unreadable}, {"frames_skipped", run.skipped},
                       {"updates_gated", run.gated.size()},
                       {"keyframes", keyframes}, {"mesh_updates", int(run.versions.size()) - 1},
+                      {"surface_keyframes", surface_keyframes},
                       {"track_ms_median", med}, {"track_fps", med > 0 ? 1000 / med : 0},
+                      {"track_and_fuse_ms_median", with_fusion_ms.empty() ? 0 : Median(with_fusion_ms)},
                       {"wait_ms_total", std::accumulate(wait_ms.begin(), wait_ms.end(), 0.0)},
                       {"first_mesh_ms", run.dream.timings_ms.count("total") ? run.dream.timings_ms.at("total") : 0.0},
                       {"peak_rss_mib", PeakRssMiB()}};
@@ -112,6 +120,25 @@ nlohmann::json WriteRunOutputs(const std::filesystem::path& dir, const Scene& sc
       };
       s["cd_x1e3_prior"] = cd(*run.versions.front().mesh);
       s["cd_x1e3_final"] = cd(*run.versions.back().mesh);
+      // Colour against the GT surface, on the side the first frame saw and the
+      // rest: the dreamer's colours, and those of the final mesh (fused).
+      const Mesh& first = run.dream.mesh;
+      const std::vector<float>& c0 = run.dream.vertex_confidence;
+      if (first.HasVertexColors() && c0.size() == first.vertices_.size() &&
+          run.versions.back().mesh->HasVertexColors() && (gt_model->HasVertexColors() || HasTexture(*gt_model))) {
+        const Eigen::Isometry3d gt_from_pred = GtFromPred(gt0, start_pose);
+        std::vector<Eigen::Vector3d> seen;
+        for (size_t i = 0; i < c0.size(); ++i)
+          if (c0[i] >= 0.5f) seen.push_back(gt_from_pred * first.vertices_[i]);
+        auto color = [&](const Mesh& m) {
+          const ColorError e =
+              CompareVertexColors(TransformedCopy(m, gt_from_pred), *gt_model, seen, ConfidenceRadius(first));
+          return nlohmann::json{{"seen", e.seen}, {"unseen", e.unseen}, {"seen_vertices", e.seen_vertices},
+                                {"unseen_vertices", e.unseen_vertices}};
+        };
+        s["color_error_prior"] = color(first);
+        s["color_error_final"] = color(*run.versions.back().mesh);
+      }
     }
   }
   WriteJsonFile(dir / "summary.json", s);

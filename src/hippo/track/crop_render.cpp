@@ -101,6 +101,18 @@ CropRenderer::CropRenderer(const Mesh& mesh, int texture_max_px, std::vector<flo
   cull_sign_ = WindingSign(m);
 }
 
+CropRenderer CropRenderer::WithVertexColors(const std::vector<Eigen::Vector3d>& colors,
+                                            std::vector<float> vertex_weight) const {
+  Require(tex_.empty(), "renderer", "the mesh is textured: its colours are not per vertex");
+  Require(colors.size() == v_.size(), "renderer", "one colour per vertex needed");
+  Require(vertex_weight.empty() || vertex_weight.size() == v_.size(), "renderer",
+          "one weight per vertex needed");
+  CropRenderer r = *this;
+  for (size_t i = 0; i < colors.size(); ++i) r.vertex_gray_[i] = Intensity(colors[i][0], colors[i][1], colors[i][2]);
+  r.vertex_weight_ = std::move(vertex_weight);
+  return r;
+}
+
 void CropRenderer::Render(const Intrinsics& K, const Eigen::Isometry3d& cam_from_obj,
                           CropRender* out, double near_m) const {
   // The calling thread's scratch, shared with the loops' threads by

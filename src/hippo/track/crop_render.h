@@ -40,6 +40,13 @@ class CropRenderer {
   void Render(const Intrinsics& K, const Eigen::Isometry3d& cam_from_obj, CropRender* out,
               double near_m = 0.01) const;
 
+  // A copy with new vertex colours (one per vertex, RGB in [0, 1]) and
+  // weights (one per vertex, or empty: none), the geometry shared in value:
+  // O(vertices), for colours fused while tracking (update/color_fusion.h).
+  // Throws InputError for a textured mesh's renderer or wrong sizes.
+  CropRenderer WithVertexColors(const std::vector<Eigen::Vector3d>& colors,
+                                std::vector<float> vertex_weight) const;
+
   bool culls_back_faces() const { return cull_sign_ != 0; }
   int triangles() const { return int(tri_.size()); }
 

@@ -1,11 +1,12 @@
 #include "hippo/track/refiner.h"
 
-#include "hippo/geometry/vertex_confidence.h"
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 
 #include "hippo/geometry/distance_transform.h"
+#include "hippo/geometry/vertex_confidence.h"
 #include "hippo/io/mesh_io.h"
 #include "hippo/track/align.h"
 #include "hippo/util/enum_names.h"
@@ -67,16 +68,49 @@ Refiner::Refiner(const Mesh& mesh, const RefineOptions& options, const std::vect
     coarse_mesh_ = mesh_;
   }
   for (const auto& v : mesh_.vertices_) radius_ = std::max(radius_, (v - center_).norm());
-  std::vector<float> weight, coarse_weight;
-  // Weight 1 everywhere is no weight: no extra channel to render.
-  if (!vertex_confidence.empty() && options_.unseen_color_weight < 1) {
-    Require(vertex_confidence.size() == mesh_.vertices_.size(), "refiner", "one confidence per vertex needed");
-    const double u = options_.unseen_color_weight;
-    for (float c : vertex_confidence) weight.push_back(float(u + (1 - u) * std::clamp(c, 0.f, 1.f)));
-    coarse_weight = decimated ? NearestValues(mesh_.vertices_, weight, coarse_mesh_.vertices_) : weight;
+  if (decimated) {
+    coarse_source_ = NearestIndices(mesh_.vertices_, coarse_mesh_.vertices_);
+  } else {
+    coarse_source_.resize(mesh_.vertices_.size());
+    std::iota(coarse_source_.begin(), coarse_source_.end(), 0);
   }
+  const std::vector<float> weight = ColorWeights(vertex_confidence);
   render_ = std::make_shared<const CropRenderer>(mesh_, options_.texture_max_px, weight);
-  coarse_render_ = std::make_shared<const CropRenderer>(coarse_mesh_, options_.texture_max_px, coarse_weight);
+  coarse_render_ =
+      std::make_shared<const CropRenderer>(coarse_mesh_, options_.texture_max_px, ToCoarse(weight));
+}
+
+std::vector<float> Refiner::ColorWeights(const std::vector<float>& vertex_confidence) const {
+  // Weight 1 everywhere is no weight: no extra channel to render.
+  std::vector<float> weight;
+  if (vertex_confidence.empty() || options_.unseen_color_weight >= 1) return weight;
+  Require(vertex_confidence.size() == mesh_.vertices_.size(), "refiner", "one confidence per vertex needed");
+  const double u = options_.unseen_color_weight;
+  for (float c : vertex_confidence) weight.push_back(float(u + (1 - u) * std::clamp(c, 0.f, 1.f)));
+  return weight;
+}
+
+std::shared_ptr<const Refiner> Refiner::WithColors(const std::vector<Eigen::Vector3d>& colors,
+                                                   const std::vector<float>& vertex_confidence) const {
+  Require(!HasTexture(mesh_), "refiner", "the mesh is textured: its colours are not per vertex");
+  Require(colors.size() == mesh_.vertices_.size(), "refiner", "one colour per vertex needed");
+  auto r = std::make_shared<Refiner>(*this);
+  r->mesh_.vertex_colors_ = colors;
+  std::vector<Eigen::Vector3d> coarse_colors(coarse_source_.size());
+  for (size_t i = 0; i < coarse_source_.size(); ++i) coarse_colors[i] = colors[coarse_source_[i]];
+  r->coarse_mesh_.vertex_colors_ = coarse_colors;
+  const std::vector<float> weight = ColorWeights(vertex_confidence);
+  r->render_ = std::make_shared<const CropRenderer>(render_->WithVertexColors(colors, weight));
+  r->coarse_render_ =
+      std::make_shared<const CropRenderer>(coarse_render_->WithVertexColors(coarse_colors, ToCoarse(weight)));
+  return r;
+}
+
+std::vector<float> Refiner::ToCoarse(const std::vector<float>& values) const {
+  if (values.empty()) return {};
+  std::vector<float> out(coarse_source_.size());
+  for (size_t i = 0; i < out.size(); ++i) out[i] = values[coarse_source_[i]];
+  return out;
 }
 
 RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& init,
@@ -91,10 +125,10 @@ struct Stats {
 
 // Sums over the crop for the fit score and the photometric normalisation.
 struct OverlapSums {
-  double sr = 0, sr2 = 0, so = 0, so2 = 0, sro = 0;
+  double sr = 0, sr2 = 0, so = 0, so2 = 0, sro = 0, sw = 0;  // weighted by colour confidence
   int n_pair = 0, n_in = 0, inter = 0, uni = 0, rendered = 0;
   void Add(const OverlapSums& b) {
-    sr += b.sr, sr2 += b.sr2, so += b.so, so2 += b.so2, sro += b.sro;
+    sr += b.sr, sr2 += b.sr2, so += b.so, so2 += b.so2, sro += b.sro, sw += b.sw;
     n_pair += b.n_pair, n_in += b.n_in, inter += b.inter, uni += b.uni, rendered += b.rendered;
   }
 };
@@ -164,14 +198,18 @@ RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& in
           ++a.rendered;
           if (zo <= 0 || std::abs(zr - zo) > o.inlier_m) continue;
           ++a.n_in;
+          // The score's appearance counts a colour by its confidence (issue
+          // 18): invented colours must not make a flipped pose look right.
           const double gr = r.gray[size_t(y) * S + x], go = obs.gray.at(x, y);
-          a.sr += gr, a.sr2 += gr * gr, a.so += go, a.so2 += go * go, a.sro += gr * go, ++a.n_pair;
+          const double w = r.weight.empty() ? 1.0 : r.weight[size_t(y) * S + x];
+          a.sr += w * gr, a.sr2 += w * gr * gr, a.so += w * go, a.so2 += w * go * go, a.sro += w * gr * go;
+          a.sw += w, ++a.n_pair;
         }
       part[b] = a;
     });
     OverlapSums sum;
     for (const OverlapSums& a : part) sum.Add(a);
-    const double sr = sum.sr, sr2 = sum.sr2, so = sum.so, so2 = sum.so2, sro = sum.sro;
+    const double sr = sum.sr, sr2 = sum.sr2, so = sum.so, so2 = sum.so2, sro = sum.sro, sw = sum.sw;
     const int n_pair = sum.n_pair, n_in = sum.n_in, inter = sum.inter, uni = sum.uni;
     fit.rendered_px = sum.rendered;
     if (fit.rendered_px < 30) {
@@ -182,11 +220,11 @@ RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& in
     }
     fit.depth_inlier = double(n_in) / fit.rendered_px;
     Stats rs, os;
-    if (n_pair > 10) {
-      rs.mean = sr / n_pair, os.mean = so / n_pair;
-      rs.std = std::sqrt(std::max(1e-8, sr2 / n_pair - rs.mean * rs.mean));
-      os.std = std::sqrt(std::max(1e-8, so2 / n_pair - os.mean * os.mean));
-      fit.color_ncc = (sro / n_pair - rs.mean * os.mean) / (rs.std * os.std);
+    if (n_pair > 10 && sw > 10) {
+      rs.mean = sr / sw, os.mean = so / sw;
+      rs.std = std::sqrt(std::max(1e-8, sr2 / sw - rs.mean * rs.mean));
+      os.std = std::sqrt(std::max(1e-8, so2 / sw - os.mean * os.mean));
+      fit.color_ncc = (sro / sw - rs.mean * os.mean) / (rs.std * os.std);
     }
     if (uni > 0) fit.mask_iou = double(inter) / uni;
     fit.score = fit.depth_inlier * (0.5 + 0.5 * std::max(0.0, fit.color_ncc)) *

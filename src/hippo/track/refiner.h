@@ -45,12 +45,14 @@ struct RefineOptions {
   double color_sigma0 = 0.03;
   double color_weight = 0.002;     // metres of depth residual per unit of normalised intensity
   // The photometric weight of colours the mesh's confidence marks as
-  // invented (0; the dreamer's unseen side), relative to measured ones (1):
-  // a mirrored label fits the flipped pose as well as the true one (issue 18).
-  // 1 (off) by default: 0.2 and 0 changed model-free ADD AUC on the tomato
-  // soup can, the potted meat can and the mustard bottle by -4 to +5 (noise)
-  // — the invented colours are not what loses the spin there.
-  double unseen_color_weight = 1.0;
+  // invented (0; the dreamer's unseen side), relative to measured ones (1),
+  // in the alignment and in the score's NCC: a mirrored label fits the
+  // flipped pose as well as the true one (issue 18). 0 since colour fusion
+  // (update/color_fusion.h) raises the confidence of what tracked frames
+  // see: on the even-id half (model-free, 11 objects x 3 sequences) the
+  // worst ADD AUC at 3.4 deg a frame 66.9 -> 90.6, none worse by more than
+  // 1 (docs/tracker-tuning.md). Without fusion it changed little.
+  double unseen_color_weight = 0.0;
   double inlier_m = 0.01;          // score: a pixel within this depth difference is an inlier [m]
   double silhouette_weight = 1.0;  // contour-to-mask-boundary term, used when a mask is given
   // The silhouette term slides the object only (no rotation) unless this is
@@ -114,6 +116,12 @@ class Refiner {
   RefineResult Refine(const RgbdFrame& frame, const Eigen::Isometry3d& cam_from_obj,
                       const MaskImage* mask, const RefineOptions& options) const;
 
+  // The same refiner with new vertex colours and confidence (colours fused
+  // while tracking, update/color_fusion.h): O(vertices), no decimation.
+  // Throws InputError for a textured mesh or wrong sizes.
+  std::shared_ptr<const Refiner> WithColors(const std::vector<Eigen::Vector3d>& colors,
+                                            const std::vector<float>& vertex_confidence) const;
+
   const RefineOptions& options() const { return options_; }
   const Mesh& mesh() const { return mesh_; }
   const Eigen::Vector3d& center() const { return center_; }  // object frame
@@ -123,6 +131,9 @@ class Refiner {
   Mesh mesh_;
   Mesh coarse_mesh_;  // decimated copy for small crops (renders cost per triangle)
   std::shared_ptr<const CropRenderer> render_, coarse_render_;
+  std::vector<int> coarse_source_;  // nearest mesh_ vertex of each coarse_mesh_ vertex
+  std::vector<float> ColorWeights(const std::vector<float>& vertex_confidence) const;
+  std::vector<float> ToCoarse(const std::vector<float>& values) const;  // per coarse vertex
   RefineOptions options_;
   Eigen::Vector3d center_ = Eigen::Vector3d::Zero();
   double radius_ = 0;

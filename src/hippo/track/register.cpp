@@ -23,6 +23,8 @@ void RegisterOptions::Check() const {
   Require(inplane >= 1 && inplane <= 72 && keep >= 1, "register", "bad hypothesis counts");
   Require(coarse_crop >= 16 && coarse_iterations >= 0 && fine_iterations >= 0, "register",
           "bad refinement settings");
+  Require(distinct_deg > 0 && distinct_deg <= 180, "register", "distinct_deg must be in (0, 180]");
+  Require(tie_share >= 0 && tie_share < 1, "register", "tie_share must be in [0, 1)");
 }
 
 std::vector<Eigen::Matrix3d> RotationHypotheses(const RegisterOptions& o) {
@@ -52,7 +54,7 @@ std::vector<Eigen::Matrix3d> RotationHypotheses(const RegisterOptions& o) {
 }
 
 RegisterResult Register(const Refiner& refiner, const RgbdFrame& frame, const MaskImage& mask,
-                        const RegisterOptions& o) {
+                        const RegisterOptions& o, const Eigen::Isometry3d* prior) {
   o.Check();
   frame.Check();
   Require(mask.SameSize(frame.camera.width, frame.camera.height), "register",
@@ -116,6 +118,12 @@ RegisterResult Register(const Refiner& refiner, const RgbdFrame& frame, const Ma
   std::stable_sort(cands.begin(), cands.end(),
                    [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
   cands.resize(std::min<size_t>(cands.size(), size_t(o.keep)));
+  if (prior && prior->matrix().allFinite()) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = prior->linear();
+    T.translation() = center_cam - T.linear() * refiner.center();
+    cands.push_back({T, 0});
+  }
   RefineOptions fine = refiner.options();
   fine.iterations = o.fine_iterations;
   fine.silhouette_rotates = o.silhouette_rotates;
@@ -130,15 +138,36 @@ RegisterResult Register(const Refiner& refiner, const RgbdFrame& frame, const Ma
     if (fine_res[i].has_pose())
       scored[i] = refiner.Refine(frame, fine_res[i].cam_from_obj, &mask, score_only);
   });
-  double best = -1;
-  bool found = false;
-  for (size_t i = 0; i < cands.size(); ++i) {
-    if (scored[i].has_pose() && scored[i].fit.score > best) {
-      best = scored[i].fit.score;
-      res.cam_from_obj = fine_res[i].cam_from_obj;
-      res.fit = scored[i].fit;
-      found = true;
+  int top = -1;
+  for (size_t i = 0; i < cands.size(); ++i)
+    if (scored[i].has_pose() && (top < 0 || scored[i].fit.score > scored[top].fit.score)) top = int(i);
+  const bool found = top >= 0;
+  if (found) {
+    const double best = scored[top].fit.score;
+    auto angle = [&](const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
+      return Eigen::AngleAxisd(a.transpose() * b).angle() * 180 / M_PI;
+    };
+    const Eigen::Matrix3d& top_rot = fine_res[top].cam_from_obj.linear();
+    for (size_t i = 0; i < cands.size(); ++i) {
+      if (!scored[i].has_pose() || angle(fine_res[i].cam_from_obj.linear(), top_rot) <= o.distinct_deg) continue;
+      if (scored[i].fit.score > res.runner_up_score) {
+        res.runner_up_score = scored[i].fit.score;
+        res.runner_up_deg = angle(fine_res[i].cam_from_obj.linear(), top_rot);
+      }
     }
+    res.ambiguous = res.runner_up_score >= (1 - o.tie_share) * best;
+    int pick = top;
+    if (res.ambiguous && prior) {
+      // A tie: the answer nearest to where the object was last seen.
+      double nearest = 1e9;
+      for (size_t i = 0; i < cands.size(); ++i) {
+        if (!scored[i].has_pose() || scored[i].fit.score < (1 - o.tie_share) * best) continue;
+        const double a = angle(fine_res[i].cam_from_obj.linear(), prior->linear());
+        if (a < nearest) nearest = a, pick = int(i);
+      }
+    }
+    res.cam_from_obj = fine_res[pick].cam_from_obj;
+    res.fit = scored[pick].fit;
   }
   res.fine_ms = MsSince(t_fine);
   res.status = found ? RegisterStatus::kOk : RegisterStatus::kRefinementFailed;

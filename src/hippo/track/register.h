@@ -22,6 +22,13 @@ struct RegisterOptions {
   // a hypothesis starts up to 30° off, where the outline is the strongest cue
   // to rotation (docs/tracker-tuning.md).
   bool silhouette_rotates = true;
+  // Refined hypotheses more than distinct_deg apart in rotation are
+  // different answers; when the runner-up scores within tie_share of the
+  // best, depth, outline and confident appearance cannot tell them apart (a
+  // can's turn, a box's flip): the result is flagged ambiguous and, given a
+  // prior pose (the last good one), the tied answer nearest to it wins.
+  double distinct_deg = 30;
+  double tie_share = 0.05;
   void Check() const;
 };
 
@@ -44,12 +51,18 @@ struct RegisterResult {
   int hypotheses = 0;
   double coarse_ms = 0;  // every hypothesis, small crop
   double fine_ms = 0;    // the kept ones, full crop, and their scores
+  // The best distinct answer other than the one returned (its score; 0 and
+  // 0 deg when there is none) and whether it tied (RegisterOptions).
+  double runner_up_score = 0, runner_up_deg = 0;
+  bool ambiguous = false;
   bool ok() const { return status == RegisterStatus::kOk; }
 };
 
 // `mask` is required (it gives the translation and the silhouette term).
+// `prior` (optional): the last good pose, e.g. before an occlusion. Its
+// rotation joins the refined hypotheses and decides ties.
 RegisterResult Register(const Refiner& refiner, const RgbdFrame& frame, const MaskImage& mask,
-                        const RegisterOptions& options = {});
+                        const RegisterOptions& options = {}, const Eigen::Isometry3d* prior = nullptr);
 
 // The hypothesis rotations (cam_from_obj linear parts) for a viewing ray.
 std::vector<Eigen::Matrix3d> RotationHypotheses(const RegisterOptions& options);

@@ -67,7 +67,7 @@ Tracker::Tracker(const Mesh& mesh, const TrackerOptions& options, const std::vec
 
 void Tracker::Reset(const Eigen::Isometry3d& cam_from_obj) {
   Require(cam_from_obj.matrix().allFinite(), "tracker", "initial pose is not finite");
-  pose_ = cam_from_obj;
+  pose_ = last_good_ = cam_from_obj;
   ForgetMotion();
   ForgetPredictionErrors();
   status_ = TrackStatus::kTracking;
@@ -77,7 +77,7 @@ void Tracker::Reset(const Eigen::Isometry3d& cam_from_obj) {
 RegisterResult Tracker::Start(const RgbdFrame& frame, const MaskImage& mask) {
   const RegisterResult r = Register(*refiner_, frame, mask, options_.reg);
   if (r.ok()) {
-    pose_ = r.cam_from_obj;
+    pose_ = last_good_ = r.cam_from_obj;
     ForgetMotion();
     ForgetPredictionErrors();
     status_ =
@@ -101,6 +101,12 @@ void Tracker::SwapMesh(const Mesh& mesh) {
 void Tracker::SwapRefiner(std::shared_ptr<const Refiner> refiner) {
   std::lock_guard<std::mutex> lock(swap_mutex_);
   pending_ = std::move(refiner);
+  pending_new_geometry_ = true;
+}
+
+void Tracker::SwapColors(const std::vector<Eigen::Vector3d>& colors, const std::vector<float>& confidence) {
+  std::lock_guard<std::mutex> lock(swap_mutex_);
+  pending_ = (pending_ ? pending_ : refiner_)->WithColors(colors, confidence);
 }
 
 TrackResult Tracker::Track(const RgbdFrame& frame, const MaskImage* mask) {
@@ -116,15 +122,21 @@ TrackResult Tracker::TrackFrame(const RgbdFrame& frame, const MaskImage* mask) {
   bool swapped = false;
   {
     std::lock_guard<std::mutex> lock(swap_mutex_);
-    if (pending_) refiner_ = std::move(pending_), swapped = true;
+    if (pending_) refiner_ = std::move(pending_), swapped = pending_new_geometry_;
+    pending_new_geometry_ = false;
   }
   TrackResult out;
   if (status_ == TrackStatus::kLost && options_.reregister_when_lost && mask &&
       CountMask(*mask) > 30) {
-    // Lost: start again from the segmenter's mask.
-    const RegisterResult g = Register(*refiner_, frame, *mask, options_.reg);
+    // Lost: start again from the segmenter's mask, the last good pose
+    // deciding between answers that fit equally well (a symmetric shape).
+    const RegisterResult g = Register(*refiner_, frame, *mask, options_.reg, &last_good_);
+    out.ambiguous = g.ambiguous;
+    if (g.ambiguous)
+      out.message = "re-registered among tied answers (runner-up " + std::to_string(g.runner_up_deg) +
+                    " deg away): kept the one nearest to the last good pose";
     if (g.ok() && g.fit.score >= options_.recover_score) {
-      pose_ = g.cam_from_obj;
+      pose_ = last_good_ = g.cam_from_obj;
       ForgetMotion();
       status_ = TrackStatus::kTracking;
       bad_ = 0;
@@ -168,6 +180,7 @@ TrackResult Tracker::TrackFrame(const RgbdFrame& frame, const MaskImage* mask) {
   if (out.score >= options_.recover_score) {
     bad_ = 0;
     status_ = TrackStatus::kTracking;
+    last_good_ = pose_;
   } else if (out.score < options_.lost_score) {
     if (++bad_ >= options_.bad_frames_to_lose)
       status_ = TrackStatus::kLost;

@@ -47,6 +47,10 @@ struct TrackResult {
   TrackStatus status = TrackStatus::kLost;
   std::string message;  // the refiner's status when it stopped early or gave no pose
   FitScore fit;
+  // Re-registration found several answers that fit equally well (a can's
+  // turn, a box's flip; RegisterOptions::tie_share) and kept the one nearest
+  // to the last good pose.
+  bool ambiguous = false;
 };
 
 class Tracker {
@@ -65,6 +69,11 @@ class Tracker {
   // The same with a refiner built elsewhere (e.g. on the update thread,
   // which then also pays for the refiner's mesh preparation).
   void SwapRefiner(std::shared_ptr<const Refiner> refiner);
+  // The next Track() renders the mesh with these vertex colours and colour
+  // confidence (update/color_fusion.h; one per vertex of the newest mesh
+  // given). Unlike a new mesh, new colours keep the motion model. Throws
+  // InputError for a textured mesh.
+  void SwapColors(const std::vector<Eigen::Vector3d>& colors, const std::vector<float>& confidence);
   const TrackerOptions& options() const { return options_; }
   int last_threads() const { return last_threads_; }  // the team of the last Track()
   const Eigen::Isometry3d& cam_from_obj() const { return pose_; }  // the last tracked pose
@@ -77,8 +86,10 @@ class Tracker {
   int last_threads_ = 0;
   std::shared_ptr<const Refiner> refiner_;
   std::shared_ptr<const Refiner> pending_;
+  bool pending_new_geometry_ = false;  // pending_ came with a new mesh (not only colours)
   std::mutex swap_mutex_;
   Eigen::Isometry3d pose_ = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d last_good_ = Eigen::Isometry3d::Identity();  // the last kTracking pose
   // Weight of the past in the mean prediction errors (about 5 frames).
   static constexpr double kPredictionErrorDecay = 0.8;
   double PoseDistance(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) const;
