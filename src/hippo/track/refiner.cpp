@@ -43,48 +43,50 @@ void RefineOptions::Check() const {
   Require(texture_max_px >= 16, "refine", "texture_max_px must be >= 16");
 }
 
-Refiner::Refiner(const Mesh& mesh, const RefineOptions& options, const std::vector<float>& vertex_confidence)
-    : mesh_(mesh), options_(options) {
+Refiner::Refiner(const Mesh& input, const RefineOptions& options, const std::vector<float>& vertex_confidence)
+    : options_(options) {
   options_.Check();
-  Require(!mesh_.vertices_.empty() && !mesh_.triangles_.empty(), "refiner",
+  Require(!input.vertices_.empty() && !input.triangles_.empty(), "refiner",
           "the mesh has no vertices or no faces");
-  for (const auto& v : mesh_.vertices_)
+  for (const auto& v : input.vertices_)
     Require(v.allFinite(), "refiner", "mesh vertex is not finite");
-  if (!mesh_.HasVertexNormals()) mesh_.ComputeVertexNormals();
-  center_ = 0.5 * (mesh_.GetMinBound() + mesh_.GetMaxBound());
-  const bool decimated = int(mesh_.triangles_.size()) > options_.coarse_triangles;
+  // The meshes are needed only here: the renderers keep what they draw, so
+  // that a copy of the refiner (WithColors) costs no mesh copy.
+  Mesh mesh = input;
+  if (!mesh.HasVertexNormals()) mesh.ComputeVertexNormals();
+  vertices_ = int(mesh.vertices_.size());
+  textured_ = HasTexture(mesh);
+  center_ = 0.5 * (mesh.GetMinBound() + mesh.GetMaxBound());
+  const bool decimated = int(mesh.triangles_.size()) > options_.coarse_triangles;
+  Mesh coarse;
   if (decimated) {
     // Quadric decimation keeps the shape; colours come along per vertex.
-    Mesh colored = mesh_;
+    Mesh colored = mesh;
     if (!colored.HasVertexColors() && HasTexture(colored))
       colored.vertex_colors_ = BakeVertexColors(colored);
     colored.textures_.clear();
     colored.triangle_uvs_.clear();
     colored.triangle_material_ids_.clear();
-    coarse_mesh_ = *colored.SimplifyQuadricDecimation(options_.coarse_triangles,
-                                                      std::numeric_limits<double>::infinity(), 1.0);
-    coarse_mesh_.ComputeVertexNormals();
+    coarse = *colored.SimplifyQuadricDecimation(options_.coarse_triangles,
+                                                std::numeric_limits<double>::infinity(), 1.0);
+    coarse.ComputeVertexNormals();
+    coarse_source_ = NearestIndices(mesh.vertices_, coarse.vertices_);
   } else {
-    coarse_mesh_ = mesh_;
-  }
-  for (const auto& v : mesh_.vertices_) radius_ = std::max(radius_, (v - center_).norm());
-  if (decimated) {
-    coarse_source_ = NearestIndices(mesh_.vertices_, coarse_mesh_.vertices_);
-  } else {
-    coarse_source_.resize(mesh_.vertices_.size());
+    coarse = mesh;
+    coarse_source_.resize(mesh.vertices_.size());
     std::iota(coarse_source_.begin(), coarse_source_.end(), 0);
   }
+  for (const auto& v : mesh.vertices_) radius_ = std::max(radius_, (v - center_).norm());
   const std::vector<float> weight = ColorWeights(vertex_confidence);
-  render_ = std::make_shared<const CropRenderer>(mesh_, options_.texture_max_px, weight);
-  coarse_render_ =
-      std::make_shared<const CropRenderer>(coarse_mesh_, options_.texture_max_px, ToCoarse(weight));
+  render_ = std::make_shared<const CropRenderer>(mesh, options_.texture_max_px, weight);
+  coarse_render_ = std::make_shared<const CropRenderer>(coarse, options_.texture_max_px, ToCoarse(weight));
 }
 
 std::vector<float> Refiner::ColorWeights(const std::vector<float>& vertex_confidence) const {
   // Weight 1 everywhere is no weight: no extra channel to render.
   std::vector<float> weight;
   if (vertex_confidence.empty() || options_.unseen_color_weight >= 1) return weight;
-  Require(vertex_confidence.size() == mesh_.vertices_.size(), "refiner", "one confidence per vertex needed");
+  Require(int(vertex_confidence.size()) == vertices_, "refiner", "one confidence per vertex needed");
   const double u = options_.unseen_color_weight;
   for (float c : vertex_confidence) weight.push_back(float(u + (1 - u) * std::clamp(c, 0.f, 1.f)));
   return weight;
@@ -92,13 +94,11 @@ std::vector<float> Refiner::ColorWeights(const std::vector<float>& vertex_confid
 
 std::shared_ptr<const Refiner> Refiner::WithColors(const std::vector<Eigen::Vector3d>& colors,
                                                    const std::vector<float>& vertex_confidence) const {
-  Require(!HasTexture(mesh_), "refiner", "the mesh is textured: its colours are not per vertex");
-  Require(colors.size() == mesh_.vertices_.size(), "refiner", "one colour per vertex needed");
+  Require(!textured_, "refiner", "the mesh is textured: its colours are not per vertex");
+  Require(int(colors.size()) == vertices_, "refiner", "one colour per vertex needed");
   auto r = std::make_shared<Refiner>(*this);
-  r->mesh_.vertex_colors_ = colors;
   std::vector<Eigen::Vector3d> coarse_colors(coarse_source_.size());
   for (size_t i = 0; i < coarse_source_.size(); ++i) coarse_colors[i] = colors[coarse_source_[i]];
-  r->coarse_mesh_.vertex_colors_ = coarse_colors;
   const std::vector<float> weight = ColorWeights(vertex_confidence);
   r->render_ = std::make_shared<const CropRenderer>(render_->WithVertexColors(colors, weight));
   r->coarse_render_ =

@@ -105,8 +105,9 @@ struct RefineResult {
 
 class Refiner {
  public:
-  // Copies the mesh (normals computed if missing). Throws InputError for a
-  // mesh without vertices or faces.
+  // Prepares the mesh for rendering (normals computed if missing, a
+  // decimated copy for small crops). Throws InputError for a mesh without
+  // vertices or faces.
   // `vertex_confidence` (one per vertex in [0, 1], or empty = all measured)
   // scales the photometric term (RefineOptions::unseen_color_weight).
   Refiner(const Mesh& mesh, const RefineOptions& options, const std::vector<float>& vertex_confidence = {});
@@ -123,15 +124,16 @@ class Refiner {
                                             const std::vector<float>& vertex_confidence) const;
 
   const RefineOptions& options() const { return options_; }
-  const Mesh& mesh() const { return mesh_; }
+  int vertices() const { return vertices_; }  // of the mesh given
   const Eigen::Vector3d& center() const { return center_; }  // object frame
   double radius() const { return radius_; }
 
  private:
-  Mesh mesh_;
-  Mesh coarse_mesh_;  // decimated copy for small crops (renders cost per triangle)
+  int vertices_ = 0;
+  bool textured_ = false;
+  // coarse_render_ draws a decimated copy for small crops (renders cost per triangle).
   std::shared_ptr<const CropRenderer> render_, coarse_render_;
-  std::vector<int> coarse_source_;  // nearest mesh_ vertex of each coarse_mesh_ vertex
+  std::vector<int> coarse_source_;  // nearest mesh vertex of each coarse mesh vertex
   std::vector<float> ColorWeights(const std::vector<float>& vertex_confidence) const;
   std::vector<float> ToCoarse(const std::vector<float>& values) const;  // per coarse vertex
   RefineOptions options_;
