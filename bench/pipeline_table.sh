@@ -23,8 +23,8 @@ done
 /usr/bin/python3 - "$OUT" $VIEWS <<'PY'
 import json, os, sys, statistics as st
 out, views = sys.argv[1], sys.argv[2:]
-print("| object | N | ADD AUC | ADD-S AUC | CD prior | CD final | fps | fps, no update running | fps, update running | updates | peak RSS MiB | status |")
-print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+print("| object | N | ADD AUC | ADD-S AUC | CD prior | CD final | RGB error seen, prior -> final | RGB error unseen, prior -> final | fps | fps, no update running | fps, update running | updates | peak RSS MiB | status |")
+print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
 for name in sorted(os.listdir(out)):
     for v in views:
         d = os.path.join(out, name, "v" + v)
@@ -32,7 +32,7 @@ for name in sorted(os.listdir(out)):
         code = open(d + ".exit").read().strip()
         if not os.path.exists(os.path.join(d, "summary.json")):
             err = open(d + ".stderr").read().strip().splitlines() if os.path.exists(d + ".stderr") else []
-            print("| %s | %s | - | - | - | - | - | - | - | - | - | exit %s: %s |" % (
+            print("| %s | %s | - | - | - | - | - | - | - | - | - | - | - | exit %s: %s |" % (
                 name, v, code, (err[-1] if err else "no output")[:120].replace("|", "/")))
             continue
         s = json.load(open(os.path.join(d, "summary.json")))
@@ -45,9 +45,13 @@ for name in sorted(os.listdir(out)):
         during = [m for i, m in enumerate(ms) if i in busy]
         idle = [m for i, m in enumerate(ms) if i not in busy]
         fps = lambda x: 1000 / st.mean(x) if x else float("nan")
-        print("| %s | %s | %.2f | %.2f | %.2f | %.2f | %.0f | %.0f | %.0f | %d | %.0f | %s |" % (
+        # Mean |RGB| error (0..255) of the mesh's vertex colours against the GT surface's, on the side
+        # the first frame saw and the rest: the dreamer's colours, then the final (fused) mesh's.
+        cp, cf = s.get("color_error_prior", {}), s.get("color_error_final", {})
+        col = lambda side: "%.0f -> %.0f" % (cp[side], cf[side]) if cp.get(side, -1) >= 0 and cf.get(side, -1) >= 0 else "-"
+        print("| %s | %s | %.2f | %.2f | %.2f | %.2f | %s | %s | %.0f | %.0f | %.0f | %d | %.0f | %s |" % (
             name, v, s.get("add_auc", float("nan")), s.get("adds_auc", float("nan")),
-            s.get("cd_x1e3_prior", float("nan")), s.get("cd_x1e3_final", float("nan")),
+            s.get("cd_x1e3_prior", float("nan")), s.get("cd_x1e3_final", float("nan")), col("seen"), col("unseen"),
             fps(ms), fps(idle), fps(during), s["mesh_updates"], s["peak_rss_mib"],
             s["status"] + ("" if code == "0" else " (exit %s)" % code)))
 PY
