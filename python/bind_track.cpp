@@ -20,6 +20,7 @@ void BindTrack(py::module_& m) {
       .def_readwrite("coarse_to_fine", &RefineOptions::coarse_to_fine)
       .def_readwrite("max_rotation_step_deg", &RefineOptions::max_rotation_step_deg)
       .def_readwrite("fine_rotation_step_deg", &RefineOptions::fine_rotation_step_deg)
+      .def_readwrite("rotation_damping", &RefineOptions::rotation_damping)
       .def_readwrite("color_levels", &RefineOptions::color_levels)
       .def_readwrite("level_iterations", &RefineOptions::level_iterations)
       .def_readwrite("gate_m", &RefineOptions::gate_m)

@@ -49,6 +49,9 @@ void AddTrackOnly(CLI::App& app) {
   cmd->add_option("--max-rotation-step", a->o.tracker.refine.max_rotation_step_deg,
                   "rotation clamp of a render's first Gauss-Newton step [deg]")
       ->capture_default_str();
+  cmd->add_option("--rotation-damping", a->o.tracker.refine.rotation_damping,
+                  "damping floor of each step's rotation, a share of its mean curvature")
+      ->capture_default_str();
   cmd->add_option("--fine-rotation-step", a->o.tracker.refine.fine_rotation_step_deg,
                   "rotation clamp of its later steps [deg]")
       ->capture_default_str();
@@ -98,6 +101,7 @@ void AddTrackOnly(CLI::App& app) {
                                                 {"color_weight", a->o.tracker.refine.color_weight},
                                                 {"max_rotation_step_deg", a->o.tracker.refine.max_rotation_step_deg},
                                                 {"fine_rotation_step_deg", a->o.tracker.refine.fine_rotation_step_deg},
+                                                {"rotation_damping", a->o.tracker.refine.rotation_damping},
                                                 {"velocity_gain", a->o.tracker.velocity_gain},
                                                 {"threads", a->o.tracker.threads},
                                                 {"gt_mask", a->o.use_gt_mask},

@@ -404,5 +404,33 @@ TEST(TrackTracker, ColourHoldsTheSpinOfAPaintedChefCan) {
   ExpectSpinHeld(can, "master chef can (painted)", depth_only, "depth only");
 }
 
+// The painted mug (YCB-V 14, `synth --paint`) on issue 18's 3.4 deg orbit:
+// once its handle goes behind the body only the smooth paint constrains
+// the spin, and with the old damping floor (1 % of the mean rotation
+// curvature) a biased step turned it 20 deg a frame from frame 52 (ADD AUC
+// 73.2). RefineOptions::rotation_damping holds it.
+TEST(TrackTracker, DampingHoldsAPaintedMugWhoseHandleHides) {
+  const std::filesystem::path mesh = "ycbv_models/obj_000014.ply";
+  HIPPO_REQUIRE_SHARED(mesh);
+  Mesh mug = ReadMesh(test::SharedData() / mesh);
+  PaintProcedural(&mug);
+  const auto dir = test::TempDir("track_painted_mug") / "scene";
+  SynthOptions so;
+  so.trajectory.num_frames = 106;
+  so.depth_noise.enabled = so.color_noise.enabled = true;
+  SynthesizeScene(mug, so, dir);
+  const Scene scene = Scene::Open(dir);
+  const SpinResult with = TrackCan(scene, mug, TrackerOptions().refine);
+  RefineOptions old = TrackerOptions().refine;
+  old.rotation_damping = 0.01;
+  const SpinResult without = TrackCan(scene, mug, old);
+  std::cout << "[ measured ] painted mug, 3.4 deg a frame: max rotation error " << with.max_rot_deg
+            << " deg, ADD AUC " << with.add_auc << "; damping floor 0.01: " << without.max_rot_deg << " deg, ADD AUC "
+            << without.add_auc << "\n";
+  EXPECT_LT(with.max_rot_deg, 5.0);
+  EXPECT_GE(with.add_auc, 99.0);
+  EXPECT_GT(without.max_rot_deg, 5.0) << "the old floor held the mug too: the test shows nothing";
+}
+
 }  // namespace
 }  // namespace hippo

@@ -37,6 +37,7 @@ nlohmann::json PipelineOptions::ToJson() const {
         {"color_weight", r.color_weight},
         {"max_rotation_step_deg", r.max_rotation_step_deg},
         {"fine_rotation_step_deg", r.fine_rotation_step_deg},
+        {"rotation_damping", r.rotation_damping},
         {"unseen_color_weight", r.unseen_color_weight},
         {"silhouette_weight", r.silhouette_weight},
         {"silhouette_rotates", r.silhouette_rotates},

@@ -328,12 +328,13 @@ AlignResult AlignRender(const AlignInput& in, const AlignSettings& s) {
       res.correspondences = cur.used;
       if (cur.used < 20) return res;
       // Damping keeps weakly constrained directions still (a face seen
-      // head-on says nothing about sliding along it): a Marquardt term plus
-      // a floor of 1 % of the mean rotation / translation curvature.
+      // head-on says nothing about sliding along it, a smooth paint little
+      // about a can's spin): a Marquardt term plus a floor of a share of the
+      // mean rotation / translation curvature.
       Eigen::Matrix<double, 6, 6> H = cur.ne.H();
       const Eigen::Matrix<double, 6, 1> g = cur.ne.G();
-      const double rot_floor = 1e-2 * H.diagonal().head<3>().mean() + 1e-12;
-      const double trans_floor = 1e-2 * H.diagonal().tail<3>().mean() + 1e-12;
+      const double rot_floor = s.rotation_damping * H.diagonal().head<3>().mean() + 1e-12;
+      const double trans_floor = s.translation_damping * H.diagonal().tail<3>().mean() + 1e-12;
       H.diagonal() *= 1.0 + 1e-3;
       H.diagonal().head<3>().array() += rot_floor;
       H.diagonal().tail<3>().array() += trans_floor;

@@ -83,6 +83,8 @@ struct AlignSettings {
   double max_rotation_step = 0.35;  // rotation clamp of the first step [rad]
   double fine_rotation_step = 0.035;  // of the later steps [rad]
   double max_translation_step = 0.05;  // [m]
+  // Damping floors, shares of the mean rotation / translation curvature.
+  double rotation_damping = 0.01, translation_damping = 0.01;
   int min_level_points = 50;  // coarse levels with fewer template points are skipped
   int color_margin_px = 4;  // template points this close to the render's outline skip the appearance term [px, level 0]
 };

@@ -41,6 +41,7 @@ void RefineOptions::Check() const {
   Require(search_px >= 0 && search_px <= 8, "refine", "search_px must be in [0, 8]");
   Require(normal_cos >= -1 && normal_cos <= 1, "refine", "normal_cos must be in [-1, 1]");
   Require(texture_max_px >= 16, "refine", "texture_max_px must be >= 16");
+  Require(rotation_damping >= 0 && rotation_damping < 10, "refine", "rotation_damping must be in [0, 10)");
 }
 
 Refiner::Refiner(const Mesh& input, const RefineOptions& options, const std::vector<float>& vertex_confidence)
@@ -248,6 +249,7 @@ RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& in
     as.color_weight = o.color_weight, as.silhouette_weight = o.silhouette_weight;
     as.max_rotation_step = max_rot, as.max_translation_step = 0.5 * radius_;
     as.fine_rotation_step = o.fine_rotation_step_deg * M_PI / 180.0;
+    as.rotation_damping = o.rotation_damping;
     thread_local AppearancePyramid obs_pyr, ren_pyr;
     AlignInput in;
     // Coarse to fine: the appearance basin of each level is 2× the one

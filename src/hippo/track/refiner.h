@@ -26,6 +26,13 @@ struct RefineOptions {
   // fine_rotation_step_deg (a trust region, align.h).
   double max_rotation_step_deg = 20;
   double fine_rotation_step_deg = 2;
+  // Damping floor of the rotation block of every Gauss–Newton step, as a
+  // share of its mean curvature (align.h): a turn only a smooth paint
+  // constrains (a mug's spin once its handle hides) stays still instead of
+  // following noise. 0.05 (was 0.01), chosen on the even-id half: the painted
+  // mug at 3.4 deg a frame 73.2 -> 99.8 ADD AUC, the other 32 sequences
+  // unchanged (docs/tracker-tuning.md).
+  double rotation_damping = 0.05;
   double gate_m = 0.03;            // points further apart are not associated [m]
   int search_px = 2;               // association window half size [crop px]
   double normal_cos = 0.7;         // rendered and observed normals must agree (cos ≥ this)
