@@ -154,6 +154,9 @@ void AddTrack(CLI::App& app) {
   cmd->add_option("--threads", a->o.pipeline.tracker.threads,
                   "tracker threads per frame (0: one or all, whichever has cost less lately)")
       ->capture_default_str();
+  cmd->add_option("--rotation-damping", a->o.pipeline.tracker.refine.rotation_damping,
+                  "damping floor of each tracking step's rotation, a share of its mean curvature")
+      ->capture_default_str();
   cmd->add_option("--unseen-color-weight", a->o.pipeline.tracker.refine.unseen_color_weight,
                   "photometric weight of the colours the prior invented (the unseen side), against 1 for measured ones")
       ->capture_default_str();
