@@ -7,6 +7,7 @@
 #include <nanoflann.hpp>
 
 #include "hippo/geometry/surface_sampling.h"
+#include "hippo/geometry/vertex_confidence.h"
 #include "hippo/io/mesh_io.h"
 #include "hippo/util/error.h"
 #include "hippo/util/kdtree.h"
@@ -125,19 +126,14 @@ ColorError CompareVertexColors(const Mesh& pred, const Mesh& gt, const std::vect
   Require(!gt.vertices_.empty() && (gt.HasVertexColors() || HasTexture(gt)), "color error",
           "the GT mesh has neither a texture nor vertex colours");
   const std::vector<Eigen::Vector3d> gt_colors = gt.HasVertexColors() ? gt.vertex_colors_ : BakeVertexColors(gt);
-  const PointsAdaptor adaptor{&gt.vertices_};
-  KdTree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(10));
-  tree.buildIndex();
+  const std::vector<int> nearest_gt = NearestIndices(gt.vertices_, pred.vertices_);
   const std::vector<double> to_seen =
       seen.empty() ? std::vector<double>(pred.vertices_.size(), INFINITY) : NearestDistances(pred.vertices_, seen);
   double sum[2] = {0, 0};
   int n[2] = {0, 0};
   for (size_t i = 0; i < pred.vertices_.size(); ++i) {
-    size_t idx = 0;
-    double d2 = 0;
-    tree.knnSearch(pred.vertices_[i].data(), 1, &idx, &d2);
     const int side = to_seen[i] <= seen_radius_m ? 0 : 1;
-    sum[side] += 255.0 * (pred.vertex_colors_[i] - gt_colors[idx]).cwiseAbs().mean();
+    sum[side] += 255.0 * (pred.vertex_colors_[i] - gt_colors[nearest_gt[i]]).cwiseAbs().mean();
     ++n[side];
   }
   ColorError e;

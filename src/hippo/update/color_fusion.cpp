@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "hippo/geometry/vertex_confidence.h"
 #include "hippo/util/error.h"
-#include "hippo/util/kdtree.h"
 
 namespace hippo {
 
@@ -26,12 +26,16 @@ ColorFusion::ColorFusion(const Mesh& mesh, const std::vector<float>& measured,
   Require(measured.size() == n, "color fusion", "one measured value per vertex needed");
   Require(color_confidence.empty() || color_confidence.size() == n, "color fusion",
           "one colour confidence per vertex needed");
-  Mesh m = mesh;
-  if (!m.HasVertexNormals()) m.ComputeVertexNormals();
-  v_ = m.vertices_;
-  n_ = m.vertex_normals_;
-  color_ = m.HasVertexColors() ? m.vertex_colors_
-                               : std::vector<Eigen::Vector3d>(n, Eigen::Vector3d::Constant(0.7));
+  v_ = mesh.vertices_;
+  if (mesh.HasVertexNormals()) {
+    n_ = mesh.vertex_normals_;
+  } else {  // copy the mesh only then (this runs on the tracking thread at every swap)
+    Mesh m = mesh;
+    m.ComputeVertexNormals();
+    n_ = m.vertex_normals_;
+  }
+  color_ = mesh.HasVertexColors() ? mesh.vertex_colors_
+                                  : std::vector<Eigen::Vector3d>(n, Eigen::Vector3d::Constant(0.7));
   const std::vector<float>& w = color_confidence.empty() ? measured : color_confidence;
   weight_.resize(n);
   measured_.resize(n);
@@ -102,16 +106,12 @@ std::vector<float> TransferColors(const ColorFusion& fused, double radius_m, Mes
   if (!mesh->HasVertexColors())
     mesh->vertex_colors_.assign(mesh->vertices_.size(), Eigen::Vector3d::Constant(0.7));
   const std::vector<float> fc = fused.confidence();
-  PointsAdaptor adaptor{&fused.vertices()};
-  KdTree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(10));
-  tree.buildIndex();
+  const std::vector<int> nearest = NearestIndices(fused.vertices(), mesh->vertices_);
   const double r2 = radius_m * radius_m;
   for (size_t i = 0; i < out.size(); ++i) {
     if (out[i] >= 1) continue;  // measured colour of a keyframe
-    size_t idx = 0;
-    double d2 = 0;
-    tree.knnSearch(mesh->vertices_[i].data(), 1, &idx, &d2);
-    if (d2 > r2 || fc[idx] <= out[i]) continue;
+    const int idx = nearest[i];
+    if ((mesh->vertices_[i] - fused.vertices()[idx]).squaredNorm() > r2 || fc[idx] <= out[i]) continue;
     mesh->vertex_colors_[i] = fused.colors()[idx];
     out[i] = fc[idx];
   }
