@@ -111,7 +111,8 @@ std::vector<float> TransferColors(const ColorFusion& fused, double radius_m, Mes
   for (size_t i = 0; i < out.size(); ++i) {
     if (out[i] >= 1) continue;  // measured colour of a keyframe
     const int idx = nearest[i];
-    if ((mesh->vertices_[i] - fused.vertices()[idx]).squaredNorm() > r2 || fc[idx] <= out[i]) continue;
+    if ((mesh->vertices_[i] - fused.vertices()[idx]).squaredNorm() > r2 || fc[idx] <= out[i])
+      continue;
     mesh->vertex_colors_[i] = fused.colors()[idx];
     out[i] = fc[idx];
   }
