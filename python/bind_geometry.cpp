@@ -21,7 +21,8 @@ void BindGeometry(py::module_& m) {
       .def(py::init<>())
       .def_readwrite("erode_px", &MaskCleanupOptions::erode_px)
       .def_readwrite("outlier_mad", &MaskCleanupOptions::outlier_mad)
-      .def_readwrite("outlier_min_m", &MaskCleanupOptions::outlier_min_m);
+      .def_readwrite("outlier_min_m", &MaskCleanupOptions::outlier_min_m)
+      .def_readwrite("connect_step_m", &MaskCleanupOptions::connect_step_m);
   py::enum_<ObbMethod>(m, "ObbMethod")
       .value("pca", ObbMethod::kPca)
       .value("min_volume", ObbMethod::kMinVolume);

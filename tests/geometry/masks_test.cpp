@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "../test_data.h"
 #include "hippo/util/error.h"
 
@@ -64,6 +66,31 @@ TEST(SegmentCleanMask, RemovesDepthOutlierAndHolesKeepsTheRest) {
   EXPECT_TRUE(m.at(12, 10));
   EXPECT_TRUE(m.at(27, 25));
   EXPECT_EQ(CountMask(m), 16 * 16 - 3);
+}
+
+TEST(SegmentCleanMask, KeepsAGrazingTopThatRecedesSmoothlyDropsAJump) {
+  // The lower rows of the square are a face at 0.8 m; the upper ones a top
+  // seen at a grazing angle, receding 7 mm a row to 7 cm behind the face.
+  // The median lies on the face, so the far top is beyond the 3 cm outlier
+  // bound, but it joins the face by small steps: kept. A patch 10 cm behind
+  // the top, with a jump, is dropped, and so is a flying pixel.
+  RgbdFrame f = FlatFrame(48, 40, 0.8f);
+  for (int y = 0; y < 40; ++y)
+    for (int x = 0; x < 48; ++x) f.depth.at(x, y) = 0.8f + 0.007f * float(std::max(0, 14 - y));
+  for (int y = 6; y < 9; ++y)
+    for (int x = 30; x < 34; ++x) f.depth.at(x, y) += 0.1f;
+  f.depth.at(20, 25) = 1.3f;
+  const MaskImage sq = Square(48, 40, 8, 2, 30);  // rows 2..31; eroded 4..29
+  MaskCleanupOptions o;
+  const MaskImage m = CleanMask(f, sq, o);
+  EXPECT_TRUE(m.at(20, 4)) << "the far top (7 cm behind the face) is joined by 7 mm steps";
+  EXPECT_TRUE(m.at(20, 12));
+  EXPECT_FALSE(m.at(31, 7)) << "a patch behind a 10 cm jump";
+  EXPECT_FALSE(m.at(20, 25)) << "a flying pixel";
+  o.connect_step_m = 0;  // the old rule: 3 cm from the median
+  const MaskImage old = CleanMask(f, sq, o);
+  EXPECT_FALSE(old.at(20, 4));
+  EXPECT_TRUE(old.at(20, 20));
 }
 
 TEST(SegmentCleanMask, WrongSizeMaskThrowsNamingSizes) {

@@ -7,9 +7,14 @@
 namespace hippo {
 
 struct MaskCleanupOptions {
-  int erode_px = 2;                // erode the mask edge by this many pixels
-  double outlier_mad = 4.0;        // drop depth further than this many MADs from the median
-  double outlier_min_m = 0.03;     // ... but never closer than this [m]
+  int erode_px = 2;             // erode the mask edge by this many pixels
+  double outlier_mad = 4.0;     // drop depth further than this many MADs from the median
+  double outlier_min_m = 0.03;  // ... but never closer than this [m]
+  // ... unless joined to the kept pixels by steps of at most this depth
+  // between 4-neighbours [m] (0: off), within the silhouette's metric size of
+  // the median: a top or side seen at a grazing angle recedes far behind the
+  // median depth, smoothly; a stray background pixel jumps.
+  double connect_step_m = 0.01;
   void Check() const;
 };
 

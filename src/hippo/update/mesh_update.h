@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "hippo/geometry/cloud_ops.h"
-#include "hippo/geometry/mesher.h"
 #include "hippo/geometry/masks.h"
+#include "hippo/geometry/mesher.h"
 #include "hippo/types/frame.h"
 #include "hippo/types/mesh.h"
 
@@ -32,10 +32,19 @@ struct UpdateOptions {
   // kCarve: lower CD than the paper's kNearest on every YCB loop16 object
   // (docs/tracker-tuning.md).
   ReplaceMode mode = ReplaceMode::kCarve;
-  size_t max_points = 30000;        // FPS the measured cloud down to this (paper: 30,000)
-  int stride = 2;                   // back-project every stride-th pixel of a keyframe
-  MaskCleanupOptions cleanup;       // keyframe mask erosion and depth outliers
-  SorOptions sor;                   // per keyframe, in its camera frame (Eq. 2)
+  size_t max_points = 30000;  // FPS the measured cloud down to this (paper: 30,000)
+  int stride = 2;             // back-project every stride-th pixel of a keyframe
+  // Keyframe mask erosion and depth outliers. No growth into far depth
+  // (connect_step_m 0, as before it existed): it is for the dreamer's one
+  // view of a grazing top; the keyframes see such a top from elsewhere too.
+  // Not measured to matter here (GT-pose LINEMOD 10 at 16 frames 11.05 with
+  // it, 10.89 without).
+  MaskCleanupOptions cleanup = [] {
+    MaskCleanupOptions c;
+    c.connect_step_m = 0;
+    return c;
+  }();
+  SorOptions sor;  // per keyframe, in its camera frame (Eq. 2)
   int normal_neighbours = 20;
   double replace_radius_m = 0.003;  // kCarve: prior points this close to a measurement go
   // kCarve: a prior point this far in front of a keyframe's depth is in seen
@@ -53,25 +62,26 @@ struct UpdateOptions {
   // YCB-V mug 6.73 → 6.50, the others within 1 %); held out, LINEMOD 5
   // (watering can) 36.0 → 6.9, the others unchanged.
   int far_carve_views = 2;
-  MeshingOptions meshing;           // re-meshing of the updated cloud
+  MeshingOptions meshing;  // re-meshing of the updated cloud
   UpdateOptions() { meshing.resolution = 96; }
   void Check() const;
 };
 
 // One keyframe's contribution, kept for every later update.
 struct Keyframe {
-  int frame_index = 0;                      // position in the sequence
+  int frame_index = 0;  // position in the sequence
   Eigen::Isometry3d cam_from_obj = Eigen::Isometry3d::Identity();
-  PointCloud points;                        // measured, SOR-filtered, oriented, coloured; object frame
-  DepthImage depth;                         // kCarve: the measured depth, for free space
+  PointCloud points;  // measured, SOR-filtered, oriented, coloured; object frame
+  DepthImage depth;   // kCarve: the measured depth, for free space
   Intrinsics camera;
 };
 
 // The keyframe's measured cloud (mask → back-projection → SOR → normals
 // towards the camera → object frame). Returns a keyframe with no points when
 // the mask holds too little depth.
-Keyframe MakeKeyframe(const RgbdFrame& frame, const MaskImage& mask, const Eigen::Isometry3d& cam_from_obj,
-                      int frame_index, const UpdateOptions& options);
+Keyframe MakeKeyframe(const RgbdFrame& frame, const MaskImage& mask,
+                      const Eigen::Isometry3d& cam_from_obj, int frame_index,
+                      const UpdateOptions& options);
 
 enum class UpdateStatus {
   kNotRun,  // a result no update filled in
@@ -84,19 +94,20 @@ UpdateStatus UpdateStatusFromString(const std::string& s);
 
 struct UpdateResult {
   UpdateStatus status = UpdateStatus::kNotRun;
-  std::string message;            // why, when status != kOk
-  Mesh mesh;                      // object frame, metres, vertex colours
+  std::string message;                   // why, when status != kOk
+  Mesh mesh;                             // object frame, metres, vertex colours
   std::vector<float> vertex_confidence;  // 1: near a measured point, 0: the prior's
-  PointCloud cloud;               // the updated cloud that was meshed
-  size_t measured_points = 0;     // before FPS
-  size_t sampled_points = 0;      // after FPS
-  size_t prior_kept = 0;          // prior points in the updated cloud
+  PointCloud cloud;                      // the updated cloud that was meshed
+  size_t measured_points = 0;            // before FPS
+  size_t sampled_points = 0;             // after FPS
+  size_t prior_kept = 0;                 // prior points in the updated cloud
   std::map<std::string, double> timings_ms;
   bool ok() const { return status == UpdateStatus::kOk; }
 };
 
 // prior: the dreamer's complete oriented cloud in the object frame.
-UpdateResult UpdateMesh(const PointCloud& prior, const std::vector<std::shared_ptr<const Keyframe>>& keyframes,
+UpdateResult UpdateMesh(const PointCloud& prior,
+                        const std::vector<std::shared_ptr<const Keyframe>>& keyframes,
                         const UpdateOptions& options);
 
 }  // namespace hippo
@@ -105,6 +116,6 @@ namespace hippo {
 // A keyframe mask when no segmenter's mask is given: the pixels the mesh
 // covers at the tracked pose whose measured depth is within `gate_m` of the
 // rendered depth.
-MaskImage MaskFromRender(const RgbdFrame& frame, const Mesh& mesh, const Eigen::Isometry3d& cam_from_obj,
-                         double gate_m = 0.02);
+MaskImage MaskFromRender(const RgbdFrame& frame, const Mesh& mesh,
+                         const Eigen::Isometry3d& cam_from_obj, double gate_m = 0.02);
 }  // namespace hippo
