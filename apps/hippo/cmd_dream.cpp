@@ -8,10 +8,10 @@
 #include "commands.h"
 #include "hippo/dreamer/dreamer.h"
 #include "hippo/eval/mesh_metrics.h"
-#include "hippo/io/scene.h"
 #include "hippo/io/image_io.h"
 #include "hippo/io/mesh_io.h"
 #include "hippo/io/results_csv.h"
+#include "hippo/io/scene.h"
 #include "hippo/segment/segment.h"
 #include "hippo/util/error.h"
 #include "hippo/util/files.h"
@@ -40,13 +40,14 @@ std::vector<std::string> SplitWords(const std::string& s) {
 }  // namespace
 
 // Returns the mask for `im_id` per --mask: gt (mask_visib), tabletop, or a file.
-MaskImage ChooseMask(const Scene& scene, const RgbdFrame& frame, const std::string& how,
-                     int obj_id, const std::string& prompt) {
+MaskImage ChooseMask(const Scene& scene, const RgbdFrame& frame, const std::string& how, int obj_id,
+                     const std::string& prompt) {
   if (how == "gt") {
     std::optional<MaskImage> m = scene.ObjectMask(frame.im_id, obj_id);
     Require(m.has_value() || scene.layout() == SceneLayout::kBop, scene.dir().string(),
-            "no mask of object " + std::to_string(obj_id) + " in image " + std::to_string(frame.im_id) + " (" +
-                scene.FrameName(frame.im_id) + "); use --mask tabletop or a mask PNG");
+            "no mask of object " + std::to_string(obj_id) + " in image " +
+                std::to_string(frame.im_id) + " (" + scene.FrameName(frame.im_id) +
+                "); use --mask tabletop or a mask PNG");
     Require(m.has_value(), (scene.dir() / "scene_gt.json").string(),
             "object " + std::to_string(obj_id) + " is not in image " + std::to_string(frame.im_id));
     return *m;
@@ -72,7 +73,8 @@ void AddDream(CLI::App& app) {
   auto* cmd =
       app.add_subcommand("dream", "complete metric mesh from one RGB-D frame (HIPPo Dreamer)");
   auto a = std::make_shared<DreamArgs>();
-  cmd->add_option("--scene", a->scene, "scene folder (BOP, FoundationPose or TUM layout)")->required();
+  cmd->add_option("--scene", a->scene, "scene folder (BOP, FoundationPose or TUM layout)")
+      ->required();
   AddSceneOptions(cmd, &a->scene_options);
   cmd->add_option("--im-id", a->im_id, "image id")->required();
   cmd->add_option("--obj-id", a->obj_id, "object id (for gt masks and --eval)")
@@ -95,6 +97,12 @@ void AddDream(CLI::App& app) {
       ->check(CLI::IsMember({"auto", "half-turn", "mirror", "inversion", "columns"}));
   cmd->add_option("--axis-push-ratio", a->o.prior.hull.axis_push_ratio,
                   "hull: push the axis back up to this x footprint width (0: off)")
+      ->capture_default_str();
+  cmd->add_option("--connect-step", a->o.cleanup.connect_step_m,
+                  "mask cleanup: keep far depth joined by steps up to this [m] (0: off)")
+      ->capture_default_str();
+  cmd->add_option("--circle-width-tol", a->o.prior.circle_width_tol,
+                  "circle footprint only when its radius is half the seen width within this share")
       ->capture_default_str();
   cmd->add_flag("--no-sor", a->no_sor, "skip the SOR filter (Eq. 2)");
   cmd->add_option("--sor-k", a->o.sor.k, "SOR threshold k (Eq. 2)")->capture_default_str();
@@ -130,6 +138,7 @@ void AddDream(CLI::App& app) {
                         {"hull_back", ToString(r.hull_back)},
                         {"footprint", ToString(r.footprint)},
                         {"axis_push_mm", r.axis_push_m * 1e3},
+                        {"depth_assumed", r.depth_assumed},
                         {"scale_s", r.scale}};
     if (!r.ok()) {
       std::cout << j.dump(1) << "\n";
@@ -157,7 +166,8 @@ void AddDream(CLI::App& app) {
       // model frame with this frame's GT pose, against the model's AABB (models_info sizes).
       const Eigen::Vector3d ext_m = (in_gt.GetMaxBound() - in_gt.GetMinBound()) * 1e3;
       const Eigen::Vector3d ext_gt = (gt.GetMaxBound() - gt.GetMinBound()) * 1e3;
-      const Eigen::Vector3d ext_err = ((ext_m - ext_gt).cwiseAbs().array() / ext_gt.array()).matrix();
+      const Eigen::Vector3d ext_err =
+          ((ext_m - ext_gt).cwiseAbs().array() / ext_gt.array()).matrix();
       // The GT model's own OBB by the same method: models_info sizes are
       // axis-aligned in the model frame, which for some models (the YCB-V
       // gelatin box) is turned against the object's faces.

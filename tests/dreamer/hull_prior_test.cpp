@@ -8,13 +8,15 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <iostream>
 #include <random>
 
 #include "dreamer_test_util.h"
+#include "hippo/dreamer/dreamer.h"
 #include "hippo/geometry/distance_transform.h"
 #include "hippo/geometry/trusted_planes.h"
-#include "hippo/dreamer/dreamer.h"
 #include "hippo/io/mesh_io.h"
 #include "hippo/util/error.h"
 #include "hippo/util/parallel.h"
@@ -198,29 +200,37 @@ TEST(HullColour, ComesFromTheObjectOnly) {
 }
 
 // The YCB-V pitcher (BOP model 11) in loop16 frame 0: the handle is at the
-// side. The half turn throws it to the other side and no axis depth makes
-// its images agree with the view; the mirror does, once pushed back.
-TEST(HullMirror, ShapePriorTakesTheMirrorForAPitcherSeenSideOn) {
+// side. The automatic back must come out as good as the better of the half
+// turn and the mirror (each pushed back as far as the view asks) and beat the
+// columns. Before the axis push ignored images in front of filled-in bounds
+// at occluding edges (ViewHull::Measured), no depth of the half turn's axis
+// explained the view and the mirror was taken (CD 9.0; the half turn 74.7);
+// now the half turn, pushed 35 mm, explains it and gives 7.2.
+TEST(HullMirror, PitcherSeenSideOnTakesTheBetterSymmetry) {
   HIPPO_REQUIRE_SHARED("ycbv_models/obj_000011.ply");
   static const SceneFrame s = test::RenderLoop16(
       ReadMesh(test::SharedData() / "ycbv_models" / "obj_000011.ply"), "hull_pitcher_loop16");
   const DreamerResult r = Dream(s.frame, s.mask, DreamerOptions());
   ASSERT_EQ(r.status, DreamStatus::kOk) << r.message;
-  DreamerOptions half, columns;
+  DreamerOptions half, mirror, columns;
   half.prior.hull.back = HullBack::kHalfTurn;
+  mirror.prior.hull.back = HullBack::kMirror;
   columns.prior.hull.back = HullBack::kColumns;
-  const DreamerResult rh = Dream(s.frame, s.mask, half), rc = Dream(s.frame, s.mask, columns);
+  const DreamerResult rh = Dream(s.frame, s.mask, half), rm = Dream(s.frame, s.mask, mirror),
+                      rc = Dream(s.frame, s.mask, columns);
   ASSERT_EQ(rh.status, DreamStatus::kOk) << rh.message;
+  ASSERT_EQ(rm.status, DreamStatus::kOk) << rm.message;
   ASSERT_EQ(rc.status, DreamStatus::kOk) << rc.message;
   const double cd = test::ChamferX1e3(r.mesh, r.cam_from_obj, s),
                cd_half = test::ChamferX1e3(rh.mesh, rh.cam_from_obj, s),
+               cd_mirror = test::ChamferX1e3(rm.mesh, rm.cam_from_obj, s),
                cd_columns = test::ChamferX1e3(rc.mesh, rc.cam_from_obj, s);
   std::cout << "[ measured ] pitcher frame 0: CD x1e3 " << cd << " (" << ToString(r.hull_back)
             << ", axis pushed " << r.axis_push_m * 1e3 << " mm), " << cd_half
-            << " with the half turn, " << cd_columns << " with the columns\n";
-  EXPECT_STREQ(ToString(r.hull_back), "mirror");
+            << " with the half turn, " << cd_mirror << " with the mirror, " << cd_columns
+            << " with the columns\n";
   EXPECT_LT(cd, 10.0);
-  EXPECT_LT(cd, 0.2 * cd_half);
+  EXPECT_LE(cd, 1.05 * std::min(cd_half, cd_mirror));
   EXPECT_LT(cd, cd_columns);
 }
 
@@ -387,8 +397,8 @@ TEST(HullInversion, ShapePriorTakesItForASkewedBox) {
   ASSERT_EQ(rh.status, DreamStatus::kOk) << rh.message;
   const double cd = test::ChamferX1e3(r.mesh, r.cam_from_obj, s),
                cd_half = test::ChamferX1e3(rh.mesh, rh.cam_from_obj, s);
-  std::cout << "[ measured ] skewed box frame 0: CD x1e3 " << cd << " (" << ToString(r.hull_back) << "), "
-            << cd_half << " with the half turn\n";
+  std::cout << "[ measured ] skewed box frame 0: CD x1e3 " << cd << " (" << ToString(r.hull_back)
+            << "), " << cd_half << " with the half turn\n";
   EXPECT_STREQ(ToString(r.hull_back), "inversion");
   EXPECT_LT(cd, 0.7 * cd_half);
   // The bottle's cap is not a box's: under the inversion the body's bottom

@@ -95,13 +95,14 @@ DreamerResult Dream(const RgbdFrame& frame, const MaskImage& mask, const Dreamer
     r.hull_back = sp.hull_back;
     r.axis_push_m = sp.axis_push_m;
     r.footprint = sp.footprint;
+    r.depth_assumed = sp.depth_assumed;
     if (!sp.used_plane) r.warnings.push_back("no support plane found: up is taken as image up");
     timer.Lap("shape_prior");
   } else {
     ExternalPrior ext;
     try {
       ext = o.backend == PriorBackend::kCallback ? o.prior_callback(frame, mask)
-                                    : RunExternalPrior(frame, mask, o.external);
+                                                 : RunExternalPrior(frame, mask, o.external);
     } catch (const std::exception& e) {  // InputError, or an error raised in a callback
       return Fail(r, DreamStatus::kPriorFailed, e.what());
     }

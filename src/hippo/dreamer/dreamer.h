@@ -8,12 +8,12 @@
 #include <string>
 #include <vector>
 
-#include "hippo/geometry/cloud_ops.h"
 #include "hippo/dreamer/external_prior.h"
-#include "hippo/geometry/mesher.h"
 #include "hippo/dreamer/scale.h"
 #include "hippo/dreamer/shape_prior.h"
+#include "hippo/geometry/cloud_ops.h"
 #include "hippo/geometry/masks.h"
+#include "hippo/geometry/mesher.h"
 
 namespace hippo {
 
@@ -66,10 +66,13 @@ struct DreamerResult {
   PointCloud partial;  // measured, SOR-filtered, camera frame
   PointCloud prior;    // complete cloud, camera frame
   Obb partial_obb;
-  double scale = 1.0;  // external: s of Eq. 1 (g_max / r_max)
+  double scale = 1.0;                      // external: s of Eq. 1 (g_max / r_max)
   BuiltBack hull_back = BuiltBack::kNone;  // builtin hull: the back that was built
   Footprint footprint = Footprint::kNone;  // builtin: how the axis was placed
   double axis_push_m = 0;  // builtin hull: how far the symmetry axis was pushed back [m]
+  // builtin: the depth along the line of sight was assumed, not seen
+  // (ShapePriorResult::depth_assumed; result.json's depth_assumed).
+  bool depth_assumed = false;
   std::map<std::string, double> timings_ms;
   bool ok() const { return status == DreamStatus::kOk; }
 };

@@ -20,7 +20,8 @@ namespace hippo {
 
 void HullOptions::Check() const {
   Require(resolution >= 8 && resolution <= 512, "hull prior", "resolution must be in [8, 512]");
-  Require(silhouette_dilate_px >= 0 && depth_tol_m >= 0 && mirror_tol_m >= 0 && occluder_gap_m > 0,
+  Require(silhouette_dilate_px >= 0 && depth_tol_m >= 0 && mirror_tol_m >= 0 &&
+              occluder_gap_m > 0 && mirror_slack_m >= 0 && filled_bound_spread_m >= 0,
           "hull prior", "bad tolerances");
   Require(rim_extrapolate_px >= 0 && rim_extrapolate_px <= 64 && rim_max_step_m >= 0, "hull prior",
           "rim_extrapolate_px must be in [0, 64], rim_max_step_m >= 0");
@@ -177,6 +178,7 @@ ViewHull::ViewHull(const RgbdFrame& f, const MaskImage& silhouette, const MaskIm
   // and in holes the nearest trusted depth within a few pixels. Without it
   // the rim's cone would be unbounded towards the camera.
   front_ = DepthImage(K.width, K.height, 1, 0.f);
+  measured_ = MaskImage(K.width, K.height, 1, 0);
   color_from_.assign(size_t(K.width) * K.height, -1);
   const int reach = 6;
   auto trusted = [&](int u, int v) { return depth_mask.at(u, v) && f.depth.at(u, v) > 0; };
@@ -213,12 +215,18 @@ ViewHull::ViewHull(const RgbdFrame& f, const MaskImage& silhouette, const MaskIm
         from = v * K.width + u;
       } else {
         int best_r2 = 1 << 30;
+        float lo = 1e9f, hi = 0;  // the trusted depths of the window
         for (int dv = -reach; dv <= reach; ++dv)
           for (int du = -reach; du <= reach; ++du) {
             const int uu = u + du, vv = v + dv, r2 = du * du + dv * dv;
-            if (uu < 0 || vv < 0 || uu >= K.width || vv >= K.height || r2 >= best_r2) continue;
-            if (trusted(uu, vv)) from = vv * K.width + uu, best_r2 = r2;
+            if (uu < 0 || vv < 0 || uu >= K.width || vv >= K.height || !trusted(uu, vv)) continue;
+            lo = std::min(lo, f.depth.at(uu, vv)), hi = std::max(hi, f.depth.at(uu, vv));
+            if (r2 < best_r2) from = vv * K.width + uu, best_r2 = r2;
           }
+        // A filled-in bound is evidence where the depths around it agree (a
+        // rim, a small hole); across an occluding edge inside the silhouette
+        // (a can's near rim before its lid) it mixes two surfaces.
+        if (from >= 0 && hi - lo <= o.filled_bound_spread_m) measured_.at(u, v) = 255;
       }
       color_from_[size_t(v) * K.width + u] = from;
       if (from < 0) continue;
@@ -257,7 +265,60 @@ ViewHull::ViewHull(const RgbdFrame& f, const MaskImage& silhouette, const MaskIm
     for (const auto& [i, from] : found) color_from_[size_t(i)] = from;
     todo.swap(left);
   }
+  // A silhouette pixel farther than `reach` from any trusted depth (a dark
+  // or grazing rim the sensor missed) would leave its whole ray inside the
+  // hull, and a symmetric image of it too: on the real meat can such rays
+  // at both rims made thin fins 50 % beyond the box. The nearest trusted
+  // depth found above bounds it instead (not evidence: Measured stays false).
+  for (int v = 0; v < K.height; ++v)
+    for (int u = 0; u < K.width; ++u) {
+      const int from = color_from_[size_t(v) * K.width + u];
+      if (sd_.at(u, v) <= o.silhouette_dilate_px && front_.at(u, v) <= 0 && from >= 0)
+        front_.at(u, v) = f.depth.data[size_t(from)];
+    }
   seen_ = BackprojectMasked(f, depth_mask).points_;
+  for (int v = 0; v < K.height; ++v)
+    for (int u = 0; u < K.width; ++u)
+      if (trusted(u, v)) measured_.at(u, v) = 255;
+  // The images' tolerance from the front's slope (HullOptions::mirror_slack_m):
+  // |dz/du| over the pixel's lateral size z / f, the larger of the two
+  // directions' central (else one-sided) differences.
+  image_tol_ = DepthImage(K.width, K.height, 1, float(o.mirror_tol_m));
+  if (o.mirror_slack_m > 0) {
+    auto slope = [&](int u, int v, int du, int dv) {
+      const float z = front_.at(u, v);
+      const bool a = u - du >= 0 && v - dv >= 0 && front_.at(u - du, v - dv) > 0;
+      const bool b = u + du < K.width && v + dv < K.height && front_.at(u + du, v + dv) > 0;
+      if (!a && !b) return 0.0;
+      const double za = a ? front_.at(u - du, v - dv) : z, zb = b ? front_.at(u + du, v + dv) : z;
+      return std::abs(zb - za) / ((a && b) ? 2.0 : 1.0) / (z / K.fx);
+    };
+    for (int v = 0; v < K.height; ++v)
+      for (int u = 0; u < K.width; ++u) {
+        if (front_.at(u, v) <= 0) continue;
+        const double s = std::max(slope(u, v, 1, 0), slope(u, v, 0, 1));
+        image_tol_.at(u, v) = float(std::min(o.mirror_tol_m, o.depth_tol_m + o.mirror_slack_m * s));
+      }
+  }
+}
+
+bool ViewHull::Measured(const Eigen::Vector3d& X) const {
+  if (X.z() <= 1e-3) return false;
+  const Eigen::Vector2d uv = frame_.camera.Project(X);
+  const int u = int(std::lround(uv.x())), v = int(std::lround(uv.y()));
+  return u >= 0 && v >= 0 && u < measured_.width && v < measured_.height && measured_.at(u, v);
+}
+
+double ViewHull::ImageDistance(const Eigen::Vector3d& X, Eigen::Vector3d* color,
+                               double* front_gap) const {
+  double tol = o_.mirror_tol_m;
+  if (o_.mirror_slack_m > 0 && X.z() > 1e-3) {
+    const Eigen::Vector2d uv = frame_.camera.Project(X);
+    const int u = int(std::lround(uv.x())), v = int(std::lround(uv.y()));
+    if (u >= 0 && v >= 0 && u < frame_.camera.width && v < frame_.camera.height)
+      tol = image_tol_.at(u, v);
+  }
+  return Distance(X, tol, color, front_gap);
 }
 
 double ViewHull::Distance(const Eigen::Vector3d& X, double depth_tol, Eigen::Vector3d* color,
@@ -301,16 +362,24 @@ SymmetryCheck CheckSymmetry(const ViewHull& view, const HullGeometry& g, const H
   const auto& seen = view.seen();
   const size_t stride = std::max<size_t>(1, seen.size() / 4000);  // enough for a share
   int n = 0, in_front = 0, outside = 0;
-  for (size_t i = 0; i < seen.size(); i += stride, ++n) {
+  for (size_t i = 0; i < seen.size(); i += stride) {
     const Eigen::Vector3d m = g.Image(seen[i]);
     Eigen::Vector3d c;
     double gap;
+    ++n;
     if (view.Distance(m, o.mirror_tol_m, &c, &gap) <= 0) continue;
     // Without the depth test: fails the silhouette or the plane as well?
-    if (view.Distance(m, std::numeric_limits<double>::infinity(), &c, &gap) <= 0)
-      ++in_front;
-    else
+    if (view.Distance(m, std::numeric_limits<double>::infinity(), &c, &gap) > 0) {
       ++outside;
+    } else if (view.Measured(m)) {
+      ++in_front;
+    } else {
+      // In front of a depth bound filled in across an occluding edge inside
+      // the silhouette (ViewHull::Measured): no evidence either way. Counted,
+      // such images (a can's lid behind its near rim, seen from 15°) pushed
+      // the axis 27 mm back.
+      --n;
+    }
   }
   if (n == 0) return {};
   return {double(in_front) / n, double(outside) / n};
@@ -389,7 +458,7 @@ Mesh SymmetricHullMesh(const ViewHull& view, const HullGeometry& g, const HullOp
         Eigen::Vector3d c1(128, 128, 128), c2 = c1;
         double gap1, gap2;
         const double seen_hull = view.Distance(X, o.depth_tol_m, &c1, &gap1);
-        const double mirror = view.Distance(Xm, o.mirror_tol_m, &c2, &gap2);  // also its colour
+        const double mirror = view.ImageDistance(Xm, &c2, &gap2);  // also its colour
         // The inversion turns the back's texture upside down; a box is
         // also symmetric under the half turn, whose image keeps it upright.
         double gap_upright;  // the choice of colour below stays with the inversion's gap
@@ -417,11 +486,11 @@ Mesh SymmetricHullMesh(const ViewHull& view, const HullGeometry& g, const HullOp
       (o.back == HullBack::kAuto && in_cols > 0 && in_both < o.min_columns_kept * in_cols);
   const int inside = use_columns ? in_cols : in_half;
   if (built)
-    *built = use_columns                  ? BuiltBack::kColumns
-             : seen_radius.has_value()    ? BuiltBack::kRevolution
-             : g.mirror                   ? BuiltBack::kMirror
-             : g.invert                   ? BuiltBack::kInversion
-                                          : BuiltBack::kHalfTurn;
+    *built = use_columns               ? BuiltBack::kColumns
+             : seen_radius.has_value() ? BuiltBack::kRevolution
+             : g.mirror                ? BuiltBack::kMirror
+             : g.invert                ? BuiltBack::kInversion
+                                       : BuiltBack::kHalfTurn;
   open3d::pipelines::integration::UniformTSDFVolume vol(
       res * voxel, res, trunc, open3d::pipelines::integration::TSDFVolumeColorType::RGB8, origin);
   const std::vector<float>& sdf = use_columns ? s_cols : s_half;

@@ -8,8 +8,8 @@
 namespace hippo {
 
 // Enums by their ToString names; an unknown name throws InputError.
-#define HIPPO_JSON_ENUM(E)                                                       \
-  void to_json(nlohmann::json& j, E e) { j = ToString(e); }                      \
+#define HIPPO_JSON_ENUM(E)                                  \
+  void to_json(nlohmann::json& j, E e) { j = ToString(e); } \
   void from_json(const nlohmann::json& j, E& e) { e = E##FromString(j.get<std::string>()); }
 
 HIPPO_JSON_ENUM(SorMode)
@@ -24,16 +24,17 @@ HIPPO_JSON_ENUM(PriorBackend)
 
 // Missing keys keep the defaults.
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(MaskCleanupOptions, erode_px, outlier_mad,
-                                                outlier_min_m)
+                                                outlier_min_m, connect_step_m)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(SorOptions, enabled, mode, neighbours, k,
                                                 robust_sigma)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(
-    HullOptions, resolution, silhouette_dilate_px, depth_tol_m, rim_extrapolate_px,
-    rim_max_step_m, mirror_tol_m, occlusion_aware, occluder_gap_m, min_component_fraction,
-    max_out_of_round, back, min_columns_kept, axis_push_step_m, axis_push_trigger,
-    axis_push_target, axis_push_max_outside, mirror_if_better, invert_boxes, invert_slack,
-    axis_push_ratio)
+    HullOptions, resolution, silhouette_dilate_px, depth_tol_m, rim_extrapolate_px, rim_max_step_m,
+    mirror_tol_m, mirror_slack_m, filled_bound_spread_m, occlusion_aware, occluder_gap_m,
+    min_component_fraction, max_out_of_round, back, min_columns_kept, axis_push_step_m,
+    axis_push_trigger, axis_push_target, axis_push_max_outside, mirror_if_better, invert_boxes,
+    invert_slack, axis_push_ratio)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(ShapePriorOptions, axis, variant, min_depth_ratio,
+                                                circle_width_tol, circle_rim_slack_m,
                                                 free_space_tol_m, bottom_spacing_m,
                                                 normal_neighbours, base_gap_m, hull)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(ExternalPriorOptions, command, timeout_s, job_dir,
@@ -50,8 +51,8 @@ namespace {
 // Every key of `patch` must be one of `known` (recursively into objects).
 void RequireKnownKeys(const nlohmann::json& patch, const nlohmann::json& known,
                       const std::string& where, const std::string& path) {
-  Require(patch.is_object(), where, (path.empty() ? "the file" : "'" + path + "'") +
-                                        " must be a JSON object");
+  Require(patch.is_object(), where,
+          (path.empty() ? "the file" : "'" + path + "'") + " must be a JSON object");
   for (const auto& [key, value] : patch.items()) {
     const std::string at = path.empty() ? key : path + "." + key;
     Require(known.contains(key), where, "unknown option '" + at + "'");
@@ -64,7 +65,8 @@ void RequireKnownKeys(const nlohmann::json& patch, const nlohmann::json& known,
 
 nlohmann::json DreamerOptions::ToJson() const { return *this; }
 
-DreamerOptions DreamerOptions::Patched(const nlohmann::json& patch, const std::string& where) const {
+DreamerOptions DreamerOptions::Patched(const nlohmann::json& patch,
+                                       const std::string& where) const {
   nlohmann::json j = ToJson();
   RequireKnownKeys(patch, j, where, "");
   j.merge_patch(patch);

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "hippo/geometry/cloud_ops.h"
 #include "hippo/dreamer/hull_prior.h"
+#include "hippo/geometry/cloud_ops.h"
 #include "hippo/geometry/mesher.h"
 #include "hippo/util/enum_names.h"
 #include "hippo/util/error.h"
@@ -23,6 +23,8 @@ HIPPO_ENUM_NAMES(AxisMethod, "shape prior: axis", {AxisMethod::kContour, "contou
 void ShapePriorOptions::Check() const {
   Require(min_depth_ratio >= 0 && min_depth_ratio <= 2, "shape prior",
           "min_depth_ratio must be in [0, 2]");
+  Require(circle_width_tol >= 0 && circle_rim_slack_m >= 0, "shape prior",
+          "circle_width_tol and circle_rim_slack_m must be >= 0");
   Require(free_space_tol_m >= 0 && bottom_spacing_m > 0, "shape prior", "bad tolerances");
   Require(normal_neighbours >= 3, "shape prior", "normal_neighbours must be >= 3");
   hull.Check();
@@ -140,8 +142,22 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
     Eigen::Vector2d cc;
     double r, circ_res;
     const double rect_res = RectResidual(sides, rect);
+    // A solid of revolution seen from the side shows its widest section at
+    // the silhouette's rims, so its radius is at most half the seen width
+    // (the erosion and the grazing rim lose a few mm of it: the slack) and its
+    // axis lies midway between the rims, from any viewpoint. A flat face seen
+    // head-on also fits a circle well: a wide, shallow arc whose centre lies
+    // far behind it. That circle is not the footprint (measured: a meat can
+    // seen on its narrow face came out 3.3x too deep as a solid of
+    // revolution). A circle smaller than the width, fitted to a curved part
+    // of the side (a pitcher), still places the axis.
+    const double half_width = 0.5 * (e2_hi - e2_lo);
+    auto explains_width = [&] {
+      return r - half_width <= o.circle_width_tol * half_width + o.circle_rim_slack_m &&
+             std::abs(cc.y() - 0.5 * (e2_lo + e2_hi)) <= o.circle_width_tol * half_width;
+    };
     if (FitCircle(sides, &cc, &r, &circ_res) && circ_res < rect_res &&
-        r < 1.5 * std::max(rect.size.x(), rect.size.y())) {
+        r < 1.5 * std::max(rect.size.x(), rect.size.y()) && explains_width()) {
       centre = cc;
       res.footprint = Footprint::kCircle;
     }
@@ -152,7 +168,7 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
     const double width =
         res.footprint == Footprint::kRect ? std::max(rect.size.x(), rect.size.y()) : e2_hi - e2_lo;
     const double want = o.min_depth_ratio * width;
-    centre.x() = std::max(centre.x(), front + 0.5 * want);
+    if (front + 0.5 * want > centre.x()) centre.x() = front + 0.5 * want, res.depth_assumed = true;
   }
   const Eigen::Vector3d base_centre = centre.x() * e1 + centre.y() * e2 - d * up;
 
@@ -198,8 +214,7 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
     // onto the opposite one, parallel, also where the seen faces stand a
     // few degrees off square to the plane.
     const bool box = res.footprint == Footprint::kRect && !g.mirror;
-    if ((ho.back == HullBack::kAuto && box && ho.invert_boxes) ||
-        ho.back == HullBack::kInversion) {
+    if ((ho.back == HullBack::kAuto && box && ho.invert_boxes) || ho.back == HullBack::kInversion) {
       HullGeometry iv = g;
       iv.invert = true;
       iv.height = top;

@@ -52,6 +52,13 @@ struct ShapePriorOptions {
   // The unseen depth of the footprint is at least this fraction of its width
   // (a face seen head-on says nothing about the depth behind it).
   double min_depth_ratio = 0.5;
+  // A circle footprint only when its radius exceeds half the seen width by
+  // at most this fraction of it plus circle_rim_slack_m [m] (the rims of a
+  // solid of revolution lie on its widest section; the erosion and the
+  // grazing rim lose a few mm), and its centre lies within this fraction of
+  // the half width of the rims' middle.
+  double circle_width_tol = 0.15;
+  double circle_rim_slack_m = 0.003;
   double free_space_tol_m = 0.01;   // carve rotated points this far in front of the depth [m]
   double bottom_spacing_m = 0.003;  // grid spacing of the closing bottom [m]
   int normal_neighbours = 20;
@@ -67,12 +74,15 @@ struct ShapePriorResult {
   Mesh mesh;         // kHull: the closed mesh itself (camera frame), else empty
   Eigen::Isometry3d cam_from_obj = Eigen::Isometry3d::Identity();  // z up, origin on the base
   Eigen::Vector3d up_cam = Eigen::Vector3d::UnitZ();
-  bool used_plane = false;   // false: up = image up, base at the lowest point
-  bool raised_base = false;  // the object rests above the plane (see base_gap_m)
+  bool used_plane = false;                 // false: up = image up, base at the lowest point
+  bool raised_base = false;                // the object rests above the plane (see base_gap_m)
   Footprint footprint = Footprint::kNone;  // how the axis was placed
   BuiltBack hull_back = BuiltBack::kNone;  // kHull: the back that was built
-  int carved = 0;            // rotated points removed by the free-space test
-  double axis_push_m = 0;    // kHull: how far the axis was pushed back [m]
+  int carved = 0;                          // rotated points removed by the free-space test
+  double axis_push_m = 0;                  // kHull: how far the axis was pushed back [m]
+  // The footprint's depth along the line of sight was not seen (a face seen
+  // head-on): it is the assumption min_depth_ratio x width, not a measurement.
+  bool depth_assumed = false;
 };
 
 // `partial`: the measured object points (camera frame, SOR-filtered, with

@@ -1,0 +1,96 @@
+// Issue 19 item 2: the dreamer from viewpoints the fixed loop16 cases never
+// showed, on `synth --trajectory views` frames with D435-like noise. Each
+// test pins a failure of the viewpoint sweep (bench/dreamer_sweep.sh) to the
+// geometric rule that fixed it, on an object of the sweep's tuning half.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <iostream>
+
+#include "dreamer_test_util.h"
+#include "hippo/dreamer/dreamer.h"
+#include "hippo/io/mesh_io.h"
+
+namespace hippo {
+namespace {
+
+using test::SceneFrame;
+
+// Frame k of a 4-azimuth `views` scene (azimuths 0°, 90°, 180°, 270° at
+// each of `elevations`) of the BOP model `model` (painted), with noise.
+SceneFrame RenderView(const char* model, const std::vector<double>& elevations, int k,
+                      const std::string& name) {
+  Mesh mesh = ReadMesh(test::SharedData() / model);
+  PaintProcedural(&mesh);
+  SynthOptions o;
+  o.trajectory.kind = TrajectoryKind::kViews;
+  o.trajectory.view_azimuths = 4;
+  o.trajectory.view_elevations_deg = elevations;
+  o.depth_noise.enabled = true;
+  o.color_noise.enabled = true;
+  const auto dir = test::TempDir(name) / "scene";
+  if (!std::filesystem::exists(dir / "scene_gt.json")) SynthesizeScene(mesh, o, dir);
+  return test::LoadSceneFrame(dir, mesh, k);
+}
+
+// Extent error along the model's own axes (max over the axes) and CD x1e3.
+void Measure(const DreamerResult& r, const SceneFrame& s, double* cd, double* extent_err) {
+  *cd = test::ChamferX1e3(r.mesh, r.cam_from_obj, s);
+  const Mesh in_model = TransformedCopy(r.mesh, GtFromPred(s.cam_from_model, r.cam_from_obj));
+  const Eigen::Vector3d got = in_model.GetMaxBound() - in_model.GetMinBound();
+  const Eigen::Vector3d want = s.model.GetMaxBound() - s.model.GetMinBound();
+  *extent_err = ((got - want).cwiseAbs().array() / want.array()).maxCoeff();
+}
+
+// The YCB-V tomato soup can (BOP 4) upright, seen from 15° above: the lid
+// shows behind the near rim, and the pixels of that occluding edge have no
+// depth. Their filled-in bound mixed lid and rim, the half turn's images
+// landed "in front" of it, and the axis was pushed 25-28 mm back: CD 150-257,
+// the can 2x too deep. Images in front of a bound filled in across an
+// occluding edge are no evidence (ViewHull::Measured).
+TEST(DreamerViews, CanSeenFromFifteenDegreesStaysRound) {
+  HIPPO_REQUIRE_SHARED("ycbv_models/obj_000004.ply");
+  for (int k = 0; k < 4; ++k) {
+    const SceneFrame s = RenderView("ycbv_models/obj_000004.ply", {15}, k, "views_tomato_can_15");
+    const DreamerResult r = Dream(s.frame, s.mask, DreamerOptions());
+    ASSERT_EQ(r.status, DreamStatus::kOk) << r.message;
+    double cd, err;
+    Measure(r, s, &cd, &err);
+    std::cout << "[ measured ] can, azimuth " << 90 * k << ": CD x1e3 " << cd << ", extent error "
+              << err << ", " << ToString(r.hull_back) << ", axis pushed " << r.axis_push_m * 1e3
+              << " mm\n";
+    EXPECT_STREQ(ToString(r.hull_back), "revolution") << "azimuth " << 90 * k;
+    // Measured 1.1-6.5 and 2-11 % (the axis of the circle fit to the noisy
+    // side lies up to 4 mm deep); before: CD 150-257, 94-99 %.
+    EXPECT_LT(cd, 8.0) << "azimuth " << 90 * k;
+    EXPECT_LT(err, 0.15) << "azimuth " << 90 * k;
+  }
+}
+
+// The YCB-V potted meat can (BOP 9, a rounded box) upright. Seen on its
+// 102 mm face, that face fitted a circle of radius 100 mm whose centre lay
+// far behind it, and the solid of revolution about it came out 3.3x too deep
+// (CD 1232). A circle is the footprint only when its radius is about half the
+// seen width (ShapePriorOptions::circle_width_tol). Seen on its 60 mm face
+// from 15°, the top recedes 10 cm, beyond the cleanup's 3 cm depth window,
+// and was cut: the box came out 40 % too shallow (CD 103). Far depth joined
+// by small steps is kept (MaskCleanupOptions::connect_step_m).
+TEST(DreamerViews, RoundedBoxFromEveryAzimuthKeepsItsDepth) {
+  HIPPO_REQUIRE_SHARED("ycbv_models/obj_000009.ply");
+  for (int k = 0; k < 8; ++k) {
+    const SceneFrame s =
+        RenderView("ycbv_models/obj_000009.ply", {15, 35}, k, "views_meat_can_15_35");
+    const DreamerResult r = Dream(s.frame, s.mask, DreamerOptions());
+    ASSERT_EQ(r.status, DreamStatus::kOk) << r.message;
+    double cd, err;
+    Measure(r, s, &cd, &err);
+    std::cout << "[ measured ] meat can, view " << k << ": CD x1e3 " << cd << ", extent error "
+              << err << ", " << ToString(r.footprint) << " / " << ToString(r.hull_back) << "\n";
+    // Measured CD 1.9-7.1, extents 4-15 %; before: CD up to 1232, 236 %.
+    EXPECT_LT(cd, 10.0) << "view " << k;
+    EXPECT_LT(err, 0.20) << "view " << k;
+  }
+}
+
+}  // namespace
+}  // namespace hippo
