@@ -139,6 +139,7 @@ void AddDream(CLI::App& app) {
                         {"footprint", ToString(r.footprint)},
                         {"axis_push_mm", r.axis_push_m * 1e3},
                         {"depth_assumed", r.depth_assumed},
+                        {"depth_from_top", r.depth_from_top},
                         {"scale_s", r.scale}};
     if (!r.ok()) {
       std::cout << j.dump(1) << "\n";

@@ -17,12 +17,14 @@ namespace {
 using test::SceneFrame;
 
 // Frame k of a 4-azimuth `views` scene (azimuths 0°, 90°, 180°, 270° at
-// each of `elevations`) of the BOP model `model` (painted), with noise.
+// each of `elevations`) of the mesh `model` in `../shared/data` (painted
+// unless it has its own texture), resting `pose` ("upright", "side"), with noise.
 SceneFrame RenderView(const char* model, const std::vector<double>& elevations, int k,
-                      const std::string& name) {
+                      const std::string& name, const char* pose = "upright") {
   Mesh mesh = ReadMesh(test::SharedData() / model);
-  PaintProcedural(&mesh);
+  if (!HasTexture(mesh)) PaintProcedural(&mesh);
   SynthOptions o;
+  o.pose = pose;
   o.trajectory.kind = TrajectoryKind::kViews;
   o.trajectory.view_azimuths = 4;
   o.trajectory.view_elevations_deg = elevations;
@@ -67,7 +69,8 @@ TEST(DreamerViews, CanSeenFromFifteenDegreesStaysRound) {
   }
 }
 
-// The YCB-V potted meat can (BOP 9, a rounded box) upright. Seen on its
+// The YCB-V potted meat can (BOP 9, a rounded box; held out in the sweep,
+// but the same physical object as YCB 010 of the tuning half) upright. Seen on its
 // 102 mm face, that face fitted a circle of radius 100 mm whose centre lay
 // far behind it, and the solid of revolution about it came out 3.3x too deep
 // (CD 1232). A circle is the footprint only when its radius is about half the
@@ -89,6 +92,60 @@ TEST(DreamerViews, RoundedBoxFromEveryAzimuthKeepsItsDepth) {
     // Measured CD 1.9-7.1, extents 4-15 %; before: CD up to 1232, 236 %.
     EXPECT_LT(cd, 10.0) << "view " << k;
     EXPECT_LT(err, 0.20) << "view " << k;
+  }
+}
+
+// Issue 19 item 4: a flat object seen face-on. The YCB mustard bottle (YCB
+// 006, 97 x 67 x 191 mm) upright, seen on its 97 mm face from 35° above
+// (azimuths 90° and 270°): its 67 mm thickness lies along the line of sight,
+// and one view shows neither its back nor (the cap is narrow) its section
+// from above. The rims recede only 11 mm (the rounded corners are eroded),
+// so the depth is the assumption min_depth_ratio x width, and result.json
+// says so (depth_assumed). The model's y is the thickness.
+TEST(DreamerViews, MustardSeenFaceOnKeepsItsThickness) {
+  HIPPO_REQUIRE_SHARED("ycb_textured/006_mustard_bottle");
+  for (const int k : {1, 3}) {
+    const SceneFrame s =
+        RenderView("ycb_textured/006_mustard_bottle/006_mustard_bottle_textured.obj", {35}, k,
+                   "views_mustard_35");
+    const DreamerResult r = Dream(s.frame, s.mask, DreamerOptions());
+    ASSERT_EQ(r.status, DreamStatus::kOk) << r.message;
+    const Mesh in_model = TransformedCopy(r.mesh, GtFromPred(s.cam_from_model, r.cam_from_obj));
+    const double got = in_model.GetMaxBound().y() - in_model.GetMinBound().y();
+    const double want = s.model.GetMaxBound().y() - s.model.GetMinBound().y();
+    std::cout << "[ measured ] mustard face-on, azimuth " << 90 * k << ": thickness " << got * 1e3
+              << " mm (true " << want * 1e3 << "), CD x1e3 "
+              << test::ChamferX1e3(r.mesh, r.cam_from_obj, s) << ", depth assumed "
+              << r.depth_assumed << "\n";
+    EXPECT_NEAR(got / want, 1.0, 0.15) << "azimuth " << 90 * k;
+    EXPECT_TRUE(r.depth_assumed) << "azimuth " << 90 * k;
+  }
+}
+
+// Issue 19 items 2 and 4: a flat box seen face-on. The YCB-V gelatin box
+// (BOP 8, 30 mm thin, tuning half) standing on its long edge, seen on its
+// broad face from 15° and 35° (azimuths 0° and 180°). Its depth along the
+// line of sight was the assumption 0.5 x width, 46 mm: CD 52-57, the box
+// 90 % too thick. Its flat top, seen across the width, ends where the
+// silhouette's rays meet the top's plane (ShapePriorOptions::top_span_share),
+// and that far edge caps the assumption. Measured CD 1.2-1.7, F-score at
+// 5 mm 0.998; the extents along the model's axes stay 20-27 % off because in
+// this pose the box leans 14° (the model's axes are not the box's) and the
+// hull's walls are vertical.
+TEST(DreamerViews, FlatBoxSeenFaceOnIsNotRound) {
+  HIPPO_REQUIRE_SHARED("ycbv_models/obj_000008.ply");
+  for (const int k : {0, 2, 4, 6}) {
+    const SceneFrame s =
+        RenderView("ycbv_models/obj_000008.ply", {15, 35}, k, "views_gelatin_side", "side");
+    const DreamerResult r = Dream(s.frame, s.mask, DreamerOptions());
+    ASSERT_EQ(r.status, DreamStatus::kOk) << r.message;
+    double cd, err;
+    Measure(r, s, &cd, &err);
+    std::cout << "[ measured ] gelatin box face-on, view " << k << ": CD x1e3 " << cd
+              << ", extent error " << err << ", " << ToString(r.footprint) << " / "
+              << ToString(r.hull_back) << ", depth from top " << r.depth_from_top << "\n";
+    EXPECT_TRUE(r.depth_from_top) << "view " << k;
+    EXPECT_LT(cd, 5.0) << "view " << k;
   }
 }
 

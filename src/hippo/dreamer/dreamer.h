@@ -73,6 +73,8 @@ struct DreamerResult {
   // builtin: the depth along the line of sight was assumed, not seen
   // (ShapePriorResult::depth_assumed; result.json's depth_assumed).
   bool depth_assumed = false;
+  // builtin: ... or seen, from a flat top across the width (depth_from_top).
+  bool depth_from_top = false;
   std::map<std::string, double> timings_ms;
   bool ok() const { return status == DreamStatus::kOk; }
 };

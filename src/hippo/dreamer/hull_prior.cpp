@@ -21,7 +21,7 @@ namespace hippo {
 void HullOptions::Check() const {
   Require(resolution >= 8 && resolution <= 512, "hull prior", "resolution must be in [8, 512]");
   Require(silhouette_dilate_px >= 0 && depth_tol_m >= 0 && mirror_tol_m >= 0 &&
-              occluder_gap_m > 0 && mirror_slack_m >= 0 && filled_bound_spread_m >= 0,
+              occluder_gap_m > 0 && filled_bound_spread_m >= 0,
           "hull prior", "bad tolerances");
   Require(rim_extrapolate_px >= 0 && rim_extrapolate_px <= 64 && rim_max_step_m >= 0, "hull prior",
           "rim_extrapolate_px must be in [0, 64], rim_max_step_m >= 0");
@@ -280,26 +280,6 @@ ViewHull::ViewHull(const RgbdFrame& f, const MaskImage& silhouette, const MaskIm
   for (int v = 0; v < K.height; ++v)
     for (int u = 0; u < K.width; ++u)
       if (trusted(u, v)) measured_.at(u, v) = 255;
-  // The images' tolerance from the front's slope (HullOptions::mirror_slack_m):
-  // |dz/du| over the pixel's lateral size z / f, the larger of the two
-  // directions' central (else one-sided) differences.
-  image_tol_ = DepthImage(K.width, K.height, 1, float(o.mirror_tol_m));
-  if (o.mirror_slack_m > 0) {
-    auto slope = [&](int u, int v, int du, int dv) {
-      const float z = front_.at(u, v);
-      const bool a = u - du >= 0 && v - dv >= 0 && front_.at(u - du, v - dv) > 0;
-      const bool b = u + du < K.width && v + dv < K.height && front_.at(u + du, v + dv) > 0;
-      if (!a && !b) return 0.0;
-      const double za = a ? front_.at(u - du, v - dv) : z, zb = b ? front_.at(u + du, v + dv) : z;
-      return std::abs(zb - za) / ((a && b) ? 2.0 : 1.0) / (z / K.fx);
-    };
-    for (int v = 0; v < K.height; ++v)
-      for (int u = 0; u < K.width; ++u) {
-        if (front_.at(u, v) <= 0) continue;
-        const double s = std::max(slope(u, v, 1, 0), slope(u, v, 0, 1));
-        image_tol_.at(u, v) = float(std::min(o.mirror_tol_m, o.depth_tol_m + o.mirror_slack_m * s));
-      }
-  }
 }
 
 bool ViewHull::Measured(const Eigen::Vector3d& X) const {
@@ -307,18 +287,6 @@ bool ViewHull::Measured(const Eigen::Vector3d& X) const {
   const Eigen::Vector2d uv = frame_.camera.Project(X);
   const int u = int(std::lround(uv.x())), v = int(std::lround(uv.y()));
   return u >= 0 && v >= 0 && u < measured_.width && v < measured_.height && measured_.at(u, v);
-}
-
-double ViewHull::ImageDistance(const Eigen::Vector3d& X, Eigen::Vector3d* color,
-                               double* front_gap) const {
-  double tol = o_.mirror_tol_m;
-  if (o_.mirror_slack_m > 0 && X.z() > 1e-3) {
-    const Eigen::Vector2d uv = frame_.camera.Project(X);
-    const int u = int(std::lround(uv.x())), v = int(std::lround(uv.y()));
-    if (u >= 0 && v >= 0 && u < frame_.camera.width && v < frame_.camera.height)
-      tol = image_tol_.at(u, v);
-  }
-  return Distance(X, tol, color, front_gap);
 }
 
 double ViewHull::Distance(const Eigen::Vector3d& X, double depth_tol, Eigen::Vector3d* color,
@@ -458,7 +426,7 @@ Mesh SymmetricHullMesh(const ViewHull& view, const HullGeometry& g, const HullOp
         Eigen::Vector3d c1(128, 128, 128), c2 = c1;
         double gap1, gap2;
         const double seen_hull = view.Distance(X, o.depth_tol_m, &c1, &gap1);
-        const double mirror = view.ImageDistance(Xm, &c2, &gap2);  // also its colour
+        const double mirror = view.Distance(Xm, o.mirror_tol_m, &c2, &gap2);  // also its colour
         // The inversion turns the back's texture upside down; a box is
         // also symmetric under the half turn, whose image keeps it upright.
         double gap_upright;  // the choice of colour below stays with the inversion's gap

@@ -93,13 +93,6 @@ struct HullOptions {
   // builds the unseen back; any axis or depth error eats the back, hence wider).
   double depth_tol_m = 0.001;
   double mirror_tol_m = 0.008;
-  // The tolerance sets where the back's surface lies, so a fixed one
-  // thickens every symmetric back by it. With a lateral slack > 0 [m] the
-  // image's tolerance is depth_tol_m + slack x the front's depth slope at
-  // its pixel (what a lateral error of `slack` costs in depth), at most
-  // mirror_tol_m: small on faces seen head-on, wide at the rims, where the
-  // front recedes steeply. 0: mirror_tol_m everywhere.
-  double mirror_slack_m = 0;
   // CheckSymmetry counts an image in front of a filled-in depth bound (no
   // trusted depth at its pixel) only where the trusted depths within 6 px
   // span at most this [m]: a larger spread is an occluding edge.
@@ -166,8 +159,6 @@ class ViewHull {
   // off the image), `front_gap` |measured depth - X.z| (1e9 where none).
   double Distance(const Eigen::Vector3d& X, double depth_tol, Eigen::Vector3d* color,
                   double* front_gap) const;
-  // The same for a symmetric image: the tolerance of HullOptions::mirror_*.
-  double ImageDistance(const Eigen::Vector3d& X, Eigen::Vector3d* color, double* front_gap) const;
   // X projects onto a pixel whose depth bound is evidence: trusted measured
   // depth, or filled in where the trusted depths around it (within 6 px)
   // span at most HullOptions::filled_bound_spread_m.
@@ -182,7 +173,6 @@ class ViewHull {
   HullOptions o_;
   Image<float> sd_;              // signed distance to the silhouette [px]
   DepthImage front_;             // depth bound per silhouette pixel
-  DepthImage image_tol_;         // per pixel: the images' depth tolerance [m]
   MaskImage measured_;           // per pixel: the depth bound is evidence (Measured)
   std::vector<int> color_from_;  // per pixel: the trusted pixel its colour comes from (-1: itself)
   std::vector<Eigen::Vector3d> seen_;

@@ -29,14 +29,14 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(SorOptions, enabled, mode, neigh
                                                 robust_sigma)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(
     HullOptions, resolution, silhouette_dilate_px, depth_tol_m, rim_extrapolate_px, rim_max_step_m,
-    mirror_tol_m, mirror_slack_m, filled_bound_spread_m, occlusion_aware, occluder_gap_m,
-    min_component_fraction, max_out_of_round, back, min_columns_kept, axis_push_step_m,
-    axis_push_trigger, axis_push_target, axis_push_max_outside, mirror_if_better, invert_boxes,
-    invert_slack, axis_push_ratio)
+    mirror_tol_m, filled_bound_spread_m, occlusion_aware, occluder_gap_m, min_component_fraction,
+    max_out_of_round, back, min_columns_kept, axis_push_step_m, axis_push_trigger, axis_push_target,
+    axis_push_max_outside, mirror_if_better, invert_boxes, invert_slack, axis_push_ratio)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(ShapePriorOptions, axis, variant, min_depth_ratio,
                                                 circle_width_tol, circle_rim_slack_m,
-                                                free_space_tol_m, bottom_spacing_m,
-                                                normal_neighbours, base_gap_m, hull)
+                                                top_span_share, top_normal_cos, free_space_tol_m,
+                                                bottom_spacing_m, normal_neighbours, base_gap_m,
+                                                hull)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(ExternalPriorOptions, command, timeout_s, job_dir,
                                                 keep_job)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(ScaleOptions, method, obb, trim, icp_max_dist_m,

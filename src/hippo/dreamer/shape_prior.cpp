@@ -25,6 +25,8 @@ void ShapePriorOptions::Check() const {
           "min_depth_ratio must be in [0, 2]");
   Require(circle_width_tol >= 0 && circle_rim_slack_m >= 0, "shape prior",
           "circle_width_tol and circle_rim_slack_m must be >= 0");
+  Require(top_span_share >= 0 && top_span_share <= 1 && top_normal_cos >= 0 && top_normal_cos < 1,
+          "shape prior", "top_span_share must be in [0, 1], top_normal_cos in [0, 1)");
   Require(free_space_tol_m >= 0 && bottom_spacing_m > 0, "shape prior", "bad tolerances");
   Require(normal_neighbours >= 3, "shape prior", "normal_neighbours must be >= 3");
   hull.Check();
@@ -65,6 +67,81 @@ double RectResidual(const std::vector<Eigen::Vector2d>& q, const Rect2& rect) {
     sum += std::abs(std::min(du, dv));  // distance to the nearest side
   }
   return q.empty() ? 1e9 : sum / q.size();
+}
+
+// The far edge of a flat top seen from above, along `e1` [m]: a convex
+// object's silhouette is bounded there by the top's far edge, so the rays of
+// the silhouette's boundary pixels meet the plane of the top at that edge,
+// however much of the top's depth the erosion, the grazing angle or the
+// noise lost. `top_pts`: the seen top's points (e1, e2, height above the
+// support plane up·x + d = 0). Per 2 mm bin of e2 across the seen top, the
+// top's height is the median height of its points there (a box standing
+// askew has a sloping top: at 15° a height off by 1 cm moves the meeting
+// point 37 mm), and the far edge the farthest meeting point of a boundary
+// ray with it (the ray grazing the far edge; the side rims' rays meet it
+// nearer). Returns the median over the bins; NaN when under half are hit.
+double TopFarEdge(const Intrinsics& K, const MaskImage& silhouette, const Eigen::Vector3d& up,
+                  double d, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2, double lo,
+                  double hi, const std::vector<Eigen::Vector3d>& pts) {
+  const double bin = 0.002;
+  // The top's height where it meets the far edge: its points within this of
+  // the farthest seen top point of the bin [m] (a lid recessed below its rim,
+  // a rounded far edge: the median of the whole top was 4 mm off on a meat
+  // can, 15 mm of depth at 15°).
+  const double kFarBand = 0.005;
+  const int nb = std::max(1, int((hi - lo) / bin));
+  auto bin_of = [&](double e2v) {
+    return e2v < lo || e2v >= hi ? -1 : std::min(nb - 1, int((e2v - lo) / bin));
+  };
+  std::vector<double> deepest(nb, -1e300);  // per bin: the farthest seen point
+  for (const auto& q : pts)
+    if (const int b = bin_of(q.y()); b >= 0) deepest[b] = std::max(deepest[b], q.x());
+  std::vector<std::vector<double>> heights(nb);
+  for (const auto& q : pts)
+    if (const int b = bin_of(q.y()); b >= 0 && q.x() >= deepest[b] - kFarBand)
+      heights[b].push_back(q.z());
+  std::vector<double> height(nb, std::nan(""));
+  for (int b = 0; b < nb; ++b) {
+    std::vector<double>& h = heights[b];
+    if (h.size() < 3) continue;
+    const auto k = h.begin() + (h.size() * 9) / 10;
+    std::nth_element(h.begin(), k, h.end());
+    height[b] = *k;
+  }
+  double mean_height = 0;
+  int n_height = 0;
+  for (const double h : height)
+    if (std::isfinite(h)) mean_height += h, ++n_height;
+  if (n_height == 0) return std::nan("");
+  mean_height /= n_height;
+  auto meet = [&](const Eigen::Vector3d& ray, double h, Eigen::Vector3d* X) {
+    const double along = up.dot(ray);
+    if (std::abs(along) < 1e-9) return false;
+    const double t = (h - d) / along;  // up·(t ray) + d = h
+    *X = t * ray;
+    return t > 0;
+  };
+  std::vector<double> far(nb, -1e300);
+  for (int v = 0; v < K.height; ++v)
+    for (int u = 0; u < K.width; ++u) {
+      if (!silhouette.at(u, v)) continue;
+      const bool boundary = u == 0 || v == 0 || u == K.width - 1 || v == K.height - 1 ||
+                            !silhouette.at(u - 1, v) || !silhouette.at(u + 1, v) ||
+                            !silhouette.at(u, v - 1) || !silhouette.at(u, v + 1);
+      if (!boundary) continue;
+      const Eigen::Vector3d ray = K.Backproject(u, v, 1.0);
+      Eigen::Vector3d X;
+      if (!meet(ray, mean_height, &X)) continue;  // which bin, then its own height
+      const int b = bin_of(X.dot(e2));
+      if (b < 0 || !std::isfinite(height[b]) || !meet(ray, height[b], &X)) continue;
+      far[b] = std::max(far[b], X.dot(e1));
+    }
+  std::vector<double> hit;
+  for (const double f : far)
+    if (f > -1e299) hit.push_back(f);
+  if (hit.size() < std::max<size_t>(3, size_t(nb) / 2)) return std::nan("");
+  std::nth_element(hit.begin(), hit.begin() + hit.size() / 2, hit.end());
+  return hit[hit.size() / 2];
 }
 
 }  // namespace
@@ -163,12 +240,37 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
     }
   }
   if (res.footprint != Footprint::kCircle && o.variant != PriorVariant::kRaw) {
-    // Depth behind a face seen head-on is unobserved: assume at least
-    // min_depth_ratio × width, pushing the centre away from the camera.
+    // The depth behind a face seen head-on is unobserved: assume at least
+    // min_depth_ratio × width, pushing the centre away from the camera; but
+    // never beyond the far edge of a flat top seen across (nearly) the whole
+    // width (TopFarEdge), which bounds the silhouette.
+    std::vector<Eigen::Vector3d> pts;  // (e1, e2, height)
+    std::vector<double> top_e2;
+    for (size_t i = 0; i < obs.points_.size(); ++i) {
+      pts.emplace_back(foot[i].x(), foot[i].y(), up.dot(obs.points_[i]) + d);
+      if (std::abs(obs.normals_[i].dot(up)) > o.top_normal_cos) top_e2.push_back(foot[i].y());
+    }
+    double far = std::nan("");
+    if (o.top_span_share > 0 && top_e2.size() >= 20) {
+      std::sort(top_e2.begin(), top_e2.end());
+      const size_t trim = top_e2.size() / 50;
+      const double lo = top_e2[trim], hi = top_e2[top_e2.size() - 1 - trim];
+      if (hi - lo >= o.top_span_share * (e2_hi - e2_lo))
+        far = TopFarEdge(frame.camera, silhouette, up, d, e1, e2, lo, hi, pts);
+    }
     const double width =
         res.footprint == Footprint::kRect ? std::max(rect.size.x(), rect.size.y()) : e2_hi - e2_lo;
-    const double want = o.min_depth_ratio * width;
-    if (front + 0.5 * want > centre.x()) centre.x() = front + 0.5 * want, res.depth_assumed = true;
+    double want = o.min_depth_ratio * width;
+    // The far edge caps the assumption only. As a depth of its own it is
+    // too fragile at grazing views: a height error dh at the far edge moves
+    // it by dh / tan(elevation), 3.7 dh at 15° (a meat can's rim, 3 mm above
+    // its lid, made it 10 mm too deep).
+    const bool capped = std::isfinite(far) && far > front && far - front < want;
+    if (capped) want = far - front;
+    if (front + 0.5 * want > centre.x()) {
+      centre.x() = front + 0.5 * want;
+      (capped ? res.depth_from_top : res.depth_assumed) = true;
+    }
   }
   const Eigen::Vector3d base_centre = centre.x() * e1 + centre.y() * e2 - d * up;
 

@@ -59,6 +59,13 @@ struct ShapePriorOptions {
   // the half width of the rims' middle.
   double circle_width_tol = 0.15;
   double circle_rim_slack_m = 0.003;
+  // A seen flat top (points whose normal is within acos(top_normal_cos) of
+  // up) spanning at least this share of the seen width (0: off) caps the
+  // assumed depth (min_depth_ratio) at its far edge, where the silhouette's
+  // rays meet its plane: a box standing on its long edge, seen on its broad
+  // face, is a third as deep as it is wide.
+  double top_span_share = 0.7;
+  double top_normal_cos = 0.8;
   double free_space_tol_m = 0.01;   // carve rotated points this far in front of the depth [m]
   double bottom_spacing_m = 0.003;  // grid spacing of the closing bottom [m]
   int normal_neighbours = 20;
@@ -83,6 +90,9 @@ struct ShapePriorResult {
   // The footprint's depth along the line of sight was not seen (a face seen
   // head-on): it is the assumption min_depth_ratio x width, not a measurement.
   bool depth_assumed = false;
+  // The footprint's depth is the far edge of a flat top seen across the
+  // width, which capped the assumption (ShapePriorOptions::top_span_share).
+  bool depth_from_top = false;
 };
 
 // `partial`: the measured object points (camera frame, SOR-filtered, with
