@@ -57,6 +57,7 @@ void BindDreamer(py::module_& m) {
       .def_readwrite("circle_rim_slack_m", &ShapePriorOptions::circle_rim_slack_m)
       .def_readwrite("top_span_share", &ShapePriorOptions::top_span_share)
       .def_readwrite("top_normal_cos", &ShapePriorOptions::top_normal_cos)
+      .def_readwrite("top_flat_tol_m", &ShapePriorOptions::top_flat_tol_m)
       .def_readwrite("free_space_tol_m", &ShapePriorOptions::free_space_tol_m)
       .def_readwrite("bottom_spacing_m", &ShapePriorOptions::bottom_spacing_m)
       .def_readwrite("normal_neighbours", &ShapePriorOptions::normal_neighbours)

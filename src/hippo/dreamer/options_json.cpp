@@ -34,9 +34,9 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(
     axis_push_max_outside, mirror_if_better, invert_boxes, invert_slack, axis_push_ratio)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(ShapePriorOptions, axis, variant, min_depth_ratio,
                                                 circle_width_tol, circle_rim_slack_m,
-                                                top_span_share, top_normal_cos, free_space_tol_m,
-                                                bottom_spacing_m, normal_neighbours, base_gap_m,
-                                                hull)
+                                                top_span_share, top_flat_tol_m, top_normal_cos,
+                                                free_space_tol_m, bottom_spacing_m,
+                                                normal_neighbours, base_gap_m, hull)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(ExternalPriorOptions, command, timeout_s, job_dir,
                                                 keep_job)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(ScaleOptions, method, obb, trim, icp_max_dist_m,

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "hippo/dreamer/hull_prior.h"
 #include "hippo/geometry/cloud_ops.h"
@@ -25,8 +26,10 @@ void ShapePriorOptions::Check() const {
           "min_depth_ratio must be in [0, 2]");
   Require(circle_width_tol >= 0 && circle_rim_slack_m >= 0, "shape prior",
           "circle_width_tol and circle_rim_slack_m must be >= 0");
-  Require(top_span_share >= 0 && top_span_share <= 1 && top_normal_cos >= 0 && top_normal_cos < 1,
-          "shape prior", "top_span_share must be in [0, 1], top_normal_cos in [0, 1)");
+  Require(top_span_share >= 0 && top_span_share <= 1 && top_normal_cos >= 0 && top_normal_cos < 1 &&
+              top_flat_tol_m >= 0,
+          "shape prior",
+          "top_span_share must be in [0, 1], top_normal_cos in [0, 1), top_flat_tol_m >= 0");
   Require(free_space_tol_m >= 0 && bottom_spacing_m > 0, "shape prior", "bad tolerances");
   Require(normal_neighbours >= 3, "shape prior", "normal_neighbours must be >= 3");
   hull.Check();
@@ -67,6 +70,28 @@ double RectResidual(const std::vector<Eigen::Vector2d>& q, const Rect2& rect) {
     sum += std::abs(std::min(du, dv));  // distance to the nearest side
   }
   return q.empty() ? 1e9 : sum / q.size();
+}
+
+// The seen top is flat along the line of sight: per 2 mm of width, the
+// heights of its points span (p10 to p90) at most `tol` [m], in the median
+// over the bins. A curved top (a bottle lying down) is not: its silhouette
+// ends at its limb, below the top, where TopFarEdge's rays miss the edge.
+// Measured (sweep scenes, even half): flat box tops 0.8-2.2 mm, a lying
+// mustard bottle 3.3-4.3, a banana 2.7.
+bool TopIsFlat(const std::vector<Eigen::Vector3d>& top_pts, double tol) {
+  double lo = 1e300;
+  for (const auto& q : top_pts) lo = std::min(lo, q.y());
+  std::map<int, std::vector<double>> bins;
+  for (const auto& q : top_pts) bins[int((q.y() - lo) / 0.002)].push_back(q.z());
+  std::vector<double> spread;
+  for (auto& [b, h] : bins) {
+    if (h.size() < 5) continue;
+    std::sort(h.begin(), h.end());
+    spread.push_back(h[(h.size() * 9) / 10] - h[h.size() / 10]);
+  }
+  if (spread.empty()) return false;
+  std::nth_element(spread.begin(), spread.begin() + spread.size() / 2, spread.end());
+  return spread[spread.size() / 2] <= tol;
 }
 
 // The far edge of a flat top seen from above, along `e1` [m]: a convex
@@ -244,14 +269,15 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
     // min_depth_ratio × width, pushing the centre away from the camera; but
     // never beyond the far edge of a flat top seen across (nearly) the whole
     // width (TopFarEdge), which bounds the silhouette.
-    std::vector<Eigen::Vector3d> pts;  // (e1, e2, height)
+    std::vector<Eigen::Vector3d> pts, top_pts;  // (e1, e2, height)
     std::vector<double> top_e2;
     for (size_t i = 0; i < obs.points_.size(); ++i) {
       pts.emplace_back(foot[i].x(), foot[i].y(), up.dot(obs.points_[i]) + d);
-      if (std::abs(obs.normals_[i].dot(up)) > o.top_normal_cos) top_e2.push_back(foot[i].y());
+      if (std::abs(obs.normals_[i].dot(up)) > o.top_normal_cos)
+        top_e2.push_back(foot[i].y()), top_pts.push_back(pts.back());
     }
     double far = std::nan("");
-    if (o.top_span_share > 0 && top_e2.size() >= 20) {
+    if (o.top_span_share > 0 && top_e2.size() >= 20 && TopIsFlat(top_pts, o.top_flat_tol_m)) {
       std::sort(top_e2.begin(), top_e2.end());
       const size_t trim = top_e2.size() / 50;
       const double lo = top_e2[trim], hi = top_e2[top_e2.size() - 1 - trim];

@@ -66,6 +66,8 @@ struct ShapePriorOptions {
   // face, is a third as deep as it is wide.
   double top_span_share = 0.7;
   double top_normal_cos = 0.8;
+  // ... and only a flat top: per 2 mm of width its heights span at most this [m].
+  double top_flat_tol_m = 0.0025;
   double free_space_tol_m = 0.01;   // carve rotated points this far in front of the depth [m]
   double bottom_spacing_m = 0.003;  // grid spacing of the closing bottom [m]
   int normal_neighbours = 20;
