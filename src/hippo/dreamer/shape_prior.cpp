@@ -98,21 +98,22 @@ bool TopIsFlat(const std::vector<Eigen::Vector3d>& top_pts, double tol) {
 // object's silhouette is bounded there by the top's far edge, so the rays of
 // the silhouette's boundary pixels meet the plane of the top at that edge,
 // however much of the top's depth the erosion, the grazing angle or the
-// noise lost. `top_pts`: the seen top's points (e1, e2, height above the
-// support plane up·x + d = 0). Per 2 mm bin of e2 across the seen top, the
-// top's height is the median height of its points there (a box standing
-// askew has a sloping top: at 15° a height off by 1 cm moves the meeting
-// point 37 mm), and the far edge the farthest meeting point of a boundary
-// ray with it (the ray grazing the far edge; the side rims' rays meet it
-// nearer). Returns the median over the bins; NaN when under half are hit.
+// noise lost. `pts`: the seen points (e1, e2, height above the support
+// plane up·x + d = 0); [lo, hi]: the seen top's span along e2. Per 2 mm bin
+// of e2 in it, the top's height is taken at the far edge, from the points
+// near the bin's farthest one (a box standing askew has a sloping top: at
+// 15° a height off by 1 cm moves the meeting point 37 mm), and the far edge
+// is the farthest meeting point of a boundary ray with it (the ray grazing
+// the far edge; the side rims' rays meet it nearer). Returns the median
+// over the bins; NaN when under half are hit.
 double TopFarEdge(const Intrinsics& K, const MaskImage& silhouette, const Eigen::Vector3d& up,
                   double d, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2, double lo,
                   double hi, const std::vector<Eigen::Vector3d>& pts) {
   const double bin = 0.002;
-  // The top's height where it meets the far edge: its points within this of
-  // the farthest seen top point of the bin [m] (a lid recessed below its rim,
-  // a rounded far edge: the median of the whole top was 4 mm off on a meat
-  // can, 15 mm of depth at 15°).
+  // The top's height where it meets the far edge: the 90th percentile of
+  // the heights of the points within this of the bin's farthest point [m]
+  // (a lid recessed below its rim, a rounded far edge: the median of the
+  // whole top was 4 mm off on a meat can, 15 mm of depth at 15°).
   const double kFarBand = 0.005;
   const int nb = std::max(1, int((hi - lo) / bin));
   auto bin_of = [&](double e2v) {
@@ -270,18 +271,18 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
     // never beyond the far edge of a flat top seen across (nearly) the whole
     // width (TopFarEdge), which bounds the silhouette.
     std::vector<Eigen::Vector3d> pts, top_pts;  // (e1, e2, height)
-    std::vector<double> top_e2;
     for (size_t i = 0; i < obs.points_.size(); ++i) {
       pts.emplace_back(foot[i].x(), foot[i].y(), up.dot(obs.points_[i]) + d);
-      if (std::abs(obs.normals_[i].dot(up)) > o.top_normal_cos)
-        top_e2.push_back(foot[i].y()), top_pts.push_back(pts.back());
+      if (std::abs(obs.normals_[i].dot(up)) > o.top_normal_cos) top_pts.push_back(pts.back());
     }
     double far = std::nan("");
-    if (o.top_span_share > 0 && top_e2.size() >= 20 && TopIsFlat(top_pts, o.top_flat_tol_m)) {
+    if (o.top_span_share > 0 && top_pts.size() >= 20) {
+      std::vector<double> top_e2;
+      for (const auto& q : top_pts) top_e2.push_back(q.y());
       std::sort(top_e2.begin(), top_e2.end());
       const size_t trim = top_e2.size() / 50;
       const double lo = top_e2[trim], hi = top_e2[top_e2.size() - 1 - trim];
-      if (hi - lo >= o.top_span_share * (e2_hi - e2_lo))
+      if (hi - lo >= o.top_span_share * (e2_hi - e2_lo) && TopIsFlat(top_pts, o.top_flat_tol_m))
         far = TopFarEdge(frame.camera, silhouette, up, d, e1, e2, lo, hi, pts);
     }
     const double width =
