@@ -1,17 +1,13 @@
 #include "hippo/geometry/mesher.h"
 
 #include <open3d/geometry/KDTreeSearchParam.h>
-#include <open3d/pipelines/integration/UniformTSDFVolume.h>
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
-#include <map>
-#include <memory>
-#include <mutex>
 #include <numeric>
 #include <vector>
 
+#include "hippo/geometry/sdf_grid.h"
 #include "hippo/util/enum_names.h"
 #include "hippo/util/error.h"
 #include "hippo/util/kdtree.h"
@@ -40,109 +36,10 @@ void EstimateNormals(PointCloud* cloud, const Eigen::Vector3d& viewpoint, bool t
 
 namespace {
 
-// Open3D's UniformTSDFVolume takes ≈ 130 ms to construct at 96³ here, more
-// than filling and meshing it; volumes are kept and reused (all voxels are
-// overwritten on every use).
-class VolumeLease {
- public:
-  using Volume = open3d::pipelines::integration::UniformTSDFVolume;
-  explicit VolumeLease(int res) : res_(res) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    auto& list = pool_[res];
-    if (!list.empty()) {
-      vol_ = std::move(list.back());
-      list.pop_back();
-    }
-    if (!vol_)
-      vol_ = std::make_unique<Volume>(1.0, res, 0.1,
-                                      open3d::pipelines::integration::TSDFVolumeColorType::RGB8);
-  }
-  ~VolumeLease() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    auto& list = pool_[res_];
-    if (list.size() < 2) list.push_back(std::move(vol_));
-  }
-  Volume& volume() { return *vol_; }
-
- private:
-  int res_;
-  std::unique_ptr<Volume> vol_;
-  static inline std::mutex mutex_;
-  static inline std::map<int, std::vector<std::unique_ptr<Volume>>> pool_;
-};
-
 Mesh SdfMesh(const PointCloud& cloud, const MeshingOptions& o, size_t weak_from) {
-  const Eigen::Vector3d lo = cloud.GetMinBound(), hi = cloud.GetMaxBound();
-  const double side = (hi - lo).maxCoeff();
-  const int res = o.resolution;
-  // Two cells of margin on each side so that the surface closes inside the grid.
-  const double voxel = side / (res - 4);
-  const Eigen::Vector3d origin = 0.5 * (lo + hi) - Eigen::Vector3d::Constant(0.5 * res * voxel);
-  const double trunc = 3 * voxel;
-  VolumeLease lease(res);
-  auto& vol = lease.volume();
-  vol.origin_ = origin;
-  vol.length_ = res * voxel;
-  vol.voxel_length_ = voxel;
-  vol.sdf_trunc_ = trunc;
-  // Splatting: every point adds its point-to-plane distance to the voxels
-  // within `band` cells, weighted by inverse squared distance (the nearest
-  // points dominate, as with a k-NN average, at a fraction of the cost of a
-  // k-NN query per voxel: ≈ 10× faster at 96³). Voxels no point reaches keep
-  // weight 0, which marching cubes skips.
-  const int kBand = 2;
-  const size_t n = size_t(res) * res * res;
-  std::vector<float> sum(n, 0.f), wsum(n, 0.f), best(n, std::numeric_limits<float>::infinity());
-  std::vector<int32_t> nearest(n, -1);
-  const double eps = 0.25 * voxel * voxel;
-  std::vector<uint8_t> reached(n, 0);
-  for (size_t i = 0; i < cloud.points_.size(); ++i) {
-    // Weak points (a prior behind measurements) reach further with less
-    // weight: they bridge the gap to the measured surface without pulling it.
-    const bool weak = i >= weak_from;
-    const int band = weak ? o.weak_band : kBand;
-    const double scale = weak ? o.weak_weight : 1.0;
-    const double reach2 = (band + 0.5) * (band + 0.5) * voxel * voxel;
-    const Eigen::Vector3d& p = cloud.points_[i];
-    const Eigen::Vector3d& nrm = cloud.normals_[i];
-    const Eigen::Vector3d c = (p - origin) / voxel - Eigen::Vector3d::Constant(0.5);
-    const int cx = int(std::lround(c.x())), cy = int(std::lround(c.y())),
-              cz = int(std::lround(c.z()));
-    const int z0 = std::max(0, cz - band), z1 = std::min(res - 1, cz + band);
-    for (int x = std::max(0, cx - band); x <= std::min(res - 1, cx + band); ++x)
-      for (int y = std::max(0, cy - band); y <= std::min(res - 1, cy + band); ++y) {
-        // Open3D's layout: index x·res² + y·res + z, voxel centres at +0.5.
-        const double dx = origin.x() + voxel * (x + 0.5) - p.x(),
-                     dy = origin.y() + voxel * (y + 0.5) - p.y();
-        const double dxy2 = dx * dx + dy * dy, nxy = dx * nrm.x() + dy * nrm.y();
-        const size_t row = (size_t(x) * res + y) * res;
-        for (int z = z0; z <= z1; ++z) {
-          const double dz = origin.z() + voxel * (z + 0.5) - p.z();
-          const double d2 = dxy2 + dz * dz;
-          const double w = scale / (d2 + eps);
-          const size_t vi = row + z;
-          if (d2 <= reach2) reached[vi] = 1;
-          sum[vi] += float(w * (nxy + dz * nrm.z()));
-          wsum[vi] += float(w);
-          const double rank = weak ? 4 * d2 : d2;  // colour: measured points first
-          if (rank < best[vi]) best[vi] = float(rank), nearest[vi] = int32_t(i);
-        }
-      }
-  }
-  const bool colors = cloud.HasColors();
-  for (size_t vi = 0; vi < n; ++vi) {
-    auto& v = vol.voxels_[vi];
-    // Far from every point the sign of a point-to-plane distance is a
-    // guess (it extends open edges sideways): leave such voxels out.
-    if (!reached[vi]) {
-      v.weight_ = 0.f;
-      continue;
-    }
-    v.tsdf_ = float(std::clamp(sum[vi] / wsum[vi] / trunc, -1.0, 1.0));
-    v.weight_ = 1.f;
-    if (colors) v.color_ = cloud.colors_[nearest[vi]] * 255.0;
-  }
-  return *vol.ExtractTriangleMesh();
+  SdfGrid grid = GridAround(cloud.GetMinBound(), cloud.GetMaxBound(), o.resolution);
+  SplatPoints(cloud, weak_from, o.weak_band, o.weak_weight, &grid);
+  return MeshFromGrid(grid);
 }
 
 Mesh PoissonMesh(const PointCloud& cloud, const MeshingOptions& o) {
