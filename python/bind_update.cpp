@@ -12,7 +12,8 @@ void BindUpdate(py::module_& m) {
       .def_readwrite("tolerance_deg", &ViewpointOptions::tolerance_deg);
   py::enum_<ReplaceMode>(m, "ReplaceMode")
       .value("nearest", ReplaceMode::kNearest)
-      .value("carve", ReplaceMode::kCarve);
+      .value("carve", ReplaceMode::kCarve)
+      .value("fuse", ReplaceMode::kFuse);
   py::class_<UpdateOptions>(m, "UpdateOptions")
       .def(py::init<>())
       .def_readwrite("mode", &UpdateOptions::mode)

@@ -4,16 +4,16 @@
 #include <chrono>
 #include <iostream>
 
-#include <nlohmann/json.hpp>
 #include <open3d/geometry/KDTreeFlann.h>
 #include <open3d/geometry/TriangleMesh.h>
+#include <nlohmann/json.hpp>
 
 #include "commands.h"
 #include "hippo/dreamer/dreamer.h"
 #include "hippo/eval/mesh_metrics.h"
-#include "hippo/io/scene.h"
 #include "hippo/io/image_io.h"
 #include "hippo/io/mesh_io.h"
+#include "hippo/io/scene.h"
 #include "hippo/report/report.h"
 #include "hippo/synth/procedural.h"
 #include "hippo/synth/synth.h"
@@ -62,12 +62,17 @@ void AddBenchUpdate(CLI::App* bench) {
     std::string mesh;
     std::vector<size_t> points{5000, 10000, 20000, 30000, 40000};
     bool baseline = true;
+    std::string mode = ToString(UpdateOptions().mode);
   };
   auto a = std::make_shared<Args>();
-  auto* up = bench->add_subcommand("update", "one mesh update (FPS, KD-tree replacement, re-mesh) vs Open3D's calls");
+  auto* up = bench->add_subcommand(
+      "update", "one mesh update (FPS, KD-tree replacement, re-mesh) vs Open3D's calls");
   up->add_option("--mesh", a->mesh, "mesh rendered as loop16; default: the demo object");
   up->add_option("--points", a->points, "FPS budgets")->capture_default_str();
   up->add_flag("!--no-baseline", a->baseline, "skip the Open3D baseline");
+  up->add_option("--mode", a->mode, "nearest (paper) | carve | fuse")
+      ->check(CLI::IsMember({"nearest", "carve", "fuse"}))
+      ->capture_default_str();
   up->callback([a] {
     TempFolder tmp("bench_update");
     const Loop16 l = MakeLoop16(a->mesh, tmp.path() / "scene");
@@ -79,16 +84,21 @@ void AddBenchUpdate(CLI::App* bench) {
     prior.Transform(d.cam_from_obj.inverse().matrix());
     UpdateOptions uo;
     uo.stride = 1;  // every pixel: the largest clouds
+    uo.mode = ReplaceModeFromString(a->mode);
     std::vector<std::shared_ptr<const Keyframe>> kfs;
     const auto tk = Clock::now();
     for (int id : l.ids)
-      kfs.push_back(std::make_shared<const Keyframe>(MakeKeyframe(l.scene.LoadFrame(id), l.scene.LoadMask(id, 0),
-                                                                  GtRelative(l.scene, id, d.cam_from_obj), id, uo)));
+      kfs.push_back(std::make_shared<const Keyframe>(
+          MakeKeyframe(l.scene.LoadFrame(id), l.scene.LoadMask(id, 0),
+                       GtRelative(l.scene, id, d.cam_from_obj), id, uo)));
     const double keyframe_ms = MsSince(tk) / kfs.size();
     PointCloud measured;
     for (const auto& k : kfs) measured += k->points;
-    nlohmann::json j = {{"measured_points", measured.points_.size()}, {"prior_points", prior.points_.size()},
-                        {"keyframes", kfs.size()}, {"keyframe_prepare_ms_each", keyframe_ms}};
+    nlohmann::json j = {{"mode", a->mode},
+                        {"measured_points", measured.points_.size()},
+                        {"prior_points", prior.points_.size()},
+                        {"keyframes", kfs.size()},
+                        {"keyframe_prepare_ms_each", keyframe_ms}};
     // Warm-up (first-use allocations, e.g. the meshing volume pool), not timed.
     UpdateMesh(prior, kfs, uo);
     for (size_t n : a->points) {
@@ -96,7 +106,9 @@ void AddBenchUpdate(CLI::App* bench) {
       const auto t0 = Clock::now();
       const UpdateResult r = UpdateMesh(prior, kfs, uo);
       const double ours = MsSince(t0);
-      nlohmann::json row = {{"points", n}, {"hippo_ms", ours}, {"hippo_steps_ms", r.timings_ms},
+      nlohmann::json row = {{"points", n},
+                            {"hippo_ms", ours},
+                            {"hippo_steps_ms", r.timings_ms},
                             {"hippo_ok", r.ok()}};
       if (a->baseline) {
         // Open3D 0.16: FarthestPointDownSample, KDTreeFlann nearest search, Poisson depth 8.
@@ -120,7 +132,8 @@ void AddBenchUpdate(CLI::App* bench) {
         const double poisson_ms = MsSince(t);
         const double base = fps_ms + kd_ms + poisson_ms;
         row["open3d_ms"] = base;
-        row["open3d_steps_ms"] = {{"fps", fps_ms}, {"kdtree_replace", kd_ms}, {"poisson_depth8", poisson_ms}};
+        row["open3d_steps_ms"] = {
+            {"fps", fps_ms}, {"kdtree_replace", kd_ms}, {"poisson_depth8", poisson_ms}};
         row["speedup"] = base / ours;
       }
       j["runs"].push_back(row);
@@ -130,30 +143,38 @@ void AddBenchUpdate(CLI::App* bench) {
   });
 
   struct Recon {
-    std::string mesh, poses = "gt", mode = "carve", save;
+    std::string mesh, poses = "gt", mode = ToString(UpdateOptions().mode), save;
     std::vector<int> counts{1, 4, 8, 12, 16};
     double support = 0.02, radius = 0.003, tsdf_voxel = 0.002;
     int resolution = 96, weak_band = 4, far_carve_views = UpdateOptions().far_carve_views;
     bool gate = GateOptions().enabled;
   };
   auto r = std::make_shared<Recon>();
-  auto* rc = bench->add_subcommand("recon", "Chamfer distance after 1/4/8/12/16 loop16 frames (paper Table II)");
+  auto* rc = bench->add_subcommand(
+      "recon", "Chamfer distance after 1/4/8/12/16 loop16 frames (paper Table II)");
   rc->add_option("--mesh", r->mesh, "GT mesh; default: the demo object");
-  rc->add_option("--poses", r->poses, "gt: GT relative poses | tracked: the refiner from the previous pose")
+  rc->add_option("--poses", r->poses,
+                 "gt: GT relative poses | tracked: the refiner from the previous pose")
       ->check(CLI::IsMember({"gt", "tracked"}));
-  rc->add_option("--mode", r->mode, "nearest (paper) | carve")->check(CLI::IsMember({"nearest", "carve"}));
+  rc->add_option("--mode", r->mode, "nearest (paper) | carve | fuse")
+      ->check(CLI::IsMember({"nearest", "carve", "fuse"}));
   rc->add_option("--counts", r->counts, "frame counts")->capture_default_str();
-  rc->add_option("--support", r->support, "carve: support radius [m] (0: no free-space carving)")->capture_default_str();
+  rc->add_option("--support", r->support, "carve: support radius [m] (0: no free-space carving)")
+      ->capture_default_str();
   rc->add_option("--radius", r->radius, "carve: replace radius [m]")->capture_default_str();
   rc->add_option("--resolution", r->resolution, "re-meshing grid")->capture_default_str();
-  rc->add_option("--weak-band", r->weak_band, "carve: prior splat reach [cells]")->capture_default_str();
+  rc->add_option("--weak-band", r->weak_band, "carve: prior splat reach [cells]")
+      ->capture_default_str();
   rc->add_option("--far-carve-views", r->far_carve_views,
-                 "carve: prior points far from measurements go when this many keyframes saw them free (0: never)")
+                 "carve: prior points far from measurements go when this many keyframes saw them "
+                 "free (0: never)")
       ->capture_default_str();
   rc->add_flag("--gate,!--no-gate", r->gate,
-               "quality gate: keep the previous mesh when an update explains the recent keyframes' depth worse");
+               "quality gate: keep the previous mesh when an update explains the recent keyframes' "
+               "depth worse");
   rc->add_option("--tsdf-voxel", r->tsdf_voxel,
-                 "measurement-only baseline: the same masked views fused by Open3D TSDF, this voxel [m] (0: off)")
+                 "measurement-only baseline: the same masked views fused by Open3D TSDF, this "
+                 "voxel [m] (0: off)")
       ->capture_default_str();
   rc->add_option("--save", r->save, "write each mesh (PLY, mm) and two views (PNG) here");
   rc->callback([r] {
@@ -176,7 +197,8 @@ void AddBenchUpdate(CLI::App* bench) {
     uo.far_carve_views = r->far_carve_views;
     const auto& gt0 = l.scene.gt().at(0)[0].cam_from_model;
     auto cd = [&](const Mesh& m) {
-      return CompareMeshes(TransformedCopy(m, GtFromPred(gt0, d.cam_from_obj)), l.model).chamfer_x1e3;
+      return CompareMeshes(TransformedCopy(m, GtFromPred(gt0, d.cam_from_obj)), l.model)
+          .chamfer_x1e3;
     };
     std::vector<std::shared_ptr<const Keyframe>> kfs;
     std::vector<Eigen::Isometry3d> poses{d.cam_from_obj};
@@ -184,10 +206,13 @@ void AddBenchUpdate(CLI::App* bench) {
     std::vector<MaskImage> view_masks;
     std::vector<Eigen::Isometry3d> view_poses;
     std::unique_ptr<Refiner> refiner;
-    if (r->poses == "tracked") refiner = std::make_unique<Refiner>(d.mesh, RefineOptions());
+    if (r->poses == "tracked")
+      refiner = std::make_unique<Refiner>(d.mesh, RefineOptions(), d.vertex_confidence);
     double keyframe_ms = 0;
-    nlohmann::json j = {{"mesh", r->mesh.empty() ? "demo object" : r->mesh}, {"poses", r->poses},
-                        {"mode", r->mode}, {"dream_ms", dream_ms}};
+    nlohmann::json j = {{"mesh", r->mesh.empty() ? "demo object" : r->mesh},
+                        {"poses", r->poses},
+                        {"mode", r->mode},
+                        {"dream_ms", dream_ms}};
     double rot_err_max = 0;
     Mesh last;
     for (int count : r->counts) {
@@ -195,17 +220,21 @@ void AddBenchUpdate(CLI::App* bench) {
         const int id = l.ids[kfs.size()];
         const RgbdFrame f = l.scene.LoadFrame(id);
         const MaskImage mask = l.scene.LoadMask(id, 0);
-        Eigen::Isometry3d pose = kfs.empty() ? d.cam_from_obj : GtRelative(l.scene, id, d.cam_from_obj);
+        Eigen::Isometry3d pose =
+            kfs.empty() ? d.cam_from_obj : GtRelative(l.scene, id, d.cam_from_obj);
         if (refiner && !kfs.empty()) {
           RefineOptions ro;
           ro.iterations = 10;
           const RefineResult rr = refiner->Refine(f, poses.back(), &mask, ro);
           if (rr.has_pose()) pose = rr.cam_from_obj;
-          const Eigen::AngleAxisd err((pose.linear() * GtRelative(l.scene, id, d.cam_from_obj).linear().transpose()));
+          const Eigen::AngleAxisd err(
+              (pose.linear() * GtRelative(l.scene, id, d.cam_from_obj).linear().transpose()));
           rot_err_max = std::max(rot_err_max, err.angle() * 180 / M_PI);
+          j["tracked_rotation_error_deg"].push_back(err.angle() * 180 / M_PI);
         }
         poses.push_back(pose);
-        if (r->tsdf_voxel > 0) views.push_back(f), view_masks.push_back(mask), view_poses.push_back(pose);
+        if (r->tsdf_voxel > 0)
+          views.push_back(f), view_masks.push_back(mask), view_poses.push_back(pose);
         const auto tk = Clock::now();
         kfs.push_back(std::make_shared<const Keyframe>(MakeKeyframe(f, mask, pose, id, uo)));
         keyframe_ms += MsSince(tk);
@@ -223,14 +252,27 @@ void AddBenchUpdate(CLI::App* bench) {
         const auto tg = Clock::now();
         const GateResult g = u.ok() ? GateUpdate(current, u.mesh, kfs, go) : GateResult();
         row["gate_ms"] = MsSince(tg);
-        row["gate"] = {{"current", g.current}, {"candidate", g.candidate}, {"accepted", g.accepted}};
+        row["gate"] = {
+            {"current", g.current}, {"candidate", g.candidate}, {"accepted", g.accepted}};
         const bool take = u.ok() && g.accepted;
         value = cd(take ? u.mesh : current);
         if (take) last = u.mesh;
         row["ok"] = u.ok();
         row["measured_points"] = u.measured_points;
         row["prior_kept"] = u.prior_kept;
-        if (refiner && take) refiner = std::make_unique<Refiner>(u.mesh, RefineOptions());
+        for (const auto& [stage, ms] : u.timings_ms) row["update_stage_ms"][stage] = ms;
+        // As the pipeline does: the refiner weighs colours by their confidence.
+        if (refiner && take)
+          refiner = std::make_unique<Refiner>(u.mesh, RefineOptions(), u.vertex_confidence);
+        if (!r->save.empty() && u.ok()) {
+          // The cloud that was meshed: measured points blue, the prior's kept points red.
+          PointCloud c = u.cloud;
+          for (size_t i = 0; i < c.points_.size(); ++i)
+            c.colors_[i] =
+                i < u.sampled_points ? Eigen::Vector3d(0, 0, 1) : Eigen::Vector3d(1, 0, 0);
+          fs::create_directories(r->save);
+          WritePointCloud(fs::path(r->save) / ("cloud_" + std::to_string(count) + ".ply"), c);
+        }
       }
       row["cd_x1e3"] = value;
       if (r->tsdf_voxel > 0) {
@@ -243,6 +285,11 @@ void AddBenchUpdate(CLI::App* bench) {
           const double base = cd(fused);
           row["tsdf_cd_x1e3"] = base;
           row["ratio_to_tsdf"] = value / base;
+          if (!r->save.empty()) {
+            fs::create_directories(r->save);
+            WritePly(fs::path(r->save) / ("tsdf_" + std::to_string(count) + "_gt_frame.ply"),
+                     TransformedCopy(fused, GtFromPred(gt0, d.cam_from_obj)));
+          }
         }
       }
       if (!r->save.empty()) {
@@ -250,10 +297,12 @@ void AddBenchUpdate(CLI::App* bench) {
         fs::create_directories(r->save);
         const std::string stem = (fs::path(r->save) / ("frames_" + std::to_string(count))).string();
         WritePly(stem + ".ply", m);
+        WritePly(stem + "_gt_frame.ply", TransformedCopy(m, GtFromPred(gt0, d.cam_from_obj)));
         Eigen::Isometry3d view = Eigen::Isometry3d::Identity();
         view.linear() = d.cam_from_obj.linear();
         WritePng(stem + "_front.png", MeshThumbnail(m, view, 256));
-        view.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitY()).toRotationMatrix() * d.cam_from_obj.linear();
+        view.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitY()).toRotationMatrix() *
+                        d.cam_from_obj.linear();
         WritePng(stem + "_back.png", MeshThumbnail(m, view, 256));
       }
       row["time_ms"] = ms;

@@ -98,7 +98,7 @@ void AddTrack(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "track", "dreamer + tracking + mesh updates over a BOP scene (the whole pipeline)");
   struct Args {
-    std::string prior = "builtin", mode = "carve", config, prompt;
+    std::string prior = "builtin", mode = ToString(UpdateOptions().mode), config, prompt;
     TrackIo io;
     std::vector<std::string> prior_cmd;
     RunSceneOptions o;
@@ -136,8 +136,8 @@ void AddTrack(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--max-points", a->o.pipeline.update.max_points, "FPS budget of an update")
       ->capture_default_str();
-  cmd->add_option("--update-mode", a->mode, "nearest (paper) | carve")
-      ->check(CLI::IsMember({"nearest", "carve"}));
+  cmd->add_option("--update-mode", a->mode, "nearest (paper) | carve | fuse (default)")
+      ->check(CLI::IsMember({"nearest", "carve", "fuse"}));
   cmd->add_flag("--no-update", a->no_update, "keep the dreamer's mesh");
   cmd->add_flag("!--no-gate", a->o.pipeline.gate.enabled,
                 "swap in every update, also one that explains the recent keyframes' depth worse than the mesh in use");

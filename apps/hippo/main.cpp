@@ -7,12 +7,14 @@
 
 #include "commands.h"
 #include "hippo/util/error.h"
+#include "hippo/util/process.h"
 
 int main(int argc, char** argv) {
   // A file-size limit (ulimit -f) would otherwise kill the process with SIGXFSZ
   // mid-write; ignored, the write fails with EFBIG and the writer reports the
   // file (exit 2) and removes its partial output, as for a full disk.
   std::signal(SIGXFSZ, SIG_IGN);
+  hippo::KeepFreedMemoryForReuse();
   CLI::App app{"hippo: model-free, zero-shot 6D object pose estimation and tracking (HIPPo)"};
   app.require_subcommand(1);
   hippo::cli::AddDemo(app);

@@ -157,7 +157,7 @@ TEST(MeshUpdate, ChamferDoesNotGrowWithFrames) {
   const DreamerResult d = Dream(s.frame, s.mask, DreamerOptions());
   ASSERT_TRUE(d.ok()) << d.message;
   PointCloud prior = PriorInObjectFrame(d);
-  for (ReplaceMode mode : {ReplaceMode::kCarve, ReplaceMode::kNearest}) {
+  for (ReplaceMode mode : {ReplaceMode::kFuse, ReplaceMode::kCarve, ReplaceMode::kNearest}) {
     UpdateOptions o;
     o.mode = mode;
     std::vector<std::shared_ptr<const Keyframe>> kfs;
@@ -207,9 +207,10 @@ TEST(MeshUpdate, FpsCapsTheMeasuredPoints) {
   EXPECT_LT(dist[dist.size() / 2], 0.0015);
 }
 
-// A fin of prior points 6 cm off the box's side, in space every loop16 view
-// sees to be empty (beyond carve_support_m of any measurement): two views
-// that saw it free carve it; with far carving off, or one view only, it stays.
+// kCarve: a fin of prior points 6 cm off the box's side, in space every
+// loop16 view sees to be empty (beyond carve_support_m of any measurement):
+// two views that saw it free carve it; with far carving off, or one view
+// only, it stays. (kFuse: fusion_test.cpp.)
 TEST(MeshUpdate, FarPriorFinInSeenFreeSpaceIsCarved) {
   const test::SceneFrame& s = test::DemoLoop16();
   const Scene scene = Scene::Open(s.dir);
@@ -229,6 +230,7 @@ TEST(MeshUpdate, FarPriorFinInSeenFreeSpaceIsCarved) {
     }
   const auto fin_kept = [&](int far_views, int keyframes) {
     UpdateOptions o;
+    o.mode = ReplaceMode::kCarve;
     o.far_carve_views = far_views;
     std::vector<std::shared_ptr<const Keyframe>> kfs;
     for (int id = 0; id < keyframes; ++id) kfs.push_back(GtKeyframe(scene, id * 4, d, o, id));

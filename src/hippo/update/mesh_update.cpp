@@ -5,8 +5,11 @@
 #include <algorithm>
 #include <chrono>
 
+#include "hippo/geometry/distance_transform.h"
 #include "hippo/geometry/rasterizer.h"
+#include "hippo/geometry/sdf_grid.h"
 #include "hippo/update/fps.h"
+#include "hippo/update/volume_fusion.h"
 #include "hippo/util/enum_names.h"
 #include "hippo/util/error.h"
 #include "hippo/util/kdtree.h"
@@ -15,9 +18,9 @@
 namespace hippo {
 
 HIPPO_ENUM_NAMES(ReplaceMode, "update: replace mode", {ReplaceMode::kNearest, "nearest"},
-                 {ReplaceMode::kCarve, "carve"})
-HIPPO_ENUM_NAMES(UpdateStatus, "update status", {UpdateStatus::kNotRun, "not_run"}, {UpdateStatus::kOk, "ok"},
-                 {UpdateStatus::kNoMeasuredPoints, "no_measured_points"},
+                 {ReplaceMode::kCarve, "carve"}, {ReplaceMode::kFuse, "fuse"})
+HIPPO_ENUM_NAMES(UpdateStatus, "update status", {UpdateStatus::kNotRun, "not_run"},
+                 {UpdateStatus::kOk, "ok"}, {UpdateStatus::kNoMeasuredPoints, "no_measured_points"},
                  {UpdateStatus::kMeshingFailed, "meshing_failed"})
 
 void UpdateOptions::Check() const {
@@ -26,21 +29,32 @@ void UpdateOptions::Check() const {
   cleanup.Check();
   sor.Check();
   Require(normal_neighbours >= 3, "update", "normal_neighbours must be >= 3");
-  Require(replace_radius_m >= 0 && replace_radius_m < 0.1, "update", "replace_radius_m must be in [0, 0.1)");
+  Require(replace_radius_m >= 0 && replace_radius_m < 0.1, "update",
+          "replace_radius_m must be in [0, 0.1)");
   Require(free_space_tol_m > 0, "update", "free_space_tol_m must be > 0");
   Require(carve_support_m >= 0, "update", "carve_support_m must be >= 0");
   Require(far_carve_views >= 0, "update", "far_carve_views must be >= 0");
+  Require(fuse_prior_weight > 0, "update", "fuse_prior_weight must be > 0");
+  Require(outside_margin_px >= 0, "update", "outside_margin_px must be >= 0");
   meshing.Check();
 }
 
-Keyframe MakeKeyframe(const RgbdFrame& frame, const MaskImage& mask, const Eigen::Isometry3d& cam_from_obj,
-                      int frame_index, const UpdateOptions& o) {
+Keyframe MakeKeyframe(const RgbdFrame& frame, const MaskImage& mask,
+                      const Eigen::Isometry3d& cam_from_obj, int frame_index,
+                      const UpdateOptions& o) {
   Keyframe kf;
   kf.frame_index = frame_index;
   kf.cam_from_obj = cam_from_obj;
   kf.camera = frame.camera;
-  if (o.mode == ReplaceMode::kCarve) kf.depth = frame.depth;
+  if (o.mode != ReplaceMode::kNearest) kf.depth = frame.depth;
   const MaskImage clean = CleanMask(frame, mask, o.cleanup);
+  if (o.mode == ReplaceMode::kFuse) {
+    kf.mask = clean, kf.color = frame.color;
+    const Image<float> sd = SignedDistancePx(mask);
+    kf.outside = MaskImage(mask.width, mask.height, 1, 0);
+    for (size_t i = 0; i < sd.data.size(); ++i)
+      kf.outside.data[i] = sd.data[i] > o.outside_margin_px ? 255 : 0;
+  }
   PointCloud cloud = SorFilter(BackprojectMasked(frame, clean, o.stride), o.sor);
   if (cloud.points_.size() < size_t(o.normal_neighbours)) return kf;
   EstimateNormals(&cloud, Eigen::Vector3d::Zero(), /*toward=*/true, o.normal_neighbours);
@@ -72,7 +86,8 @@ bool InFreeSpace(const Eigen::Vector3d& p_obj, const Keyframe& kf, double tol) {
 
 }  // namespace
 
-UpdateResult UpdateMesh(const PointCloud& prior, const std::vector<std::shared_ptr<const Keyframe>>& keyframes,
+UpdateResult UpdateMesh(const PointCloud& prior,
+                        const std::vector<std::shared_ptr<const Keyframe>>& keyframes,
                         const UpdateOptions& o) {
   o.Check();
   Require(prior.HasNormals(), "update", "the prior cloud needs normals");
@@ -90,16 +105,50 @@ UpdateResult UpdateMesh(const PointCloud& prior, const std::vector<std::shared_p
     return r;
   }
   if (measured.points_.size() > o.max_points) {
-    const std::vector<size_t> keep = FarthestPointSample(measured.points_, o.max_points);
+    // kFuse meshes the keyframes' depth, not these points (they only find
+    // the prior points they enclose): every k-th point does, at no cost.
+    std::vector<size_t> keep;
+    if (o.mode == ReplaceMode::kFuse) {
+      const double step = double(measured.points_.size()) / double(o.max_points);
+      for (size_t k = 0; k < o.max_points; ++k) keep.push_back(size_t(k * step));
+    } else {
+      keep = FarthestPointSample(measured.points_, o.max_points);
+    }
     measured = *measured.SelectByIndex(keep);
   }
   r.sampled_points = measured.points_.size();
-  r.timings_ms["fps"] = MsSince(t);
+  r.timings_ms[o.mode == ReplaceMode::kFuse ? "sample" : "fps"] = MsSince(t);
   t = std::chrono::steady_clock::now();
 
   // Step two: replace the prior.
   PointCloud& out = r.cloud;
-  if (o.mode == ReplaceMode::kNearest) {
+  if (o.mode == ReplaceMode::kFuse) {
+    // The grid spans the prior and every measurement.
+    SdfGrid grid =
+        GridAround(measured.GetMinBound().cwiseMin(prior.GetMinBound()),
+                   measured.GetMaxBound().cwiseMax(prior.GetMaxBound()), o.meshing.resolution);
+    const std::vector<uint8_t> active =
+        VoxelsNear(grid, {&prior, &measured}, o.meshing.weak_band + 1);
+    const Observations seen = ObserveKeyframes(keyframes, grid, active);
+    r.timings_ms["observe"] = MsSince(t);
+    t = std::chrono::steady_clock::now();
+    // Reach: a quarter of the measured extent (a prior's depth can be off by
+    // half the object's).
+    const double reach = 0.25 * (measured.GetMaxBound() - measured.GetMinBound()).norm();
+    const PointCloud kept = KeptPrior(prior, measured, grid, seen, reach, 2 * o.replace_radius_m);
+    SplatPoints(kept, 0, o.meshing.weak_band, 1.0, &grid);
+    Fuse(seen, o.fuse_prior_weight, &grid);
+    r.timings_ms["fuse"] = MsSince(t);
+    t = std::chrono::steady_clock::now();
+    out = measured;
+    out += kept;
+    r.prior_kept = kept.points_.size();
+    r.mesh = MeshFromGrid(grid);
+    if (o.meshing.largest_component) RemoveSmallComponents(&r.mesh, 1.0);
+    r.mesh.ComputeVertexNormals();
+    r.timings_ms["mesh"] = MsSince(t);
+    t = std::chrono::steady_clock::now();
+  } else if (o.mode == ReplaceMode::kNearest) {
     out = prior;
     if (!out.HasColors()) out.colors_.assign(out.points_.size(), Eigen::Vector3d(0.5, 0.5, 0.5));
     PointsAdaptor adaptor{&prior.points_};
@@ -135,19 +184,23 @@ UpdateResult UpdateMesh(const PointCloud& prior, const std::vector<std::shared_p
       } else if (o.free_space && o.far_carve_views > 0) {
         int views = 0;
         for (const auto& kf : keyframes)
-          if (InFreeSpace(prior.points_[i], *kf, o.free_space_tol_m) && (free = ++views >= o.far_carve_views)) break;
+          if (InFreeSpace(prior.points_[i], *kf, o.free_space_tol_m) &&
+              (free = ++views >= o.far_carve_views))
+            break;
       }
       if (free) continue;
       Append(&out, prior, i);
       ++r.prior_kept;
     }
   }
-  r.timings_ms["replace"] = MsSince(t);
-  t = std::chrono::steady_clock::now();
-
-  // kCarve: the prior points (after the measured ones) are weak in meshing.
-  r.mesh = MeshFromPoints(out, o.meshing, o.mode == ReplaceMode::kCarve ? r.sampled_points : out.points_.size());
-  r.timings_ms["mesh"] = MsSince(t);
+  if (o.mode != ReplaceMode::kFuse) {
+    r.timings_ms["replace"] = MsSince(t);
+    t = std::chrono::steady_clock::now();
+    // kCarve: the prior points (after the measured ones) are weak in meshing.
+    r.mesh = MeshFromPoints(out, o.meshing,
+                            o.mode == ReplaceMode::kCarve ? r.sampled_points : out.points_.size());
+    r.timings_ms["mesh"] = MsSince(t);
+  }
   if (r.mesh.triangles_.empty()) {
     r.status = UpdateStatus::kMeshingFailed;
     r.message = "no triangles from " + std::to_string(out.points_.size()) + " points";
@@ -161,8 +214,8 @@ UpdateResult UpdateMesh(const PointCloud& prior, const std::vector<std::shared_p
 }  // namespace hippo
 
 namespace hippo {
-MaskImage MaskFromRender(const RgbdFrame& frame, const Mesh& mesh, const Eigen::Isometry3d& cam_from_obj,
-                         double gate_m) {
+MaskImage MaskFromRender(const RgbdFrame& frame, const Mesh& mesh,
+                         const Eigen::Isometry3d& cam_from_obj, double gate_m) {
   Rasterizer raster(frame.camera);
   raster.Add(mesh, cam_from_obj);
   const DepthImage& rendered = raster.depth();

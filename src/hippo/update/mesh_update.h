@@ -24,14 +24,22 @@ enum class ReplaceMode {
   // `replace_radius_m` of a measurement or in space a keyframe saw to be
   // empty (in front of its measured depth); keep the rest of the prior.
   kCarve,
+  // Ours: fuse the keyframes' depth into a signed distance grid (projective
+  // TSDF, update/volume_fusion.h); the prior decides only the voxels no
+  // keyframe observed. Converges to a measurement-only fusion wherever the
+  // keyframes looked.
+  kFuse,
 };
 const char* ToString(ReplaceMode m);
 ReplaceMode ReplaceModeFromString(const std::string& s);
 
 struct UpdateOptions {
-  // kCarve: lower CD than the paper's kNearest on every YCB loop16 object
-  // (docs/tracker-tuning.md).
-  ReplaceMode mode = ReplaceMode::kCarve;
+  // kFuse: at 16 loop16 frames with GT poses (`bench/recon_table.sh`) the
+  // Chamfer distance's median over the 30 `../shared` models is 0.66 against
+  // kCarve's 1.19, and 26 of 30 are within 1.2x a measurement-only TSDF
+  // (kCarve: 16); kCarve had lower CD than the paper's kNearest on every YCB
+  // loop16 object (docs/tracker-tuning.md).
+  ReplaceMode mode = ReplaceMode::kFuse;
   size_t max_points = 30000;  // FPS the measured cloud down to this (paper: 30,000)
   int stride = 2;             // back-project every stride-th pixel of a keyframe
   // Keyframe mask erosion and depth outliers. No growth into far depth
@@ -62,6 +70,13 @@ struct UpdateOptions {
   // YCB-V mug 6.73 → 6.50, the others within 1 %); held out, LINEMOD 5
   // (watering can) 36.0 → 6.9, the others unchanged.
   int far_carve_views = 2;
+  // kFuse: the prior's signed distance counts this much next to one
+  // keyframe's observation of a voxel.
+  double fuse_prior_weight = 0.2;
+  // kFuse: a pixel this far outside a keyframe's mask [px] sees another
+  // surface than the object's (the erosion of a mask, a silhouette's pose
+  // error and a mask's own error stay inside it).
+  double outside_margin_px = 6;
   MeshingOptions meshing;  // re-meshing of the updated cloud
   UpdateOptions() { meshing.resolution = 96; }
   void Check() const;
@@ -72,7 +87,10 @@ struct Keyframe {
   int frame_index = 0;  // position in the sequence
   Eigen::Isometry3d cam_from_obj = Eigen::Isometry3d::Identity();
   PointCloud points;  // measured, SOR-filtered, oriented, coloured; object frame
-  DepthImage depth;   // kCarve: the measured depth, for free space
+  DepthImage depth;   // kCarve, kFuse: the measured depth, for free space
+  MaskImage mask;     // kFuse: the cleaned mask, where depth is the object's surface
+  ColorImage color;   // kFuse: the surface's colour
+  MaskImage outside;  // kFuse: pixels well outside the given mask (not the object)
   Intrinsics camera;
 };
 

@@ -1,5 +1,6 @@
 #include "hippo/util/process.h"
 
+#include <malloc.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -9,6 +10,11 @@
 #include <string>
 
 namespace hippo {
+
+void KeepFreedMemoryForReuse() {
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+}
 
 double PeakRssMiB() {
   rusage u{};
