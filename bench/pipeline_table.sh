@@ -4,7 +4,8 @@
 # Prints a markdown table: ADD / ADD-S AUC (first-frame aligned), final and prior Chamfer x1e3,
 # tracking fps overall and while an update runs, updates, peak RSS.
 # Usage: bench/pipeline_table.sh [OUT=/tmp/pipeline_bench]   Env: HIPPO, HIPPO_DATA_DIR, FRAMES, VIEWS,
-# CAMERA_FPS (hand frames over at most at this rate, as a live camera would; default 0 = as fast as tracking).
+# CAMERA_FPS (hand frames over at most at this rate, as a live camera would; default 0 = as fast as tracking),
+# TRACK_ARGS (more `hippo track` options, e.g. "--update-mode carve"; give each its own OUT).
 set -euo pipefail
 VIEWS=${VIEWS:-"1 25 36 64"}
 CAMERA_FPS=${CAMERA_FPS:-0}
@@ -14,7 +15,8 @@ for name in "${NAMES[@]}"; do
     # A failed run stays in the table: its exit code is kept beside the outputs.
     if [[ ! -f $OUT/$name/v$v.exit ]]; then
       code=0
-      "$H" track --quiet --camera-fps "$CAMERA_FPS" --scene "$OUT/$name/scene" --viewpoints "$v" \
+      # shellcheck disable=SC2086
+      "$H" track --quiet --camera-fps "$CAMERA_FPS" --scene "$OUT/$name/scene" --viewpoints "$v" ${TRACK_ARGS:-} \
           --report-every 50 --out "$OUT/$name/v$v" >/dev/null 2>"$OUT/$name/v$v.stderr" || code=$?
       echo "$code" >"$OUT/$name/v$v.exit"
     fi

@@ -7,7 +7,6 @@
 
 #include "hippo/geometry/distance_transform.h"
 #include "hippo/geometry/rasterizer.h"
-#include "hippo/geometry/sdf_grid.h"
 #include "hippo/update/fps.h"
 #include "hippo/update/volume_fusion.h"
 #include "hippo/util/enum_names.h"
@@ -123,31 +122,7 @@ UpdateResult UpdateMesh(const PointCloud& prior,
   // Step two: replace the prior.
   PointCloud& out = r.cloud;
   if (o.mode == ReplaceMode::kFuse) {
-    // The grid spans the prior and every measurement.
-    SdfGrid grid =
-        GridAround(measured.GetMinBound().cwiseMin(prior.GetMinBound()),
-                   measured.GetMaxBound().cwiseMax(prior.GetMaxBound()), o.meshing.resolution);
-    const std::vector<uint8_t> active =
-        VoxelsNear(grid, {&prior, &measured}, o.meshing.weak_band + 1);
-    const Observations seen = ObserveKeyframes(keyframes, grid, active);
-    r.timings_ms["observe"] = MsSince(t);
-    t = std::chrono::steady_clock::now();
-    // Reach: a quarter of the measured extent (a prior's depth can be off by
-    // half the object's).
-    const double reach = 0.25 * (measured.GetMaxBound() - measured.GetMinBound()).norm();
-    const PointCloud kept = KeptPrior(prior, measured, grid, seen, reach, 2 * o.replace_radius_m);
-    SplatPoints(kept, 0, o.meshing.weak_band, 1.0, &grid);
-    Fuse(seen, o.fuse_prior_weight, &grid);
-    r.timings_ms["fuse"] = MsSince(t);
-    t = std::chrono::steady_clock::now();
-    out = measured;
-    out += kept;
-    r.prior_kept = kept.points_.size();
-    r.mesh = MeshFromGrid(grid);
-    if (o.meshing.largest_component) RemoveSmallComponents(&r.mesh, 1.0);
-    r.mesh.ComputeVertexNormals();
-    r.timings_ms["mesh"] = MsSince(t);
-    t = std::chrono::steady_clock::now();
+    FuseUpdate(prior, measured, keyframes, o, &r);
   } else if (o.mode == ReplaceMode::kNearest) {
     out = prior;
     if (!out.HasColors()) out.colors_.assign(out.points_.size(), Eigen::Vector3d(0.5, 0.5, 0.5));

@@ -1,10 +1,13 @@
 #include "hippo/update/volume_fusion.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
+#include "hippo/geometry/mesher.h"
 #include "hippo/util/kdtree.h"
 #include "hippo/util/parallel.h"
+#include "hippo/util/timer.h"
 
 namespace hippo {
 
@@ -166,6 +169,36 @@ void Fuse(const Observations& seen, double prior_weight, SdfGrid* grid) {
     g.weight[vi] = 1.f;
     if (seen.surface[vi] > 0) g.color[vi] = seen.rgb[vi] / seen.surface[vi];
   }
+}
+
+void FuseUpdate(const PointCloud& prior, const PointCloud& measured,
+                const std::vector<std::shared_ptr<const Keyframe>>& keyframes,
+                const UpdateOptions& o, UpdateResult* r) {
+  auto t = std::chrono::steady_clock::now();
+  // The grid spans the prior and every measurement.
+  SdfGrid grid =
+      GridAround(measured.GetMinBound().cwiseMin(prior.GetMinBound()),
+                 measured.GetMaxBound().cwiseMax(prior.GetMaxBound()), o.meshing.resolution);
+  const std::vector<uint8_t> active =
+      VoxelsNear(grid, {&prior, &measured}, o.meshing.weak_band + 1);
+  const Observations seen = ObserveKeyframes(keyframes, grid, active);
+  r->timings_ms["observe"] = MsSince(t);
+  t = std::chrono::steady_clock::now();
+  // Reach: a quarter of the measured extent (a prior's depth can be off by
+  // half the object's).
+  const double reach = 0.25 * (measured.GetMaxBound() - measured.GetMinBound()).norm();
+  const PointCloud kept = KeptPrior(prior, measured, grid, seen, reach, 2 * o.replace_radius_m);
+  SplatPoints(kept, 0, o.meshing.weak_band, 1.0, &grid);
+  Fuse(seen, o.fuse_prior_weight, &grid);
+  r->timings_ms["fuse"] = MsSince(t);
+  t = std::chrono::steady_clock::now();
+  r->cloud = measured;
+  r->cloud += kept;
+  r->prior_kept = kept.points_.size();
+  r->mesh = MeshFromGrid(grid);
+  if (o.meshing.largest_component) RemoveSmallComponents(&r->mesh, 1.0);
+  r->mesh.ComputeVertexNormals();
+  r->timings_ms["mesh"] = MsSince(t);
 }
 
 }  // namespace hippo

@@ -57,4 +57,11 @@ PointCloud KeptPrior(const PointCloud& prior, const PointCloud& measured, const 
 // to them, and the surface observations' colour.
 void Fuse(const Observations& seen, double prior_weight, SdfGrid* grid);
 
+// The whole kFuse update: grid around the prior and the measurements,
+// observations, kept prior, fusion, marching cubes. Fills r's mesh, cloud
+// (the measured points, then the kept prior points), prior_kept and timings.
+void FuseUpdate(const PointCloud& prior, const PointCloud& measured,
+                const std::vector<std::shared_ptr<const Keyframe>>& keyframes,
+                const UpdateOptions& options, UpdateResult* r);
+
 }  // namespace hippo
