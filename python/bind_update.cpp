@@ -26,6 +26,9 @@ void BindUpdate(py::module_& m) {
       .def_readwrite("free_space", &UpdateOptions::free_space)
       .def_readwrite("free_space_tol_m", &UpdateOptions::free_space_tol_m)
       .def_readwrite("carve_support_m", &UpdateOptions::carve_support_m)
+      .def_readwrite("far_carve_views", &UpdateOptions::far_carve_views)
+      .def_readwrite("fuse_prior_weight", &UpdateOptions::fuse_prior_weight)
+      .def_readwrite("outside_margin_px", &UpdateOptions::outside_margin_px)
       .def_readwrite("meshing", &UpdateOptions::meshing);
   py::enum_<UpdateStatus>(m, "UpdateStatus")
       .value("not_run", UpdateStatus::kNotRun)

@@ -56,6 +56,8 @@ nlohmann::json PipelineOptions::ToJson() const {
         {"replace_radius_m", update.replace_radius_m},
         {"free_space_tol_m", update.free_space_tol_m},
         {"far_carve_views", update.far_carve_views},
+        {"fuse_prior_weight", update.fuse_prior_weight},
+        {"outside_margin_px", update.outside_margin_px},
         {"mesh_resolution", update.meshing.resolution},
         {"swap_after_frames", swap_after_frames},
         {"threads", update_threads},
