@@ -176,7 +176,10 @@ void AddBenchUpdate(CLI::App* bench) {
                  "measurement-only baseline: the same masked views fused by Open3D TSDF, this "
                  "voxel [m] (0: off)")
       ->capture_default_str();
-  rc->add_option("--save", r->save, "write each mesh (PLY, mm) and two views (PNG) here");
+  rc->add_option("--save", r->save,
+                 "write each mesh (PLY, mm; also in the GT frame, and the TSDF baseline's), two "
+                 "views (PNG) and "
+                 "the meshed cloud (measured blue, prior red) here");
   rc->callback([r] {
     TempFolder tmp("bench_recon");
     const Loop16 l = MakeLoop16(r->mesh, tmp.path() / "scene");
