@@ -34,13 +34,16 @@ const char* ToString(ReplaceMode m);
 ReplaceMode ReplaceModeFromString(const std::string& s);
 
 struct UpdateOptions {
-  // kFuse: at 16 loop16 frames with GT poses (`bench/recon_table.sh`) the
-  // Chamfer distance's median over the 30 `../shared` models is 0.66 against
-  // kCarve's 1.19, and 26 of 30 are within 1.2x a measurement-only TSDF
-  // (kCarve: 16); kCarve had lower CD than the paper's kNearest on every YCB
-  // loop16 object (docs/tracker-tuning.md).
+  // kFuse: at 16 loop16 frames with GT poses (`bench/recon_table.sh`, 30
+  // `../shared` models) the Chamfer distance's median is 0.70 / 0.48 on the
+  // even / odd ids against kCarve's 1.19 / 1.14, and 29 of 30 are within
+  // 1.2x a measurement-only TSDF (kCarve: 25; docs/recon-table.md). kCarve
+  // had lower CD than the paper's kNearest on every YCB loop16 object.
   ReplaceMode mode = ReplaceMode::kFuse;
-  size_t max_points = 30000;  // FPS the measured cloud down to this (paper: 30,000)
+  // FPS the measured cloud down to this (paper: 30,000); kFuse takes every
+  // k-th point instead (it fuses the depth images, the points only judge
+  // the prior).
+  size_t max_points = 30000;
   int stride = 2;             // back-project every stride-th pixel of a keyframe
   // Keyframe mask erosion and depth outliers. No growth into far depth
   // (connect_step_m 0, as before it existed): it is for the dreamer's one
@@ -54,15 +57,18 @@ struct UpdateOptions {
   }();
   SorOptions sor;  // per keyframe, in its camera frame (Eq. 2)
   int normal_neighbours = 20;
-  double replace_radius_m = 0.003;  // kCarve: prior points this close to a measurement go
-  // kCarve: a prior point this far in front of a keyframe's depth is in seen
-  // free space and goes, but only when a measurement within
+  // kCarve: prior points this close to a measurement go. kFuse: a prior
+  // point is enclosed when a measurement lies within twice this of the walk
+  // along its normal (update/volume_fusion.h).
+  double replace_radius_m = 0.003;
+  // kCarve only (kFuse carves in its grid, trunc = 3 cells): a prior point
+  // this far in front of a keyframe's depth is in seen free space and goes, but only when a measurement within
   // `carve_support_m` can close the surface in its place (otherwise the
   // unseen side would open up).
   bool free_space = true;
   double free_space_tol_m = 0.01;
   double carve_support_m = 0.02;
-  // Farther than carve_support_m from every measurement, a prior point goes
+  // kCarve: farther than carve_support_m from every measurement, a prior point goes
   // when at least this many keyframes saw it in free space (0: never). A
   // fin of the prior sticking out into seen space (a mirrored spout or
   // handle) is then carved, while one pose error alone carves nothing.
