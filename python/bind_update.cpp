@@ -29,6 +29,7 @@ void BindUpdate(py::module_& m) {
       .def_readwrite("far_carve_views", &UpdateOptions::far_carve_views)
       .def_readwrite("fuse_prior_weight", &UpdateOptions::fuse_prior_weight)
       .def_readwrite("outside_margin_px", &UpdateOptions::outside_margin_px)
+      .def_readwrite("fuse_min_piece", &UpdateOptions::fuse_min_piece)
       .def_readwrite("meshing", &UpdateOptions::meshing);
   py::enum_<UpdateStatus>(m, "UpdateStatus")
       .value("not_run", UpdateStatus::kNotRun)

@@ -58,6 +58,7 @@ nlohmann::json PipelineOptions::ToJson() const {
         {"far_carve_views", update.far_carve_views},
         {"fuse_prior_weight", update.fuse_prior_weight},
         {"outside_margin_px", update.outside_margin_px},
+        {"fuse_min_piece", update.fuse_min_piece},
         {"mesh_resolution", update.meshing.resolution},
         {"swap_after_frames", swap_after_frames},
         {"threads", update_threads},

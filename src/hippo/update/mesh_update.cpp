@@ -35,6 +35,7 @@ void UpdateOptions::Check() const {
   Require(far_carve_views >= 0, "update", "far_carve_views must be >= 0");
   Require(fuse_prior_weight > 0, "update", "fuse_prior_weight must be > 0");
   Require(outside_margin_px >= 0, "update", "outside_margin_px must be >= 0");
+  Require(fuse_min_piece >= 0 && fuse_min_piece <= 1, "update", "fuse_min_piece must be in [0, 1]");
   meshing.Check();
 }
 
@@ -48,11 +49,14 @@ Keyframe MakeKeyframe(const RgbdFrame& frame, const MaskImage& mask,
   if (o.mode != ReplaceMode::kNearest) kf.depth = frame.depth;
   const MaskImage clean = CleanMask(frame, mask, o.cleanup);
   if (o.mode == ReplaceMode::kFuse) {
-    kf.mask = clean, kf.color = frame.color;
+    kf.color = frame.color;
     const Image<float> sd = SignedDistancePx(mask);
-    kf.outside = MaskImage(mask.width, mask.height, 1, 0);
+    kf.pixel_class = MaskImage(mask.width, mask.height, 1, kPixelEdge);
     for (size_t i = 0; i < sd.data.size(); ++i)
-      kf.outside.data[i] = sd.data[i] > o.outside_margin_px ? 255 : 0;
+      kf.pixel_class.data[i] = clean.data[i]                      ? kPixelObject
+                               : sd.data[i] > o.outside_margin_px ? kPixelOther
+                               : mask.data[i]                     ? kPixelRejected
+                                                                  : kPixelEdge;
   }
   PointCloud cloud = SorFilter(BackprojectMasked(frame, clean, o.stride), o.sor);
   if (cloud.points_.size() < size_t(o.normal_neighbours)) return kf;

@@ -44,7 +44,7 @@ struct UpdateOptions {
   // k-th point instead (it fuses the depth images, the points only judge
   // the prior).
   size_t max_points = 30000;
-  int stride = 2;             // back-project every stride-th pixel of a keyframe
+  int stride = 2;  // back-project every stride-th pixel of a keyframe
   // Keyframe mask erosion and depth outliers. No growth into far depth
   // (connect_step_m 0, as before it existed): it is for the dreamer's one
   // view of a grazing top; the keyframes see such a top from elsewhere too.
@@ -62,9 +62,9 @@ struct UpdateOptions {
   // along its normal (update/volume_fusion.h).
   double replace_radius_m = 0.003;
   // kCarve only (kFuse carves in its grid, trunc = 3 cells): a prior point
-  // this far in front of a keyframe's depth is in seen free space and goes, but only when a measurement within
-  // `carve_support_m` can close the surface in its place (otherwise the
-  // unseen side would open up).
+  // this far in front of a keyframe's depth is in seen free space and goes, but only when a
+  // measurement within `carve_support_m` can close the surface in its place (otherwise the unseen
+  // side would open up).
   bool free_space = true;
   double free_space_tol_m = 0.01;
   double carve_support_m = 0.02;
@@ -83,9 +83,27 @@ struct UpdateOptions {
   // surface than the object's (the erosion of a mask, a silhouette's pose
   // error and a mask's own error stay inside it).
   double outside_margin_px = 6;
+  // kFuse: a mesh piece with less than this share of the largest piece's
+  // area is dropped; 1 keeps the largest piece only. Measured both ways,
+  // not settled: on the GT-pose table the drill (LINEMOD 8) is 0.69 with 1,
+  // 2.18 with 0.05 and 2.50 with 0 (inner pieces stay); model-free at 3.4° a
+  // frame the hole puncher (LINEMOD 12, even half) loses its handle with 1
+  // (the grid cuts its thin posts; the update is gated, the track lost: ADD
+  // AUC 40.3), 89.9 with 0.05, 95.0 with 0. Keeping pieces that face the
+  // outside was tried (flood fill from the grid's border): unknown voxels
+  // let the fill reach every piece, no change.
+  double fuse_min_piece = 1.0;
   MeshingOptions meshing;  // re-meshing of the updated cloud
   UpdateOptions() { meshing.resolution = 96; }
   void Check() const;
+};
+
+// kFuse: what a keyframe's pixel saw (Keyframe::pixel_class).
+enum PixelClass : uint8_t {
+  kPixelEdge = 0,      // near the mask's edge: only the space in front is known
+  kPixelObject = 1,    // in the cleaned mask: the object's surface
+  kPixelOther = 2,     // well outside the mask: another surface (the table)
+  kPixelRejected = 3,  // in the mask, but its depth was rejected (an outlier): nothing is known
 };
 
 // One keyframe's contribution, kept for every later update.
@@ -94,9 +112,9 @@ struct Keyframe {
   Eigen::Isometry3d cam_from_obj = Eigen::Isometry3d::Identity();
   PointCloud points;  // measured, SOR-filtered, oriented, coloured; object frame
   DepthImage depth;   // kCarve, kFuse: the measured depth, for free space
-  MaskImage mask;     // kFuse: the cleaned mask, where depth is the object's surface
   ColorImage color;   // kFuse: the surface's colour
-  MaskImage outside;  // kFuse: pixels well outside the given mask (not the object)
+  // kFuse: what each pixel's depth is (PixelClass values).
+  MaskImage pixel_class;
   Intrinsics camera;
 };
 

@@ -73,11 +73,11 @@ Observations ObserveKeyframes(const std::vector<std::shared_ptr<const Keyframe>>
   o.other.assign(g.size(), 0);
   o.rgb.assign(g.size(), Eigen::Vector3f::Zero());
   for (const auto& kf : keyframes) {
-    if (kf->depth.empty() || kf->mask.empty()) continue;
+    if (kf->depth.empty() || kf->pixel_class.empty()) continue;
     const Eigen::Matrix3d R = kf->cam_from_obj.linear();
     const Eigen::Vector3d t = kf->cam_from_obj.translation();
     const Intrinsics& K = kf->camera;
-    const bool colors = !kf->color.empty(), outside = !kf->outside.empty();
+    const bool colors = !kf->color.empty();
     const Eigen::Vector3d step = R.col(2) * g.voxel;
     const int w = kf->depth.width, h = kf->depth.height;
     // One x-slab per task: each writes its own voxels only. Keyframes
@@ -99,18 +99,20 @@ Observations ObserveKeyframes(const std::vector<std::shared_ptr<const Keyframe>>
           const size_t px = size_t(v) * w + u;
           const float d = kf->depth.data[px];
           if (d <= 0) continue;
+          const uint8_t cls = kf->pixel_class.data[px];
+          if (cls == kPixelRejected) continue;  // its depth is no evidence
           const float sdf = d - float(p.z());
           if (sdf > trunc) {  // seen empty
             o.sum[vi] += 1.f, o.weight[vi] += 1.f;
           } else if (sdf < -trunc) {
-            continue;                      // behind what the pixel saw
-          } else if (kf->mask.data[px]) {  // near the object's measured surface
+            continue;                        // behind what the pixel saw
+          } else if (cls == kPixelObject) {  // near the object's measured surface
             o.sum[vi] += sdf / trunc, o.weight[vi] += 1.f, o.surface[vi] += 1.f;
             if (colors)
               o.rgb[vi] += Eigen::Vector3f(kf->color.data[3 * px], kf->color.data[3 * px + 1],
                                            kf->color.data[3 * px + 2]) /
                            255.f;
-          } else if (outside && kf->outside.data[px]) {  // on another surface
+          } else if (cls == kPixelOther) {  // on another surface
             o.sum[vi] += 1.f, o.weight[vi] += 1.f, o.other[vi] = 1;
           }
         }
@@ -196,7 +198,8 @@ void FuseUpdate(const PointCloud& prior, const PointCloud& measured,
   r->cloud += kept;
   r->prior_kept = kept.points_.size();
   r->mesh = MeshFromGrid(grid);
-  if (o.meshing.largest_component) RemoveSmallComponents(&r->mesh, 1.0);
+  // UpdateOptions::fuse_min_piece: 1 keeps the largest piece only.
+  if (o.meshing.largest_component) RemoveSmallComponents(&r->mesh, o.fuse_min_piece);
   r->mesh.ComputeVertexNormals();
   r->timings_ms["mesh"] = MsSince(t);
 }

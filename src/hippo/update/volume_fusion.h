@@ -29,12 +29,14 @@ struct Observations {
 std::vector<uint8_t> VoxelsNear(const SdfGrid& grid, const std::vector<const PointCloud*>& clouds,
                                 int cells);
 
-// Per active voxel and keyframe: within trunc of its measured depth at a
-// masked pixel, the projective signed distance (the pixel's colour); farther
-// in front of its depth at any pixel, empty (+1); within trunc of its depth
-// at a pixel well outside its mask (Keyframe::outside), another surface, not
-// the object (+1: a gap under a raised blade narrower than trunc is never
-// seen as empty). Behind a measured surface a keyframe knows nothing.
+// Per active voxel and keyframe (Keyframe::pixel_class): within trunc of
+// its measured depth at an object pixel, the projective signed distance (the
+// pixel's colour); farther in front of its depth, empty (+1); within trunc
+// of its depth at a pixel well outside its mask, another surface, not the
+// object (+1: a gap under a raised blade narrower than trunc is never seen
+// as empty). Behind a measured surface, and anywhere along a masked pixel
+// whose depth the cleanup rejected (a far lever taken for an outlier: its
+// prior must not be carved), a keyframe knows nothing.
 Observations ObserveKeyframes(const std::vector<std::shared_ptr<const Keyframe>>& keyframes,
                               const SdfGrid& grid, const std::vector<uint8_t>& active);
 
