@@ -157,6 +157,18 @@ TEST(VolumeFusion, PriorBaseOnTheTableGoes) {
   EXPECT_LE(u.prior_kept, n_prior) << "no ring point is kept";
 }
 
+// Keyframes made for another mode hold no pixel classes: a clear error, not
+// a mesh made of the prior alone.
+TEST(VolumeFusion, KeyframesOfAnotherModeAreAnError) {
+  Fixture f(test::DemoLoop16());
+  ASSERT_TRUE(f.d.ok()) << f.d.message;
+  UpdateOptions carve;
+  carve.mode = ReplaceMode::kCarve;
+  const auto kfs = f.Keys({0, 4}, carve);
+  test::ExpectInputErrorContaining([&] { UpdateMesh(f.prior, kfs, UpdateOptions()); },
+                                   {"keyframe 0", "another update mode"});
+}
+
 // Issue 19 item 3 on a real model: the power drill (LINEMOD 8), 16 loop16
 // views with GT poses. The fused update must come within 1.2x of a
 // measurement-only TSDF of the same views (Open3D, 2 mm) and below 3.0;

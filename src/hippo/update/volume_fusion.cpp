@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "hippo/geometry/mesher.h"
+#include "hippo/util/error.h"
 #include "hippo/util/kdtree.h"
 #include "hippo/util/parallel.h"
 #include "hippo/util/timer.h"
@@ -176,6 +177,11 @@ void Fuse(const Observations& seen, double prior_weight, SdfGrid* grid) {
 void FuseUpdate(const PointCloud& prior, const PointCloud& measured,
                 const std::vector<std::shared_ptr<const Keyframe>>& keyframes,
                 const UpdateOptions& o, UpdateResult* r) {
+  for (const auto& kf : keyframes)
+    Require(!kf->pixel_class.empty() || kf->points.points_.empty(), "update",
+            "keyframe " + std::to_string(kf->frame_index) +
+                " was made for another update mode (MakeKeyframe with mode fuse keeps its pixel "
+                "classes)");
   auto t = std::chrono::steady_clock::now();
   // The grid spans the prior and every measurement.
   SdfGrid grid =
