@@ -198,10 +198,10 @@ void AddBenchUpdate(CLI::App* bench) {
     uo.meshing.resolution = r->resolution;
     uo.meshing.weak_band = r->weak_band;
     uo.far_carve_views = r->far_carve_views;
-    const auto& gt0 = l.scene.gt().at(0)[0].cam_from_model;
+    const Eigen::Isometry3d gt_from_pred =
+        GtFromPred(l.scene.gt().at(0)[0].cam_from_model, d.cam_from_obj);
     auto cd = [&](const Mesh& m) {
-      return CompareMeshes(TransformedCopy(m, GtFromPred(gt0, d.cam_from_obj)), l.model)
-          .chamfer_x1e3;
+      return CompareMeshes(TransformedCopy(m, gt_from_pred), l.model).chamfer_x1e3;
     };
     std::vector<std::shared_ptr<const Keyframe>> kfs;
     std::vector<Eigen::Isometry3d> poses{d.cam_from_obj};
@@ -291,7 +291,7 @@ void AddBenchUpdate(CLI::App* bench) {
           if (!r->save.empty()) {
             fs::create_directories(r->save);
             WritePly(fs::path(r->save) / ("tsdf_" + std::to_string(count) + "_gt_frame.ply"),
-                     TransformedCopy(fused, GtFromPred(gt0, d.cam_from_obj)));
+                     TransformedCopy(fused, gt_from_pred));
           }
         }
       }
@@ -300,7 +300,7 @@ void AddBenchUpdate(CLI::App* bench) {
         fs::create_directories(r->save);
         const std::string stem = (fs::path(r->save) / ("frames_" + std::to_string(count))).string();
         WritePly(stem + ".ply", m);
-        WritePly(stem + "_gt_frame.ply", TransformedCopy(m, GtFromPred(gt0, d.cam_from_obj)));
+        WritePly(stem + "_gt_frame.ply", TransformedCopy(m, gt_from_pred));
         Eigen::Isometry3d view = Eigen::Isometry3d::Identity();
         view.linear() = d.cam_from_obj.linear();
         WritePng(stem + "_front.png", MeshThumbnail(m, view, 256));

@@ -13,6 +13,7 @@
 #include "hippo/synth/synth.h"
 #include "hippo/testing/tsdf_baseline.h"
 #include "hippo/update/mesh_update.h"
+#include "update_test_util.h"
 
 namespace hippo {
 namespace {
@@ -22,17 +23,13 @@ struct Fixture {
   Scene scene;
   DreamerResult d;
   PointCloud prior;  // the dreamer's, object frame
-  explicit Fixture(const test::SceneFrame& frame) : s(frame), scene(Scene::Open(frame.dir)) {
-    d = Dream(s.frame, s.mask, DreamerOptions());
-    prior = d.prior;
-    prior.Transform(d.cam_from_obj.inverse().matrix());
-  }
-  // Loop16 image id at its GT pose in the dreamer's object frame.
+  explicit Fixture(const test::SceneFrame& frame)
+      : s(frame),
+        scene(Scene::Open(frame.dir)),
+        d(Dream(s.frame, s.mask, DreamerOptions())),
+        prior(test::PriorInObjectFrame(d)) {}
   std::shared_ptr<const Keyframe> Key(int id, const UpdateOptions& o) const {
-    const Eigen::Isometry3d pose = scene.gt().at(id)[0].cam_from_model *
-                                   scene.gt().at(0)[0].cam_from_model.inverse() * d.cam_from_obj;
-    return std::make_shared<const Keyframe>(
-        MakeKeyframe(scene.LoadFrame(id), scene.LoadMask(id, 0), pose, id, o));
+    return test::GtKeyframe(scene, id, d, o, id);
   }
   std::vector<std::shared_ptr<const Keyframe>> Keys(const std::vector<int>& ids,
                                                     const UpdateOptions& o) const {
@@ -40,12 +37,15 @@ struct Fixture {
     for (int id : ids) k.push_back(Key(id, o));
     return k;
   }
-  // The dreamer's object frame from synth's world frame (table plane z = 0).
-  Eigen::Isometry3d ObjFromWorld() const {
+  // Synth's world frame (table plane z = 0) from the GT model's.
+  Eigen::Isometry3d WorldFromGtModel() const {
     SynthOptions so;
     so.trajectory.kind = TrajectoryKind::kLoop16;
-    return GtFromPred(s.cam_from_model, d.cam_from_obj).inverse() *
-           WorldFromModel(s.model, so).inverse();
+    return WorldFromModel(s.model, so);
+  }
+  // The dreamer's object frame from synth's world frame.
+  Eigen::Isometry3d ObjFromWorld() const {
+    return GtFromPred(s.cam_from_model, d.cam_from_obj).inverse() * WorldFromGtModel().inverse();
   }
 };
 
@@ -127,17 +127,13 @@ TEST(VolumeFusion, PriorBaseOnTheTableGoes) {
   Fixture f(test::DemoLoop16());
   ASSERT_TRUE(f.d.ok()) << f.d.message;
   const Eigen::Isometry3d obj_from_world = f.ObjFromWorld();
-  PointCloud model_pts;
-  model_pts.points_ = f.s.model.vertices_;
   // A ring 1-3 cm outside the model's footprint, 1 mm above the table.
+  const Eigen::Isometry3d world_from_model = f.WorldFromGtModel();
   double r0 = 0;
-  SynthOptions so;
-  so.trajectory.kind = TrajectoryKind::kLoop16;
   for (const auto& v : f.s.model.vertices_) {
-    const Eigen::Vector3d w = WorldFromModel(f.s.model, so) * v;
+    const Eigen::Vector3d w = world_from_model * v;
     r0 = std::max(r0, std::hypot(w.x(), w.y()));
   }
-  const size_t n_prior = f.prior.points_.size();
   for (double r = r0 + 0.01; r < r0 + 0.03; r += 0.002)
     for (int a = 0; a < 360; a += 2) {
       const double t = a * M_PI / 180;
@@ -154,7 +150,13 @@ TEST(VolumeFusion, PriorBaseOnTheTableGoes) {
     on_ring += std::hypot(w.x(), w.y()) > r0 + 0.012 && w.z() < 0.01;
   }
   EXPECT_EQ(on_ring, 0);
-  EXPECT_LE(u.prior_kept, n_prior) << "no ring point is kept";
+  // No ring point among the kept prior points (the cloud's points after the measured ones).
+  int ring_kept = 0;
+  for (size_t i = u.sampled_points; i < u.cloud.points_.size(); ++i) {
+    const Eigen::Vector3d w = obj_from_world.inverse() * u.cloud.points_[i];
+    ring_kept += std::hypot(w.x(), w.y()) > r0 + 0.009 && w.z() < 0.002;
+  }
+  EXPECT_EQ(ring_kept, 0) << "no ring point is kept";
 }
 
 // Keyframes made for another mode hold no pixel classes: a clear error, not
@@ -187,8 +189,7 @@ TEST(VolumeFusion, ConvergesToTheMeasurementsOnTheDrill) {
   for (int id : ids) {
     frames.push_back(f.scene.LoadFrame(id));
     masks.push_back(f.scene.LoadMask(id, 0));
-    poses.push_back(f.scene.gt().at(id)[0].cam_from_model *
-                    f.scene.gt().at(0)[0].cam_from_model.inverse() * f.d.cam_from_obj);
+    poses.push_back(test::GtRelative(f.scene, id, f.d.cam_from_obj));
   }
   const double tsdf =
       test::ChamferX1e3(FuseViewsTsdf(frames, masks, poses, 0.002), f.d.cam_from_obj, s);

@@ -11,6 +11,7 @@
 #include "hippo/update/mesh_update.h"
 #include "hippo/update/update_gate.h"
 #include "hippo/update/viewpoint_sphere.h"
+#include "update_test_util.h"
 
 namespace hippo {
 namespace {
@@ -130,24 +131,8 @@ TEST(FarthestPointSample, EdgeCases) {
   }
 }
 
-// The dreamer's complete cloud in its object frame: what UpdateMesh takes.
-PointCloud PriorInObjectFrame(const DreamerResult& d) {
-  PointCloud prior = d.prior;
-  prior.Transform(d.cam_from_obj.inverse().matrix());
-  return prior;
-}
-
-// Keyframe k of a loop16 scene in the dreamer's object frame (GT relative pose).
-Eigen::Isometry3d GtRelative(const Scene& s, int k, const Eigen::Isometry3d& cam0_from_obj) {
-  return s.gt().at(k)[0].cam_from_model * s.gt().at(0)[0].cam_from_model.inverse() * cam0_from_obj;
-}
-
-// Loop16 image `id` as a keyframe at its GT pose in the dreamer's frame.
-std::shared_ptr<const Keyframe> GtKeyframe(const Scene& scene, int id, const DreamerResult& d, const UpdateOptions& o,
-                                           int frame_index) {
-  return std::make_shared<const Keyframe>(MakeKeyframe(scene.LoadFrame(id), scene.LoadMask(id, 0),
-                                                       GtRelative(scene, id, d.cam_from_obj), frame_index, o));
-}
+using test::GtKeyframe;
+using test::PriorInObjectFrame;
 
 // Paper Table II protocol on one object: the Chamfer distance must not grow as
 // frames are added, and 16 frames must beat the single-frame prior clearly.

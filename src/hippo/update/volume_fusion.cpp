@@ -23,7 +23,7 @@ bool Inside(const SdfGrid& g, const Eigen::Vector3i& c) {
   return (c.array() >= 0).all() && (c.array() < g.res).all();
 }
 
-// A running max over +-r along one axis (stride s, n cells per line).
+// A running max over +-r cells along one axis of a res^3 mask (Open3D's layout).
 void DilateAxis(std::vector<uint8_t>* m, int res, int axis, int r) {
   const size_t s = axis == 0 ? size_t(res) * res : axis == 1 ? size_t(res) : 1;
   std::vector<uint8_t> line(res), out(res);
@@ -35,7 +35,7 @@ void DilateAxis(std::vector<uint8_t>* m, int res, int axis, int r) {
                                       : (size_t(a) * res + b) * res;
       for (int i = 0; i < res; ++i) line[i] = (*m)[base + i * s];
       int last = -1000000;
-      for (int i = 0; i < res; ++i) out[i] = 0;
+      std::fill(out.begin(), out.end(), 0);
       for (int i = 0; i < res; ++i) {
         if (line[i]) last = i;
         if (i - last <= r) out[i] = 1;
