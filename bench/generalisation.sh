@@ -10,7 +10,8 @@
 # sequence the median and worst ADD AUC of each method and how often hippo >= ICP.
 # Usage: bench/generalisation.sh [OUT=/tmp/generalisation]
 #   Env: HIPPO, HIPPO_DATA_DIR, SEQS ("orbit1.2 orbit3.4 orbit6.8 handheld"), MASKS ("gt"),
-#        OBJECTS (default: all, e.g. "ycb:005_tomato_soup_can ycbv:1 lm:5")
+#        OBJECTS (default: all, e.g. "ycb:005_tomato_soup_can ycbv:1 lm:5"), GT_BENCH (1; 0 skips the
+#        GT-mesh and ICP runs), TRACK_ARGS (more `hippo track` arguments, e.g. "--swap-after 10 --threads 1")
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 H=${HIPPO:-$ROOT/build/hippo}
@@ -35,10 +36,12 @@ for o in $OBJECTS; do
     [[ -d $d/scene ]] || "$H" synth "${mesh[@]}" "${traj[@]}" --noise --out "$d/scene" >/dev/null ||
       { echo "$o $seq: synth failed" >&2; continue; }
     echo "$id" >"$d/id"
-    "$H" bench track --scene "$d/scene" >"$d/bench_track.json" 2>/dev/null || echo "$o $seq: bench track exit $?" >&2
+    [[ ${GT_BENCH:-1} == 0 ]] ||
+      "$H" bench track --scene "$d/scene" >"$d/bench_track.json" 2>/dev/null || echo "$o $seq: bench track exit $?" >&2
     for m in $MASKS; do
       rm -rf "$d/free_$m"
-      "$H" track --scene "$d/scene" --mask "$m" --quiet --no-report --out "$d/free_$m" >/dev/null 2>&1 ||
+      # shellcheck disable=SC2086
+      "$H" track --scene "$d/scene" --mask "$m" --quiet --no-report ${TRACK_ARGS:-} --out "$d/free_$m" >/dev/null 2>&1 ||
         [[ $? == 4 ]] || echo "$o $seq: track --mask $m exit $?" >&2
     done
   done

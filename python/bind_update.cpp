@@ -30,6 +30,7 @@ void BindUpdate(py::module_& m) {
       .def_readwrite("fuse_prior_weight", &UpdateOptions::fuse_prior_weight)
       .def_readwrite("outside_margin_px", &UpdateOptions::outside_margin_px)
       .def_readwrite("fuse_min_piece", &UpdateOptions::fuse_min_piece)
+      .def_readwrite("fuse_piece_support", &UpdateOptions::fuse_piece_support)
       .def_readwrite("meshing", &UpdateOptions::meshing);
   py::enum_<UpdateStatus>(m, "UpdateStatus")
       .value("not_run", UpdateStatus::kNotRun)

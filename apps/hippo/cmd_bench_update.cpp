@@ -147,6 +147,8 @@ void AddBenchUpdate(CLI::App* bench) {
     std::vector<int> counts{1, 4, 8, 12, 16};
     double support = 0.02, radius = 0.003, tsdf_voxel = 0.002;
     int resolution = 96, weak_band = 4, far_carve_views = UpdateOptions().far_carve_views;
+    double min_piece = UpdateOptions().fuse_min_piece,
+           piece_support = UpdateOptions().fuse_piece_support;
     bool gate = GateOptions().enabled;
   };
   auto r = std::make_shared<Recon>();
@@ -168,6 +170,13 @@ void AddBenchUpdate(CLI::App* bench) {
   rc->add_option("--far-carve-views", r->far_carve_views,
                  "carve: prior points far from measurements go when this many keyframes saw them "
                  "free (0: never)")
+      ->capture_default_str();
+  rc->add_option("--min-piece", r->min_piece,
+                 "fuse: drop mesh pieces below this share of the largest piece's area")
+      ->capture_default_str();
+  rc->add_option("--piece-support", r->piece_support,
+                 "fuse: drop pieces (but the largest) with less than this share of measured "
+                 "vertices")
       ->capture_default_str();
   rc->add_flag("--gate,!--no-gate", r->gate,
                "quality gate: keep the previous mesh when an update explains the recent keyframes' "
@@ -198,6 +207,8 @@ void AddBenchUpdate(CLI::App* bench) {
     uo.meshing.resolution = r->resolution;
     uo.meshing.weak_band = r->weak_band;
     uo.far_carve_views = r->far_carve_views;
+    uo.fuse_min_piece = r->min_piece;
+    uo.fuse_piece_support = r->piece_support;
     const Eigen::Isometry3d gt_from_pred =
         GtFromPred(l.scene.gt().at(0)[0].cam_from_model, d.cam_from_obj);
     auto cd = [&](const Mesh& m) {

@@ -138,6 +138,12 @@ void AddTrack(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--update-mode", a->mode, "nearest (paper) | carve | fuse (default)")
       ->check(CLI::IsMember({"nearest", "carve", "fuse"}));
+  cmd->add_option("--fuse-min-piece", a->o.pipeline.update.fuse_min_piece,
+                  "fuse updates: drop mesh pieces below this share of the largest piece's area")
+      ->capture_default_str();
+  cmd->add_option("--fuse-piece-support", a->o.pipeline.update.fuse_piece_support,
+                  "fuse updates: drop pieces (but the largest) with less than this share of measured vertices")
+      ->capture_default_str();
   cmd->add_flag("--no-update", a->no_update, "keep the dreamer's mesh");
   cmd->add_flag("!--no-gate", a->o.pipeline.gate.enabled,
                 "swap in every update, also one that explains the recent keyframes' depth worse than the mesh in use");

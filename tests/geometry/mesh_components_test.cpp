@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "hippo/geometry/mesher.h"
+#include "hippo/util/error.h"
 
 namespace hippo {
 namespace {
@@ -33,6 +34,35 @@ TEST(MeshComponents, SmallPiecesGoTheObjectStays) {
   const size_t before = untouched.triangles_.size();
   RemoveSmallComponents(&untouched, 0.0);  // 0: keep everything
   EXPECT_EQ(untouched.triangles_.size(), before);
+}
+
+// With a support per vertex (the mesh update's "on measured surface"), a
+// piece other than the largest stays only when enough of it is supported,
+// whatever its area: a measured handle cut off the body stays, a large
+// unsupported piece of the prior goes, and the largest piece always stays.
+TEST(MeshComponents, UnsupportedPiecesGoSupportedOnesStay) {
+  Mesh m = *Mesh::CreateSphere(0.05, 20);
+  const size_t body_triangles = m.triangles_.size(), body_vertices = m.vertices_.size();
+  Mesh handle = *Mesh::CreateIcosahedron(0.01);
+  handle.Translate(Eigen::Vector3d(0.1, 0, 0));
+  Mesh wall = *Mesh::CreateSphere(0.03, 10);  // large: above any area threshold
+  wall.Translate(Eigen::Vector3d(-0.2, 0, 0));
+  const size_t handle_vertices = handle.vertices_.size();
+  m += handle;
+  m += wall;
+  // The body is unsupported too: the largest piece stays whatever its support.
+  std::vector<float> support(m.vertices_.size(), 0.f);
+  for (size_t v = body_vertices; v < body_vertices + handle_vertices; ++v) support[v] = 1.f;
+  support[body_vertices] = 0.f;  // one unsupported vertex: 11 of 12 supported
+  Mesh area_only = m;
+  RemoveSmallComponents(&m, 0.0, &support, 0.5);
+  EXPECT_EQ(m.triangles_.size(), body_triangles + 20) << "body and handle stay, the wall goes";
+  for (const auto& v : m.vertices_) EXPECT_GT(v.x(), -0.1) << "the wall must be gone";
+  RemoveSmallComponents(&area_only, 0.01);  // by area alone the wall stays
+  EXPECT_EQ(area_only.triangles_.size(), m.triangles_.size() + wall.triangles_.size());
+  const std::vector<float> too_few(3, 1.f);
+  EXPECT_THROW(RemoveSmallComponents(&area_only, 0.0, &too_few, 0.5), InputError)
+      << "the support must have one value per vertex";
 }
 
 }  // namespace

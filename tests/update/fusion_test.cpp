@@ -193,19 +193,24 @@ TEST(VolumeFusion, ConvergesToTheMeasurementsOnTheDrill) {
   }
   const double tsdf =
       test::ChamferX1e3(FuseViewsTsdf(frames, masks, poses, 0.002), f.d.cam_from_obj, s);
-  double cd[2];
-  for (ReplaceMode mode : {ReplaceMode::kFuse, ReplaceMode::kCarve}) {
+  // 0: fuse, 1: carve, 2: fuse keeping every piece (no support test).
+  double cd[3];
+  for (int run = 0; run < 3; ++run) {
     UpdateOptions o;
-    o.mode = mode;
+    o.mode = run == 1 ? ReplaceMode::kCarve : ReplaceMode::kFuse;
+    if (run == 2) o.fuse_min_piece = 0, o.fuse_piece_support = 0;
     const UpdateResult u = UpdateMesh(f.prior, f.Keys(ids, o), o);
     ASSERT_TRUE(u.ok());
-    cd[mode == ReplaceMode::kCarve] = test::ChamferX1e3(u.mesh, f.d.cam_from_obj, s);
+    cd[run] = test::ChamferX1e3(u.mesh, f.d.cam_from_obj, s);
   }
   std::cout << "[ measured ] CD x1e3 at 16 frames: fuse " << cd[0] << ", carve " << cd[1]
-            << ", TSDF " << tsdf << "\n";
+            << ", fuse keeping unmeasured pieces " << cd[2] << ", TSDF " << tsdf << "\n";
   EXPECT_LE(cd[0], 1.2 * tsdf);
   EXPECT_LE(cd[0], 3.0);
   EXPECT_GT(cd[1], 1.2 * tsdf) << "the test tells the modes apart";
+  // Measured 2.50: the prior's pieces left beside the body (0 % measured,
+  // 13-21 mm off the surface) stay unless the support test drops them.
+  EXPECT_GT(cd[2], 1.2 * tsdf) << "the piece support test is what holds the bound";
 }
 
 }  // namespace

@@ -61,8 +61,13 @@ Mesh MeshFromPoints(const PointCloud& cloud, const MeshingOptions& o, size_t wea
 
 // Union-find over vertices: ≈ 25× faster than Open3D 0.16's
 // ClusterConnectedTriangles on a 45k-triangle marching-cubes mesh here.
-void RemoveSmallComponents(Mesh* mesh, double min_fraction) {
-  if (min_fraction <= 0 || mesh->triangles_.empty()) return;
+void RemoveSmallComponents(Mesh* mesh, double min_fraction, const std::vector<float>* support,
+                           double min_support) {
+  if (mesh->triangles_.empty()) return;
+  const bool by_support = support && min_support > 0;
+  if (min_fraction <= 0 && !by_support) return;
+  Require(!support || support->size() == mesh->vertices_.size(), "meshing",
+          "one support value per vertex needed");
   std::vector<int> parent(mesh->vertices_.size());
   std::iota(parent.begin(), parent.end(), 0);
   auto find = [&](int v) {
@@ -79,9 +84,23 @@ void RemoveSmallComponents(Mesh* mesh, double min_fraction) {
     const auto& v = mesh->vertices_;
     area[find(t[0])] += 0.5 * (v[t[1]] - v[t[0]]).cross(v[t[2]] - v[t[0]]).norm();
   }
-  const double keep_from = min_fraction * *std::max_element(area.begin(), area.end());
+  const int largest = int(std::max_element(area.begin(), area.end()) - area.begin());
+  const double keep_from = min_fraction * area[largest];
+  std::vector<double> support_sum, count;
+  if (by_support) {
+    support_sum.assign(parent.size(), 0.0), count.assign(parent.size(), 0.0);
+    for (size_t v = 0; v < parent.size(); ++v) {
+      const int root = find(int(v));
+      support_sum[root] += (*support)[v], count[root] += 1;
+    }
+  }
+  auto drop_piece = [&](int root) {
+    if (root == largest) return false;
+    if (area[root] < keep_from) return true;
+    return by_support && support_sum[root] < min_support * count[root];
+  };
   std::vector<bool> drop(mesh->triangles_.size());
-  for (size_t i = 0; i < drop.size(); ++i) drop[i] = area[find(mesh->triangles_[i][0])] < keep_from;
+  for (size_t i = 0; i < drop.size(); ++i) drop[i] = drop_piece(find(mesh->triangles_[i][0]));
   mesh->RemoveTrianglesByMask(drop);
   mesh->RemoveUnreferencedVertices();
 }

@@ -40,7 +40,10 @@ void EstimateNormals(PointCloud* cloud, const Eigen::Vector3d& viewpoint, bool t
 
 // Drops the connected pieces (triangles sharing vertices) whose area is
 // below min_fraction of the largest piece's: 1 keeps only the largest, 0
-// keeps all.
-void RemoveSmallComponents(Mesh* mesh, double min_fraction);
+// keeps all. With `support` (one value in [0, 1] per vertex), a piece other
+// than the largest also goes when its vertices' mean support is below
+// min_support.
+void RemoveSmallComponents(Mesh* mesh, double min_fraction,
+                           const std::vector<float>* support = nullptr, double min_support = 0);
 
 }  // namespace hippo

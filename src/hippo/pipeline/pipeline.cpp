@@ -59,6 +59,7 @@ nlohmann::json PipelineOptions::ToJson() const {
         {"fuse_prior_weight", update.fuse_prior_weight},
         {"outside_margin_px", update.outside_margin_px},
         {"fuse_min_piece", update.fuse_min_piece},
+        {"fuse_piece_support", update.fuse_piece_support},
         {"mesh_resolution", update.meshing.resolution},
         {"swap_after_frames", swap_after_frames},
         {"threads", update_threads},

@@ -36,6 +36,8 @@ void UpdateOptions::Check() const {
   Require(fuse_prior_weight > 0, "update", "fuse_prior_weight must be > 0");
   Require(outside_margin_px >= 0, "update", "outside_margin_px must be >= 0");
   Require(fuse_min_piece >= 0 && fuse_min_piece <= 1, "update", "fuse_min_piece must be in [0, 1]");
+  Require(fuse_piece_support >= 0 && fuse_piece_support <= 1, "update",
+          "fuse_piece_support must be in [0, 1]");
   meshing.Check();
 }
 

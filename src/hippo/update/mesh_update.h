@@ -84,15 +84,15 @@ struct UpdateOptions {
   // error and a mask's own error stay inside it).
   double outside_margin_px = 6;
   // kFuse: a mesh piece with less than this share of the largest piece's
-  // area is dropped; 1 keeps the largest piece only. Measured both ways,
-  // not settled: on the GT-pose table the drill (LINEMOD 8) is 0.69 with 1,
-  // 2.18 with 0.05 and 2.50 with 0 (inner pieces stay); model-free at 3.4° a
-  // frame the hole puncher (LINEMOD 12, even half) loses its handle with 1
-  // (the grid cuts its thin posts; the update is gated, the track lost: ADD
-  // AUC 40.3), 89.9 with 0.05, 95.0 with 0. Keeping pieces that face the
-  // outside was tried (flood fill from the grid's border): unknown voxels
-  // let the fill reach every piece, no change.
-  double fuse_min_piece = 1.0;
+  // area is dropped; 1 keeps the largest piece only, 0 keeps all.
+  double fuse_min_piece = 0;
+  // kFuse: a piece other than the largest is dropped when less than this
+  // share of its vertices lies on measured surface (ConfidenceRadius): a
+  // piece the grid cut off the measured body (the hole puncher's handle on
+  // its thin posts, LINEMOD 12) stays, a piece of the prior left alone
+  // inside or beside it (the drill's inner walls, LINEMOD 8: 0 % measured,
+  // 13-21 mm off the true surface) goes. 0: area decides alone.
+  double fuse_piece_support = 0.5;
   MeshingOptions meshing;  // re-meshing of the updated cloud
   UpdateOptions() { meshing.resolution = 96; }
   void Check() const;

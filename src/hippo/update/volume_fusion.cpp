@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "hippo/geometry/mesher.h"
+#include "hippo/geometry/vertex_confidence.h"
 #include "hippo/util/error.h"
 #include "hippo/util/kdtree.h"
 #include "hippo/util/parallel.h"
@@ -204,8 +205,18 @@ void FuseUpdate(const PointCloud& prior, const PointCloud& measured,
   r->cloud += kept;
   r->prior_kept = kept.points_.size();
   r->mesh = MeshFromGrid(grid);
-  // UpdateOptions::fuse_min_piece: 1 keeps the largest piece only.
-  if (o.meshing.largest_component) RemoveSmallComponents(&r->mesh, o.fuse_min_piece);
+  // UpdateOptions::fuse_min_piece, fuse_piece_support.
+  // UpdateMesh computes the vertex confidence again on the cut mesh, whose
+  // size sets its radius (10 ms at 30k points; reusing this support instead
+  // turned the model-free tomato can's track, docs/recon-table.md).
+  if (o.meshing.largest_component) {
+    const std::vector<float> support =
+        o.fuse_piece_support > 0
+            ? SeenConfidence(r->mesh, measured.points_, ConfidenceRadius(r->mesh))
+            : std::vector<float>();
+    RemoveSmallComponents(&r->mesh, o.fuse_min_piece, support.empty() ? nullptr : &support,
+                          o.fuse_piece_support);
+  }
   r->mesh.ComputeVertexNormals();
   r->timings_ms["mesh"] = MsSince(t);
 }
