@@ -60,7 +60,8 @@ nlohmann::json WriteRunOutputs(const std::filesystem::path& dir, const Scene& sc
                       {"viewpoint", f.result.viewpoint}, {"mesh_version", f.result.mesh_version},
                       {"surface_keyframe", f.result.surface_keyframe}, {"fuse_ms", f.result.fuse_ms},
                       {"new_surface_share", f.result.new_surface_share}, {"color_residual", f.result.color_residual},
-                      {"ambiguous", f.result.ambiguous}});
+                      {"ambiguous", f.result.ambiguous}, {"depth_inlier", f.result.fit.depth_inlier},
+                      {"color_ncc", f.result.fit.color_ncc}, {"mask_iou", f.result.fit.mask_iou}});
     if (!f.started) continue;
     track_ms.push_back(f.result.track_ms);
     wait_ms.push_back(f.result.wait_ms);
