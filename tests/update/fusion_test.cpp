@@ -10,6 +10,7 @@
 #include "hippo/dreamer/dreamer.h"
 #include "hippo/eval/mesh_metrics.h"
 #include "hippo/io/mesh_io.h"
+#include "hippo/synth/procedural.h"
 #include "hippo/synth/synth.h"
 #include "hippo/testing/tsdf_baseline.h"
 #include "hippo/update/mesh_update.h"
@@ -157,6 +158,42 @@ TEST(VolumeFusion, PriorBaseOnTheTableGoes) {
     ring_kept += std::hypot(w.x(), w.y()) > r0 + 0.009 && w.z() < 0.002;
   }
   EXPECT_EQ(ring_kept, 0) << "no ring point is kept";
+}
+
+// A part the keyframes measured that stands apart from the body (here a
+// 2 x 2 x 4 cm block 3 cm beside the demo box, one model, one mask; a
+// handle the grid cuts off at its thin posts is the same case) is a piece
+// of the mesh on measured surface: it stays. Keeping the largest piece only
+// (fuse_min_piece 1, the rule before) dropped it.
+TEST(VolumeFusion, MeasuredPieceApartFromTheBodyStays) {
+  Mesh model = MakeDemoObject();
+  const Eigen::Vector3d lo = model.GetMinBound(), hi = model.GetMaxBound();
+  Mesh block = *Mesh::CreateBox(0.02, 0.02, 0.04);
+  block.Translate(Eigen::Vector3d(hi.x() + 0.03, 0.5 * (lo.y() + hi.y()) - 0.01, lo.z()));
+  model.triangle_uvs_.clear(), model.textures_.clear(), model.triangle_material_ids_.clear();
+  model += block;
+  const test::SceneFrame s = test::RenderPaintedLoop16(model, Eigen::Vector3d(0.2, 0.3, 0.4),
+                                                       Eigen::Vector3d(3, 4, 3), "fusion_apart");
+  Fixture f(s);
+  ASSERT_TRUE(f.d.ok()) << f.d.message;
+  const Eigen::Isometry3d model_from_obj = GtFromPred(s.cam_from_model, f.d.cam_from_obj);
+  auto block_vertices = [&](const Mesh& m) {
+    int n = 0;
+    for (const auto& v : m.vertices_) n += (model_from_obj * v).x() > hi.x() + 0.025;
+    return n;
+  };
+  int kept[2];
+  for (int run = 0; run < 2; ++run) {
+    UpdateOptions o;
+    if (run == 1) o.fuse_min_piece = 1, o.fuse_piece_support = 0;
+    const UpdateResult u = UpdateMesh(f.prior, f.Keys({0, 2, 4, 6, 8, 10, 12, 14}, o), o);
+    ASSERT_TRUE(u.ok());
+    kept[run] = block_vertices(u.mesh);
+  }
+  std::cout << "[ measured ] block vertices: " << kept[0] << " (largest piece only: " << kept[1]
+            << ")\n";
+  EXPECT_GT(kept[0], 100) << "the measured block stays";
+  EXPECT_EQ(kept[1], 0) << "the test tells the rules apart";
 }
 
 // Keyframes made for another mode hold no pixel classes: a clear error, not
