@@ -142,7 +142,8 @@ void AddTrack(CLI::App& app) {
                   "fuse updates: drop mesh pieces below this share of the largest piece's area")
       ->capture_default_str();
   cmd->add_option("--fuse-piece-support", a->o.pipeline.update.fuse_piece_support,
-                  "fuse updates: drop pieces (but the largest) with less than this share of measured vertices")
+                  "fuse updates: drop pieces (but the largest) with less than this share of "
+                  "measured vertices")
       ->capture_default_str();
   cmd->add_flag("--no-update", a->no_update, "keep the dreamer's mesh");
   cmd->add_flag("!--no-gate", a->o.pipeline.gate.enabled,
