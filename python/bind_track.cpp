@@ -35,6 +35,7 @@ void BindTrack(py::module_& m) {
       .def_readwrite("silhouette_rotates", &RefineOptions::silhouette_rotates)
       .def_readwrite("coarse_crop_max", &RefineOptions::coarse_crop_max)
       .def_readwrite("coarse_triangles", &RefineOptions::coarse_triangles)
+      .def_readwrite("coarse_clustering", &RefineOptions::coarse_clustering)
       .def_readwrite("texture_max_px", &RefineOptions::texture_max_px)
       .def("check", &RefineOptions::Check);
   py::class_<RegisterOptions>(m, "RegisterOptions")

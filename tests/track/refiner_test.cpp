@@ -408,7 +408,11 @@ TEST(TrackTracker, ColourHoldsTheSpinOfAPaintedChefCan) {
 // once its handle goes behind the body only the smooth paint constrains
 // the spin, and with the old damping floor (1 % of the mean rotation
 // curvature) a biased step turned it 20 deg a frame from frame 52 (ADD AUC
-// 73.2). RefineOptions::rotation_damping holds it.
+// 73.2). RefineOptions::rotation_damping holds it. The failure needs the
+// coarse mesh of the quadric decimation alone: on the clustered one
+// (coarse_clustering, the default since) the old floor held this mug too
+// (0.64 deg), so the ablation runs both floors on the unclustered mesh, and
+// the default is checked as well.
 TEST(TrackTracker, DampingHoldsAPaintedMugWhoseHandleHides) {
   const std::filesystem::path mesh = "ycbv_models/obj_000014.ply";
   HIPPO_REQUIRE_SHARED(mesh);
@@ -420,13 +424,19 @@ TEST(TrackTracker, DampingHoldsAPaintedMugWhoseHandleHides) {
   so.depth_noise.enabled = so.color_noise.enabled = true;
   SynthesizeScene(mug, so, dir);
   const Scene scene = Scene::Open(dir);
-  const SpinResult with = TrackCan(scene, mug, TrackerOptions().refine);
-  RefineOptions old = TrackerOptions().refine;
+  const SpinResult by_default = TrackCan(scene, mug, TrackerOptions().refine);
+  RefineOptions unclustered = TrackerOptions().refine;
+  unclustered.coarse_clustering = false;
+  const SpinResult with = TrackCan(scene, mug, unclustered);
+  RefineOptions old = unclustered;
   old.rotation_damping = 0.01;
   const SpinResult without = TrackCan(scene, mug, old);
-  std::cout << "[ measured ] painted mug, 3.4 deg a frame: max rotation error " << with.max_rot_deg
-            << " deg, ADD AUC " << with.add_auc << "; damping floor 0.01: " << without.max_rot_deg << " deg, ADD AUC "
-            << without.add_auc << "\n";
+  std::cout << "[ measured ] painted mug, 3.4 deg a frame: max rotation error " << by_default.max_rot_deg
+            << " deg, ADD AUC " << by_default.add_auc << "; unclustered coarse mesh " << with.max_rot_deg
+            << " deg, ADD AUC " << with.add_auc << ", and with the damping floor 0.01: " << without.max_rot_deg
+            << " deg, ADD AUC " << without.add_auc << "\n";
+  EXPECT_LT(by_default.max_rot_deg, 5.0);
+  EXPECT_GE(by_default.add_auc, 99.0);
   EXPECT_LT(with.max_rot_deg, 5.0);
   EXPECT_GE(with.add_auc, 99.0);
   EXPECT_GT(without.max_rot_deg, 5.0) << "the old floor held the mug too: the test shows nothing";

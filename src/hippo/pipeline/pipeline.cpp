@@ -132,22 +132,33 @@ void Pipeline::StartJob() {
   auto fused = std::make_shared<const ColorFusion>(fusion_);
   job_->done = std::async(std::launch::async, [job, raw, done, mesh, prior, uo, ro, threads, go, fused] {
     if (threads > 0) omp_set_num_threads(threads);  // this thread's OpenMP teams only
+    auto t = std::chrono::steady_clock::now();
     for (const RawKeyframe& k : *raw) {
       const MaskImage mask =
           k.mask.empty() ? MaskFromRender(k.frame, *mesh, k.cam_from_obj) : k.mask;
       done->push_back(std::make_shared<const Keyframe>(
           MakeKeyframe(k.frame, mask, k.cam_from_obj, k.frame_index, uo)));
     }
+    const double keyframes_ms = MsSince(t);
     job->keyframes = *done;
     job->result = UpdateMesh(*prior, job->keyframes, uo);
+    // The worker's other steps beside UpdateMesh's (timings.json's steps_ms).
+    std::map<std::string, double>& ms = job->result.timings_ms;
+    ms["keyframes"] = keyframes_ms;
     if (!job->result.ok()) return;
+    t = std::chrono::steady_clock::now();
     job->color_confidence = job->result.vertex_confidence;
     if (!fused->empty())
       job->color_confidence = TransferColors(*fused, ConfidenceRadius(job->result.mesh), &job->result.mesh,
                                              job->result.vertex_confidence);
+    ms["colors"] = MsSince(t);
+    t = std::chrono::steady_clock::now();
     job->gate = GateUpdate(*mesh, job->result.mesh, job->keyframes, go);
+    ms["gate"] = MsSince(t);
+    t = std::chrono::steady_clock::now();
     if (job->gate.accepted)
       job->refiner = std::make_shared<const Refiner>(job->result.mesh, ro, job->color_confidence);
+    ms["refiner"] = MsSince(t);
   });
 }
 

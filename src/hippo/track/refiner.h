@@ -70,6 +70,9 @@ struct RefineOptions {
   bool silhouette_rotates = false;
   int coarse_crop_max = 96;     // crops up to this size render a decimated mesh [px]
   int coarse_triangles = 2000;  // triangle budget of that mesh
+  // Vertex clustering before its quadric decimation (10x faster on an
+  // update's mesh; refiner.cpp). Off: the quadric decimation alone, as before.
+  bool coarse_clustering = true;
   int texture_max_px = 512;  // textures are box-filtered down to this side (a crop minifies them)
   void Check() const;
 };
