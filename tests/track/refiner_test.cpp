@@ -431,10 +431,11 @@ TEST(TrackTracker, DampingHoldsAPaintedMugWhoseHandleHides) {
   RefineOptions old = unclustered;
   old.rotation_damping = 0.01;
   const SpinResult without = TrackCan(scene, mug, old);
-  std::cout << "[ measured ] painted mug, 3.4 deg a frame: max rotation error " << by_default.max_rot_deg
-            << " deg, ADD AUC " << by_default.add_auc << "; unclustered coarse mesh " << with.max_rot_deg
-            << " deg, ADD AUC " << with.add_auc << ", and with the damping floor 0.01: " << without.max_rot_deg
-            << " deg, ADD AUC " << without.add_auc << "\n";
+  std::cout << "[ measured ] painted mug, 3.4 deg a frame: max rotation error "
+            << by_default.max_rot_deg << " deg, ADD AUC " << by_default.add_auc
+            << "; unclustered coarse mesh " << with.max_rot_deg << " deg, ADD AUC " << with.add_auc
+            << ", and with the damping floor 0.01: " << without.max_rot_deg << " deg, ADD AUC "
+            << without.add_auc << "\n";
   EXPECT_LT(by_default.max_rot_deg, 5.0);
   EXPECT_GE(by_default.add_auc, 99.0);
   EXPECT_LT(with.max_rot_deg, 5.0);
