@@ -17,6 +17,7 @@
 #include "hippo/report/report.h"
 #include "hippo/synth/procedural.h"
 #include "hippo/synth/synth.h"
+#include "hippo/testing/gt_poses.h"
 #include "hippo/testing/tsdf_baseline.h"
 #include "hippo/track/refiner.h"
 #include "hippo/update/mesh_update.h"
@@ -48,13 +49,6 @@ Loop16 MakeLoop16(const std::string& mesh_path, const fs::path& dir) {
   return l;
 }
 
-// Keyframe k's pose in the dreamer's object frame from the GT relative pose.
-Eigen::Isometry3d GtRelative(const Scene& s, int k, const Eigen::Isometry3d& cam0_from_obj) {
-  const auto& g0 = s.gt().at(0)[0].cam_from_model;
-  const auto& gk = s.gt().at(k)[0].cam_from_model;
-  return gk * g0.inverse() * cam0_from_obj;
-}
-
 }  // namespace
 
 void AddBenchUpdate(CLI::App* bench) {
@@ -80,8 +74,7 @@ void AddBenchUpdate(CLI::App* bench) {
     const RgbdFrame f0 = l.scene.LoadFrame(0);
     const DreamerResult d = Dream(f0, l.scene.LoadMask(0, 0), dop);
     Require(d.ok(), "bench update", std::string("dream failed: ") + d.message);
-    PointCloud prior = d.prior;
-    prior.Transform(d.cam_from_obj.inverse().matrix());
+    const PointCloud prior = PriorInObjectFrame(d);
     UpdateOptions uo;
     uo.stride = 1;  // every pixel: the largest clouds
     uo.mode = ReplaceModeFromString(a->mode);
@@ -197,8 +190,7 @@ void AddBenchUpdate(CLI::App* bench) {
     const DreamerResult d = Dream(f0, l.scene.LoadMask(0, 0), DreamerOptions());
     Require(d.ok(), "bench recon", std::string("dream failed: ") + d.message);
     const double dream_ms = MsSince(t0);
-    PointCloud prior = d.prior;
-    prior.Transform(d.cam_from_obj.inverse().matrix());
+    const PointCloud prior = PriorInObjectFrame(d);
     UpdateOptions uo;
     uo.mode = ReplaceModeFromString(r->mode);
     uo.carve_support_m = r->support;
