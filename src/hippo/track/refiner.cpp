@@ -74,10 +74,11 @@ Refiner::Refiner(const Mesh& input, const RefineOptions& options, const std::vec
     // about ten times the target: 0.22 s in all, and the coarse mesh as
     // close to the full one (mean surface distance 0.72 mm against 0.89 on
     // that mesh).
-    const double cell = 0.5 * std::sqrt(colored.GetSurfaceArea() / options_.coarse_triangles);
     if (options_.coarse_clustering &&
-        int(colored.triangles_.size()) > 4 * options_.coarse_triangles && cell > 0)
-      colored = *colored.SimplifyVertexClustering(cell);
+        int(colored.triangles_.size()) > 4 * options_.coarse_triangles) {
+      const double cell = 0.5 * std::sqrt(colored.GetSurfaceArea() / options_.coarse_triangles);
+      if (cell > 0) colored = *colored.SimplifyVertexClustering(cell);
+    }
     coarse = *colored.SimplifyQuadricDecimation(options_.coarse_triangles,
                                                 std::numeric_limits<double>::infinity(), 1.0);
     coarse.ComputeVertexNormals();
