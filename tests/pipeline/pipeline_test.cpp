@@ -119,6 +119,24 @@ TEST(Pipeline, ReproducibleSwaps) {
     EXPECT_EQ(a.versions[i].swapped_frame, a.versions[i].started_frame + 5);
 }
 
+// The first frame's keyframe is made on a worker thread at Start(); every
+// update still fuses it with the keyframes the sphere chose (paper §III-C: all
+// measured points), so each version counts it.
+TEST(Pipeline, FirstFrameJoinsEveryUpdate) {
+  const Scene scene = Scene::Open(Orbit());
+  RunSceneOptions o;
+  o.pipeline.swap_after_frames = 5;
+  const RunSceneResult r = RunScene(scene, o);
+  ASSERT_EQ(r.status, RunStatus::kOk) << r.message;
+  ASSERT_GE(r.versions.size(), 2u);
+  for (size_t v = 1; v < r.versions.size(); ++v) {
+    int chosen = 0;  // keyframes the sphere (or new surface) chose up to this update's start
+    for (const auto& f : r.frames)
+      chosen += f.result.keyframe && f.result.frame_index <= r.versions[v].started_frame;
+    EXPECT_EQ(r.versions[v].keyframes, chosen + 1) << "version " << v;
+  }
+}
+
 // swap_after_frames = −1 (live cameras): tracking never waits for an update.
 TEST(Pipeline, AsyncSwapsNeverWait) {
   const Scene scene = Scene::Open(Orbit());

@@ -136,4 +136,6 @@ Mesh MeshFromGrid(const SdfGrid& g) {
   return *vol.ExtractTriangleMesh();
 }
 
+void PrepareMeshFromGrid(int res) { VolumeLease lease(res); }
+
 }  // namespace hippo

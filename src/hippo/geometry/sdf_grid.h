@@ -43,5 +43,9 @@ void SplatPoints(const PointCloud& cloud, size_t weak_from, int weak_band, doubl
 
 // The zero level set (Open3D's UniformTSDFVolume::ExtractTriangleMesh), vertex colours.
 Mesh MeshFromGrid(const SdfGrid& grid);
+// Builds and keeps the volume MeshFromGrid(res) uses, so that its first call
+// does not pay for it (Open3D 0.16's UniformTSDFVolume: 70-130 ms at 96³,
+// the first mesh update's largest extra; pipeline/pipeline.cpp).
+void PrepareMeshFromGrid(int res);
 
 }  // namespace hippo

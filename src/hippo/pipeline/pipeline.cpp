@@ -4,6 +4,7 @@
 
 #include <chrono>
 
+#include "hippo/geometry/sdf_grid.h"
 #include "hippo/geometry/vertex_confidence.h"
 #include "hippo/util/error.h"
 #include "hippo/util/timer.h"
@@ -83,6 +84,7 @@ Pipeline::Pipeline(const PipelineOptions& options)
 
 Pipeline::~Pipeline() {
   if (job_ && job_->done.valid()) job_->done.wait();
+  if (first_keyframe_.valid()) first_keyframe_.wait();
 }
 
 DreamerResult Pipeline::Start(const RgbdFrame& frame, const MaskImage& mask) {
@@ -109,8 +111,19 @@ DreamerResult Pipeline::Start(const RgbdFrame& frame, const MaskImage& mask) {
   // The first frame's points are in the prior already; they join every
   // update as the first keyframe (paper: all measured points).
   first_ = TrackOnly(frame, &mask);
-  pending_.push_back({frame, mask, first_.cam_from_obj, 0});
   next_frame_ = 1;
+  if (!options_.updates) return d;
+  // Made now on a worker thread, with the volume the update meshes in: the
+  // first update's worker steps were ≈ 100 ms (20 %) longer than later ones'
+  // for these two alone (docs/recon-table.md, live at 30 Hz).
+  const UpdateOptions uo = options_.update;
+  const int threads = options_.update_threads;
+  first_keyframe_ =
+      std::async(std::launch::async, [frame, mask, pose = first_.cam_from_obj, uo, threads] {
+        if (threads > 0) omp_set_num_threads(threads);
+        PrepareMeshFromGrid(uo.meshing.resolution);
+        return std::make_shared<const Keyframe>(MakeKeyframe(frame, mask, pose, 0, uo));
+      });
   return d;
 }
 
@@ -121,6 +134,11 @@ void Pipeline::StartJob() {
   auto raw = std::make_shared<std::vector<RawKeyframe>>(std::move(pending_));
   pending_.clear();
   auto done = std::make_shared<std::vector<std::shared_ptr<const Keyframe>>>(keyframes_);
+  // The first job takes the first frame's keyframe (waiting for it there:
+  // when the dreamer was slow, frames come in a burst and the sphere's
+  // first keyframe can be due before it is made).
+  std::shared_future<std::shared_ptr<const Keyframe>> first = std::move(first_keyframe_);
+  first_keyframe_ = {};
   auto mesh = versions_.back().mesh;
   Job* job = job_.get();
   const PointCloud* prior = &prior_obj_;  // not changed while a job runs (Start() waits)
@@ -130,9 +148,11 @@ void Pipeline::StartJob() {
   const GateOptions go = options_.gate;
   // The colours fused so far go over to the new mesh (a copy: fusion goes on).
   auto fused = std::make_shared<const ColorFusion>(fusion_);
-  job_->done = std::async(std::launch::async, [job, raw, done, mesh, prior, uo, ro, threads, go, fused] {
+  job_->done = std::async(std::launch::async, [job, raw, done, first, mesh, prior, uo, ro, threads,
+                                               go, fused] {
     if (threads > 0) omp_set_num_threads(threads);  // this thread's OpenMP teams only
     auto t = std::chrono::steady_clock::now();
+    if (first.valid()) done->insert(done->begin(), first.get());
     for (const RawKeyframe& k : *raw) {
       const MaskImage mask =
           k.mask.empty() ? MaskFromRender(k.frame, *mesh, k.cam_from_obj) : k.mask;
@@ -220,7 +240,7 @@ FrameResult Pipeline::Track(const RgbdFrame& frame, const MaskImage* mask) {
     waited = due && !ready;
     if (due) SwapIn(&wait_ms);
   }
-  if (!job_ && !pending_.empty() && pending_.size() + keyframes_.size() > 1) StartJob();
+  if (!job_ && !pending_.empty() && KeyframeCount() > 1) StartJob();
 
   FrameResult out = TrackOnly(frame, mask);
   out.wait_ms = wait_ms;
@@ -275,7 +295,7 @@ void Pipeline::Finish() {
   if (job_) {
     SwapIn(nullptr);
     // Keyframes that arrived while that update ran get their own update.
-    if (!pending_.empty() && pending_.size() + keyframes_.size() > 1 && options_.updates) {
+    if (!pending_.empty() && KeyframeCount() > 1 && options_.updates) {
       StartJob();
       SwapIn(nullptr);
     }

@@ -141,6 +141,10 @@ class Pipeline {
     std::vector<float> color_confidence;  // after TransferColors
   };
   void StartJob();
+  // Keyframes so far: made, waiting for the worker, and the first frame's.
+  size_t KeyframeCount() const {
+    return keyframes_.size() + pending_.size() + (first_keyframe_.valid() ? 1 : 0);
+  }
   FrameResult TrackOnly(const RgbdFrame& frame, const MaskImage* mask);
   void SwapIn(double* wait_ms);
   void Fuse(const RgbdFrame& frame, const MaskImage* mask, FrameResult* out);
@@ -153,6 +157,9 @@ class Pipeline {
   std::vector<std::shared_ptr<const Keyframe>> keyframes_;
   std::vector<RawKeyframe> pending_;
   std::unique_ptr<Job> job_;
+  // The first frame's keyframe, made on a worker thread while the tracker
+  // starts (with the update's meshing volume), taken by the first job.
+  std::shared_future<std::shared_ptr<const Keyframe>> first_keyframe_;
   std::vector<MeshVersion> versions_;
   std::vector<GatedUpdate> gated_;
   int next_frame_ = 0;
