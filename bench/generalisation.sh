@@ -9,7 +9,8 @@
 # thresholds and defaults on the even half, report both. Prints every row, then per half and
 # sequence the median and worst ADD AUC of each method and how often hippo >= ICP.
 # Usage: bench/generalisation.sh [OUT=/tmp/generalisation]
-#   Env: HIPPO, HIPPO_DATA_DIR, SEQS ("orbit1.2 orbit3.4 orbit6.8 handheld"), MASKS ("gt"),
+#   Env: HIPPO, HIPPO_DATA_DIR, SEQS ("orbit1.2 orbit3.4 orbit6.8 handheld"; also side3.4, the
+#        3.4 deg orbit of the object lying on a side), MASKS ("gt"),
 #        OBJECTS (default: all, e.g. "ycb:005_tomato_soup_can ycbv:1 lm:5"), GT_BENCH (1; 0 skips the
 #        GT-mesh and ICP runs), TRACK_ARGS (more `hippo track` arguments, e.g. "--swap-after 10 --threads 1")
 set -euo pipefail
@@ -29,6 +30,7 @@ for o in $OBJECTS; do
       orbit3.4) traj=(--trajectory orbit --frames 106) ;;
       orbit6.8) traj=(--trajectory orbit --frames 53) ;;
       handheld) traj=(--trajectory handheld --frames 120) ;;
+      side3.4) traj=(--trajectory orbit --frames 106 --pose side) ;;  # lying on a side
       *) echo "unknown sequence $seq" >&2; exit 2 ;;
     esac
     d=$OUT/${set_}_$name/$seq

@@ -52,6 +52,7 @@ void BindTrack(py::module_& m) {
       .def_readwrite("refine", &TrackerOptions::refine)
       .def_readwrite("lost_score", &TrackerOptions::lost_score)
       .def_readwrite("recover_score", &TrackerOptions::recover_score)
+      .def_readwrite("relative_scores", &TrackerOptions::relative_scores)
       .def_readwrite("bad_frames_to_lose", &TrackerOptions::bad_frames_to_lose)
       .def_readwrite("reregister_when_lost", &TrackerOptions::reregister_when_lost)
       .def_readwrite("velocity_gain", &TrackerOptions::velocity_gain)

@@ -167,6 +167,9 @@ void AddTrack(CLI::App& app) {
   cmd->add_option("--unseen-color-weight", a->o.pipeline.tracker.refine.unseen_color_weight,
                   "photometric weight of the colours the prior invented (the unseen side), against 1 for measured ones")
       ->capture_default_str();
+  cmd->add_flag(
+      "!--absolute-scores", a->o.pipeline.tracker.relative_scores,
+      "judge the track by the fixed lost/recover scores, not by shares of the first frame's score");
   cmd->add_option("--velocity-gain", a->o.pipeline.tracker.velocity_gain,
                   "share of the last frame-to-frame motion each frame starts from (0: off)")
       ->capture_default_str();

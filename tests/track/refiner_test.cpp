@@ -250,6 +250,50 @@ const std::filesystem::path& DemoTrackScene(const std::string& trajectory, int f
   return dir;
 }
 
+// TrackerOptions::relative_scores: a mesh 25 % too large (a poor prior)
+// explains even its first frame poorly. Judged by the fixed scores, the track
+// at the right pose turns uncertain (no keyframe would come); judged by
+// shares of the first frame's score it stays tracking, and an object that
+// leaves the view is still lost.
+TEST(TrackTracker, ScoresAreSharesOfTheFirstFramesScore) {
+  const Scene scene = Scene::Open(DemoTrackScene("orbit", 40));
+  Mesh big = MakeDemoObject();
+  const Eigen::Vector3d c = 0.5 * (big.GetMinBound() + big.GetMaxBound());
+  for (auto& v : big.vertices_) v = c + 1.25 * (v - c);
+  auto run = [&](bool relative, double* first_score) {
+    TrackerOptions o;
+    o.relative_scores = relative;
+    Tracker tracker(big, o);
+    tracker.Reset(scene.gt().at(0)[0].cam_from_model);
+    int tracking = 0;
+    for (int k = 0; k < 8; ++k) {
+      const MaskImage mask = scene.LoadMask(k, 0, true);
+      const TrackResult t = tracker.Track(scene.LoadFrame(k), &mask);
+      if (k == 0) *first_score = t.score;
+      tracking += t.status == TrackStatus::kTracking;
+    }
+    // The object leaves: no depth where it was, an empty mask.
+    bool lost = false;
+    for (int k = 8; k < 14; ++k) {
+      RgbdFrame f = scene.LoadFrame(k);
+      std::fill(f.depth.data.begin(), f.depth.data.end(), 0.f);
+      const MaskImage none(f.camera.width, f.camera.height, 1, 0);
+      lost |= tracker.Track(f, &none).status == TrackStatus::kLost;
+    }
+    return std::make_pair(tracking, lost);
+  };
+  double s0 = 0;
+  const auto [absolute_tracking, absolute_lost] = run(false, &s0);
+  const auto [relative_tracking, relative_lost] = run(true, &s0);
+  std::cout << "[ measured ] first score " << s0 << "; frames tracking of 8: absolute "
+            << absolute_tracking << ", relative " << relative_tracking << "\n";
+  EXPECT_LT(s0, TrackerOptions().recover_score + 0.1);  // the case this is about
+  EXPECT_LE(absolute_tracking, 4);
+  EXPECT_EQ(relative_tracking, 8);
+  EXPECT_TRUE(absolute_lost);
+  EXPECT_TRUE(relative_lost);
+}
+
 // The tracker's team size (one thread, two, or chosen per frame) changes the
 // time, never a pose: every loop sums its per-block partials in block order.
 TEST(TrackTracker, SamePosesOnAnyTeamSize) {

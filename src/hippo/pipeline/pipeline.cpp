@@ -44,6 +44,7 @@ nlohmann::json PipelineOptions::ToJson() const {
         {"silhouette_rotates", r.silhouette_rotates},
         {"lost_score", tracker.lost_score},
         {"recover_score", tracker.recover_score},
+        {"relative_scores", tracker.relative_scores},
         {"bad_frames_to_lose", tracker.bad_frames_to_lose},
         {"reregister_when_lost", tracker.reregister_when_lost},
         {"velocity_gain", tracker.velocity_gain},

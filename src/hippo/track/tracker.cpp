@@ -72,6 +72,7 @@ void Tracker::Reset(const Eigen::Isometry3d& cam_from_obj) {
   ForgetPredictionErrors();
   status_ = TrackStatus::kTracking;
   bad_ = 0;
+  first_score_ = -1;
 }
 
 RegisterResult Tracker::Start(const RgbdFrame& frame, const MaskImage& mask) {
@@ -83,6 +84,7 @@ RegisterResult Tracker::Start(const RgbdFrame& frame, const MaskImage& mask) {
     status_ =
         r.fit.score >= options_.recover_score ? TrackStatus::kTracking : TrackStatus::kUncertain;
     bad_ = 0;
+    first_score_ = 1.0;  // a registered pose is not known to be right: absolute scores
   }
   return r;
 }
@@ -107,6 +109,11 @@ void Tracker::SwapRefiner(std::shared_ptr<const Refiner> refiner) {
 void Tracker::SwapColors(const std::vector<Eigen::Vector3d>& colors, const std::vector<float>& confidence) {
   std::lock_guard<std::mutex> lock(swap_mutex_);
   pending_ = (pending_ ? pending_ : refiner_)->WithColors(colors, confidence);
+}
+
+double Tracker::ScoreScale() const {
+  if (!options_.relative_scores || first_score_ < 0) return 1.0;
+  return std::clamp(first_score_, 0.0, 1.0);
 }
 
 TrackResult Tracker::Track(const RgbdFrame& frame, const MaskImage* mask) {
@@ -135,7 +142,7 @@ TrackResult Tracker::TrackFrame(const RgbdFrame& frame, const MaskImage* mask) {
     if (g.ambiguous)
       out.message = "re-registered among tied answers (runner-up " + std::to_string(g.runner_up_deg) +
                     " deg away): kept the one nearest to the last good pose";
-    if (g.ok() && g.fit.score >= options_.recover_score) {
+    if (g.ok() && g.fit.score >= Recover()) {
       pose_ = last_good_ = g.cam_from_obj;
       ForgetMotion();
       status_ = TrackStatus::kTracking;
@@ -166,7 +173,10 @@ TrackResult Tracker::TrackFrame(const RgbdFrame& frame, const MaskImage* mask) {
   out.cam_from_obj = pose_;
   // The motion is trusted only between two well-fitting frames on the same
   // mesh (a new mesh moves the refined pose by its own difference).
-  const bool good = updated && out.score >= options_.recover_score && !swapped;
+  // TrackerOptions::relative_scores: the first frame after Reset() is at a
+  // known pose, so its score is what this mesh reaches when the pose is right.
+  if (first_score_ < 0 && updated) first_score_ = out.score;
+  const bool good = updated && out.score >= Recover() && !swapped;
   if (good && status_ == TrackStatus::kTracking && has_velocity_) {
     // How far each guess was from where the object turned out to be.
     const double a = kPredictionErrorDecay;
@@ -177,11 +187,11 @@ TrackResult Tracker::TrackFrame(const RgbdFrame& frame, const MaskImage* mask) {
   // No projection needed: the motion is recomputed every frame from two
   // projected poses, so its rounding never compounds.
   velocity_ = has_velocity_ ? pose_ * previous.inverse() : Eigen::Isometry3d::Identity();
-  if (out.score >= options_.recover_score) {
+  if (out.score >= Recover()) {
     bad_ = 0;
     status_ = TrackStatus::kTracking;
     last_good_ = pose_;
-  } else if (out.score < options_.lost_score) {
+  } else if (out.score < Lost()) {
     if (++bad_ >= options_.bad_frames_to_lose)
       status_ = TrackStatus::kLost;
     else if (status_ == TrackStatus::kTracking)

@@ -22,6 +22,16 @@ struct TrackerOptions {
   double lost_score = 0.25;          // below: a bad frame
   double recover_score = 0.45;       // at or above: tracking again
   int bad_frames_to_lose = 3;        // consecutive bad frames before kLost
+  // Both scores are shares of the score of the first frame after Reset()
+  // (a known pose: the dreamer's): a prior that explains its own first
+  // frame poorly (a watering can scores 0.59 there, a drill lying on its
+  // side 0.43) is not judged lost at a right pose, so its keyframes and
+  // updates come. Start() (a registered pose) keeps them absolute. On since
+  // issue 18's sweep, chosen on the even-id half between off, shares of
+  // min(1, s0 / 0.8) and of s0 (docs/tracker-tuning.md): model-free at
+  // 3.4 deg a frame, upright and lying, even mean ADD AUC 93.7 -> 94.9 and
+  // 80.4 -> 83.1; held out 91.5 -> 95.8 and 85.6 -> 92.5.
+  bool relative_scores = true;
   bool reregister_when_lost = true;  // lost + a mask given: global registration
   // Start each refinement from the previous pose moved on by this share of
   // the last frame-to-frame motion (KISS-ICP's constant-velocity model),
@@ -81,6 +91,10 @@ class Tracker {
 
  private:
   TrackResult TrackFrame(const RgbdFrame& frame, const MaskImage* mask);
+  double ScoreScale() const;
+  double Recover() const { return options_.recover_score * ScoreScale(); }
+  double Lost() const { return options_.lost_score * ScoreScale(); }
+  double first_score_ = -1;  // the first tracked frame's score after Reset() (1: Start())
   TrackerOptions options_;
   AdaptiveTeam team_;
   int last_threads_ = 0;
