@@ -65,6 +65,9 @@ void AddTrackOnly(CLI::App& app) {
   cmd->add_option("--threads", a->o.tracker.threads,
                   "tracker threads per frame (0: one or all, whichever has cost less lately)")
       ->capture_default_str();
+  cmd->add_flag(
+      "!--absolute-scores", a->o.tracker.relative_scores,
+      "judge the track by the fixed lost/recover scores, not by shares of the first frame's score");
   cmd->add_option("--velocity-gain", a->o.tracker.velocity_gain,
                   "share of the last frame-to-frame motion each frame starts from (0: off)")
       ->capture_default_str();
@@ -92,20 +95,22 @@ void AddTrackOnly(CLI::App& app) {
     std::vector<std::string> status;
     for (const TrackStatus s : r.status) status.push_back(ToString(s));
     WriteJsonFile(out.path() / "timings.json", {{"per_frame_ms", r.ms}, {"threads", r.threads}, {"status", status}});
-    WriteJsonFile(out.path() / "options.json", {{"obj_id", a->o.obj_id},
-                                                {"iterations", a->o.tracker.refine.iterations},
-                                                {"crop", a->o.tracker.refine.crop.size},
-                                                {"use_color", a->o.tracker.refine.use_color},
-                                                {"color_levels", a->o.tracker.refine.color_levels},
-                                                {"level_iterations", a->o.tracker.refine.level_iterations},
-                                                {"color_weight", a->o.tracker.refine.color_weight},
-                                                {"max_rotation_step_deg", a->o.tracker.refine.max_rotation_step_deg},
-                                                {"fine_rotation_step_deg", a->o.tracker.refine.fine_rotation_step_deg},
-                                                {"rotation_damping", a->o.tracker.refine.rotation_damping},
-                                                {"velocity_gain", a->o.tracker.velocity_gain},
-                                                {"threads", a->o.tracker.threads},
-                                                {"gt_mask", a->o.use_gt_mask},
-                                                {"model", model->string()}});
+    WriteJsonFile(out.path() / "options.json",
+                  {{"obj_id", a->o.obj_id},
+                   {"iterations", a->o.tracker.refine.iterations},
+                   {"crop", a->o.tracker.refine.crop.size},
+                   {"use_color", a->o.tracker.refine.use_color},
+                   {"color_levels", a->o.tracker.refine.color_levels},
+                   {"level_iterations", a->o.tracker.refine.level_iterations},
+                   {"color_weight", a->o.tracker.refine.color_weight},
+                   {"max_rotation_step_deg", a->o.tracker.refine.max_rotation_step_deg},
+                   {"fine_rotation_step_deg", a->o.tracker.refine.fine_rotation_step_deg},
+                   {"rotation_damping", a->o.tracker.refine.rotation_damping},
+                   {"velocity_gain", a->o.tracker.velocity_gain},
+                   {"relative_scores", a->o.tracker.relative_scores},
+                   {"threads", a->o.tracker.threads},
+                   {"gt_mask", a->o.use_gt_mask},
+                   {"model", model->string()}});
     out.Commit();
     std::cout << j.dump(1) << "\n";
   });

@@ -130,9 +130,12 @@ TEST(Pipeline, FirstFrameJoinsEveryUpdate) {
   ASSERT_EQ(r.status, RunStatus::kOk) << r.message;
   ASSERT_GE(r.versions.size(), 2u);
   for (size_t v = 1; v < r.versions.size(); ++v) {
-    int chosen = 0;  // keyframes the sphere (or new surface) chose up to this update's start
+    // Every keyframe up to the version's newest went into it (updates are
+    // cumulative), and the first frame's on top.
+    ASSERT_GT(r.versions[v].newest_keyframe, 0);
+    int chosen = 0;
     for (const auto& f : r.frames)
-      chosen += f.result.keyframe && f.result.frame_index <= r.versions[v].started_frame;
+      chosen += f.result.keyframe && f.result.frame_index <= r.versions[v].newest_keyframe;
     EXPECT_EQ(r.versions[v].keyframes, chosen + 1) << "version " << v;
   }
 }

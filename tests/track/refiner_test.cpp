@@ -287,8 +287,8 @@ TEST(TrackTracker, ScoresAreSharesOfTheFirstFramesScore) {
   const auto [relative_tracking, relative_lost] = run(true, &s0);
   std::cout << "[ measured ] first score " << s0 << "; frames tracking of 8: absolute "
             << absolute_tracking << ", relative " << relative_tracking << "\n";
-  EXPECT_LT(s0, TrackerOptions().recover_score + 0.1);  // the case this is about
-  EXPECT_LE(absolute_tracking, 4);
+  EXPECT_LT(s0, TrackerOptions().recover_score);  // the case this is about
+  EXPECT_EQ(absolute_tracking, 0);
   EXPECT_EQ(relative_tracking, 8);
   EXPECT_TRUE(absolute_lost);
   EXPECT_TRUE(relative_lost);

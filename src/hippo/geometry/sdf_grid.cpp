@@ -20,13 +20,15 @@ class VolumeLease {
  public:
   using Volume = open3d::pipelines::integration::UniformTSDFVolume;
   explicit VolumeLease(int res) : res_(res) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    auto& list = pool_[res];
-    if (!list.empty()) {
-      vol_ = std::move(list.back());
-      list.pop_back();
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      auto& list = pool_[res];
+      if (!list.empty()) {
+        vol_ = std::move(list.back());
+        list.pop_back();
+      }
     }
-    if (!vol_)
+    if (!vol_)  // outside the lock: another lease need not wait for this one
       vol_ = std::make_unique<Volume>(1.0, res, 0.1,
                                       open3d::pipelines::integration::TSDFVolumeColorType::RGB8);
   }

@@ -293,6 +293,7 @@ void Pipeline::StoreFusedColors() {
 }
 
 void Pipeline::Finish() {
+  if (first_keyframe_.valid()) first_keyframe_.wait();  // no update ever started
   if (job_) {
     SwapIn(nullptr);
     // Keyframes that arrived while that update ran get their own update.

@@ -157,8 +157,9 @@ class Pipeline {
   std::vector<std::shared_ptr<const Keyframe>> keyframes_;
   std::vector<RawKeyframe> pending_;
   std::unique_ptr<Job> job_;
-  // The first frame's keyframe, made on a worker thread while the tracker
-  // starts (with the update's meshing volume), taken by the first job.
+  // The first frame's keyframe, made on a worker thread while the next
+  // frames are tracked (with the update's meshing volume), taken by the
+  // first job.
   std::shared_future<std::shared_ptr<const Keyframe>> first_keyframe_;
   std::vector<MeshVersion> versions_;
   std::vector<GatedUpdate> gated_;

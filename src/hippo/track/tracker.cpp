@@ -113,7 +113,9 @@ void Tracker::SwapColors(const std::vector<Eigen::Vector3d>& colors, const std::
 
 double Tracker::ScoreScale() const {
   if (!options_.relative_scores || first_score_ < 0) return 1.0;
-  return std::clamp(first_score_, 0.0, 1.0);
+  // Floored at lost_score: a first frame the mesh barely explains must not
+  // leave thresholds that no frame can fall below.
+  return std::clamp(first_score_, options_.lost_score, 1.0);
 }
 
 TrackResult Tracker::Track(const RgbdFrame& frame, const MaskImage* mask) {
@@ -142,6 +144,9 @@ TrackResult Tracker::TrackFrame(const RgbdFrame& frame, const MaskImage* mask) {
     if (g.ambiguous)
       out.message = "re-registered among tied answers (runner-up " + std::to_string(g.runner_up_deg) +
                     " deg away): kept the one nearest to the last good pose";
+    // Accepted at the relative score too: the absolute one (a registered
+    // pose is not known to be right) lost more on the even half lying (the
+    // hole puncher 74.7 -> 71.8 ADD AUC; the cup 81.8 -> 64.4 held out).
     if (g.ok() && g.fit.score >= Recover()) {
       pose_ = last_good_ = g.cam_from_obj;
       ForgetMotion();
@@ -174,8 +179,9 @@ TrackResult Tracker::TrackFrame(const RgbdFrame& frame, const MaskImage* mask) {
   // The motion is trusted only between two well-fitting frames on the same
   // mesh (a new mesh moves the refined pose by its own difference).
   // TrackerOptions::relative_scores: the first frame after Reset() is at a
-  // known pose, so its score is what this mesh reaches when the pose is right.
-  if (first_score_ < 0 && updated) first_score_ = out.score;
+  // known pose, so its score is what this mesh reaches when the pose is right
+  // (no pose on that frame: the absolute scores).
+  if (first_score_ < 0) first_score_ = updated ? out.score : 1.0;
   const bool good = updated && out.score >= Recover() && !swapped;
   if (good && status_ == TrackStatus::kTracking && has_velocity_) {
     // How far each guess was from where the object turned out to be.

@@ -23,10 +23,13 @@ struct TrackerOptions {
   double recover_score = 0.45;       // at or above: tracking again
   int bad_frames_to_lose = 3;        // consecutive bad frames before kLost
   // Both scores are shares of the score of the first frame after Reset()
-  // (a known pose: the dreamer's): a prior that explains its own first
-  // frame poorly (a watering can scores 0.59 there, a drill lying on its
-  // side 0.43) is not judged lost at a right pose, so its keyframes and
-  // updates come. Start() (a registered pose) keeps them absolute. On since
+  // (assumed at a right pose: the dreamer's, or a GT pose), floored at
+  // lost_score: a prior that explains its own first frame poorly (a
+  // watering can scores 0.59 there, a drill lying on its side 0.43) is not
+  // judged lost at a right pose, so its keyframes and updates come. The
+  // share stays when the mesh is swapped; a re-registration is accepted at
+  // the relative recover score too. Start() (a registered pose) uses the
+  // absolute scores. On since
   // issue 18's sweep, chosen on the even-id half between off, shares of
   // min(1, s0 / 0.8) and of s0 (docs/tracker-tuning.md): model-free at
   // 3.4 deg a frame, upright and lying, even mean ADD AUC 93.7 -> 94.9 and
