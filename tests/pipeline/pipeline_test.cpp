@@ -105,7 +105,7 @@ TEST(Pipeline, NewSurfaceBringsKeyframesTheSphereDoesNot) {
 }
 
 // swap_after_frames >= 0: the same frames see the same meshes, so two runs
-// give the same poses to the last bit.
+// give the same poses to the last bit; and every version holds the first frame.
 TEST(Pipeline, ReproducibleSwaps) {
   const Scene scene = Scene::Open(Orbit());
   RunSceneOptions o;
@@ -117,26 +117,16 @@ TEST(Pipeline, ReproducibleSwaps) {
   ASSERT_EQ(a.versions.size(), b.versions.size());
   for (size_t i = 1; i < a.versions.size(); ++i)
     EXPECT_EQ(a.versions[i].swapped_frame, a.versions[i].started_frame + 5);
-}
-
-// The first frame's keyframe is made on a worker thread at Start(); every
-// update still fuses it with the keyframes the sphere chose (paper §III-C: all
-// measured points), so each version counts it.
-TEST(Pipeline, FirstFrameJoinsEveryUpdate) {
-  const Scene scene = Scene::Open(Orbit());
-  RunSceneOptions o;
-  o.pipeline.swap_after_frames = 5;
-  const RunSceneResult r = RunScene(scene, o);
-  ASSERT_EQ(r.status, RunStatus::kOk) << r.message;
-  ASSERT_GE(r.versions.size(), 2u);
-  for (size_t v = 1; v < r.versions.size(); ++v) {
-    // Every keyframe up to the version's newest went into it (updates are
-    // cumulative), and the first frame's on top.
-    ASSERT_GT(r.versions[v].newest_keyframe, 0);
+  // The first frame's keyframe is made on a worker thread at Start(); every
+  // update still fuses it with all keyframes the sphere chose up to the
+  // version's newest (paper §III-C: all measured points).
+  ASSERT_GE(a.versions.size(), 2u);
+  for (size_t v = 1; v < a.versions.size(); ++v) {
+    ASSERT_GT(a.versions[v].newest_keyframe, 0);
     int chosen = 0;
-    for (const auto& f : r.frames)
-      chosen += f.result.keyframe && f.result.frame_index <= r.versions[v].newest_keyframe;
-    EXPECT_EQ(r.versions[v].keyframes, chosen + 1) << "version " << v;
+    for (const auto& f : a.frames)
+      chosen += f.result.keyframe && f.result.frame_index <= a.versions[v].newest_keyframe;
+    EXPECT_EQ(a.versions[v].keyframes, chosen + 1) << "version " << v;
   }
 }
 
