@@ -158,20 +158,13 @@ void AddTrack(CLI::App& app) {
   cmd->add_option("--new-surface-share", a->o.pipeline.new_surface_share,
                   "a frame seeing this share of surface no keyframe measured becomes a keyframe (0: off)")
       ->capture_default_str();
-  cmd->add_option("--threads", a->o.pipeline.tracker.threads,
-                  "tracker threads per frame (0: one or all, whichever has cost less lately)")
-      ->capture_default_str();
+  AddTrackerFlags(cmd, &a->o.pipeline.tracker);
   cmd->add_option("--rotation-damping", a->o.pipeline.tracker.refine.rotation_damping,
                   "damping floor of each tracking step's rotation, a share of its mean curvature")
       ->capture_default_str();
   cmd->add_option("--unseen-color-weight", a->o.pipeline.tracker.refine.unseen_color_weight,
-                  "photometric weight of the colours the prior invented (the unseen side), against 1 for measured ones")
-      ->capture_default_str();
-  cmd->add_flag(
-      "!--absolute-scores", a->o.pipeline.tracker.relative_scores,
-      "judge the track by the fixed lost/recover scores, not by shares of the first frame's score");
-  cmd->add_option("--velocity-gain", a->o.pipeline.tracker.velocity_gain,
-                  "share of the last frame-to-frame motion each frame starts from (0: off)")
+                  "photometric weight of the colours the prior invented (the unseen side), against "
+                  "1 for measured ones")
       ->capture_default_str();
   cmd->add_option("--swap-after", a->o.pipeline.swap_after_frames,
                   "frames until an update is swapped in (-1: as soon as done)")

@@ -16,6 +16,18 @@
 
 namespace hippo::cli {
 
+void AddTrackerFlags(CLI::App* cmd, TrackerOptions* o) {
+  cmd->add_option("--threads", o->threads,
+                  "tracker threads per frame (0: one or all, whichever has cost less lately)")
+      ->capture_default_str();
+  cmd->add_flag(
+      "!--absolute-scores", o->relative_scores,
+      "judge the track by the fixed lost/recover scores, not by shares of the first frame's score");
+  cmd->add_option("--velocity-gain", o->velocity_gain,
+                  "share of the last frame-to-frame motion each frame starts from (0: off)")
+      ->capture_default_str();
+}
+
 void AddTrackOnly(CLI::App& app) {
   auto* cmd = app.add_subcommand("track-only",
                                  "track a known mesh through a BOP scene from the first GT pose");
@@ -62,15 +74,7 @@ void AddTrackOnly(CLI::App& app) {
   cmd->add_option("--crop", a->o.tracker.refine.crop.size, "crop side [px]")->capture_default_str();
   cmd->add_flag("--color,!--no-color", a->o.tracker.refine.use_color,
                 "appearance term (default on)");
-  cmd->add_option("--threads", a->o.tracker.threads,
-                  "tracker threads per frame (0: one or all, whichever has cost less lately)")
-      ->capture_default_str();
-  cmd->add_flag(
-      "!--absolute-scores", a->o.tracker.relative_scores,
-      "judge the track by the fixed lost/recover scores, not by shares of the first frame's score");
-  cmd->add_option("--velocity-gain", a->o.tracker.velocity_gain,
-                  "share of the last frame-to-frame motion each frame starts from (0: off)")
-      ->capture_default_str();
+  AddTrackerFlags(cmd, &a->o.tracker);
   cmd->add_flag("--gt-mask", a->o.use_gt_mask, "give the dataset mask to the score");
   cmd->add_option("--out", a->out, "output folder")->required();
   cmd->callback([a] {

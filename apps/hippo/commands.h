@@ -6,6 +6,7 @@
 #include <string>
 
 #include "hippo/pipeline/run_outputs.h"
+#include "hippo/track/tracker.h"
 
 namespace hippo::cli {
 
@@ -37,6 +38,9 @@ int RunTrackToDir(const TrackIo& io, RunSceneOptions options, const OutputOption
 
 // --camera and --tum-max-dt, shared by the commands that read scenes.
 void AddSceneOptions(CLI::App* cmd, SceneOptions* o);
+// --threads, --absolute-scores and --velocity-gain, shared by the commands
+// that track (`track`, `track-only`).
+void AddTrackerFlags(CLI::App* cmd, TrackerOptions* o);
 // "u,v" → pixel; throws InputError naming `flag`.
 Eigen::Vector2d ParsePixel(const std::string& text, const std::string& flag);
 

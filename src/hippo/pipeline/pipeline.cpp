@@ -139,7 +139,6 @@ void Pipeline::StartJob() {
   // when the dreamer was slow, frames come in a burst and the sphere's
   // first keyframe can be due before it is made).
   std::shared_future<std::shared_ptr<const Keyframe>> first = std::move(first_keyframe_);
-  first_keyframe_ = {};
   auto mesh = versions_.back().mesh;
   Job* job = job_.get();
   const PointCloud* prior = &prior_obj_;  // not changed while a job runs (Start() waits)

@@ -29,11 +29,11 @@ struct TrackerOptions {
   // judged lost at a right pose, so its keyframes and updates come. The
   // share stays when the mesh is swapped; a re-registration is accepted at
   // the relative recover score too. Start() (a registered pose) uses the
-  // absolute scores. On since
-  // issue 18's sweep, chosen on the even-id half between off, shares of
-  // min(1, s0 / 0.8) and of s0 (docs/tracker-tuning.md): model-free at
-  // 3.4 deg a frame, upright and lying, even mean ADD AUC 93.7 -> 94.9 and
-  // 80.4 -> 83.1; held out 91.5 -> 95.8 and 85.6 -> 92.5.
+  // absolute scores. On since issue 18's sweep, chosen on the even-id half
+  // between off, shares of min(1, s0 / 0.8) and of s0
+  // (docs/tracker-tuning.md): model-free at 3.4 deg a frame, upright and
+  // lying, even mean ADD AUC 93.7 -> 94.9 and 80.4 -> 83.1; held out
+  // 91.5 -> 95.8 and 85.6 -> 92.5.
   bool relative_scores = true;
   bool reregister_when_lost = true;  // lost + a mask given: global registration
   // Start each refinement from the previous pose moved on by this share of
