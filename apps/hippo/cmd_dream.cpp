@@ -140,6 +140,7 @@ void AddDream(CLI::App& app) {
                         {"axis_push_mm", r.axis_push_m * 1e3},
                         {"depth_assumed", r.depth_assumed},
                         {"depth_from_top", r.depth_from_top},
+                        {"raised_base", r.raised_base},
                         {"scale_s", r.scale}};
     if (!r.ok()) {
       std::cout << j.dump(1) << "\n";

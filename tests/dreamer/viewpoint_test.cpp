@@ -3,6 +3,7 @@
 // test pins a failure of the viewpoint sweep (bench/dreamer_sweep.sh) to the
 // geometric rule that fixed it, on an object of the sweep's tuning half.
 #include <gtest/gtest.h>
+#include <open3d/geometry/TriangleMesh.h>
 
 #include <cstdio>
 #include <iostream>
@@ -10,6 +11,7 @@
 #include "dreamer_test_util.h"
 #include "hippo/dreamer/dreamer.h"
 #include "hippo/io/mesh_io.h"
+#include "hippo/synth/procedural.h"
 
 namespace hippo {
 namespace {
@@ -146,6 +148,78 @@ TEST(DreamerViews, FlatBoxSeenFaceOnIsNotRound) {
               << ToString(r.hull_back) << ", depth from top " << r.depth_from_top << "\n";
     EXPECT_TRUE(r.depth_from_top) << "view " << k;
     EXPECT_LT(cd, 5.0) << "view " << k;
+  }
+}
+
+// A bottle lying down, seen from 60° above: the YCB mustard bottle (YCB 006,
+// tuning half) on its broad side, its 67 mm thickness (the model's y)
+// vertical. The view shows nothing below its widest section, so its lowest
+// seen point is about 30 mm above the table, and the dreamer took that for
+// a raised base (an object resting on another): the bottle came out half as
+// thick, CD 38 at azimuth 180°. Only a support seen next to the lowest points
+// raises the base (ShapePriorOptions::base_gap_m); here the table is seen
+// there.
+TEST(DreamerViews, LyingBottleSeenFromAboveKeepsItsThickness) {
+  HIPPO_REQUIRE_SHARED("ycb_textured/006_mustard_bottle");
+  for (int k = 0; k < 4; ++k) {
+    const SceneFrame s =
+        RenderView("ycb_textured/006_mustard_bottle/006_mustard_bottle_textured.obj", {60}, k,
+                   "views_mustard_side_60", "side");
+    const DreamerResult r = Dream(s.frame, s.mask, DreamerOptions());
+    ASSERT_EQ(r.status, DreamStatus::kOk) << r.message;
+    const Mesh in_model = TransformedCopy(r.mesh, GtFromPred(s.cam_from_model, r.cam_from_obj));
+    const double got = in_model.GetMaxBound().y() - in_model.GetMinBound().y();
+    const double want = s.model.GetMaxBound().y() - s.model.GetMinBound().y();
+    std::cout << "[ measured ] mustard lying, 60 deg, azimuth " << 90 * k << ": thickness "
+              << got * 1e3 << " mm (true " << want * 1e3 << "), CD x1e3 "
+              << test::ChamferX1e3(r.mesh, r.cam_from_obj, s) << ", raised base " << r.raised_base
+              << "\n";
+    EXPECT_FALSE(r.raised_base) << "azimuth " << 90 * k;
+    EXPECT_NEAR(got / want, 1.0, 0.15) << "azimuth " << 90 * k;
+  }
+}
+
+// The other side of that rule: an object that does rest on another. The
+// demo box (8 x 6 x 14 cm) standing on a 16 x 16 x 5 cm block, one painted
+// mesh; the mask is the demo box's part of the silhouette only (the pixels
+// seen more than 3 mm above the block). The block's top is seen next to the
+// box's lowest points, so the base is raised to them and the dream is the
+// box's 14 cm tall, not 19 cm down to the table.
+TEST(DreamerViews, BoxOnABlockRaisesItsBase) {
+  Mesh block = *open3d::geometry::TriangleMesh::CreateBox(0.16, 0.16, 0.05);
+  block.Translate(Eigen::Vector3d(-0.08, -0.08, 0));
+  Mesh box = MakeDemoObject();
+  box.textures_.clear(), box.triangle_uvs_.clear(), box.triangle_material_ids_.clear();
+  box.Translate(Eigen::Vector3d(0, 0, 0.05));
+  Mesh model = block;
+  model += box;
+  PaintProcedural(&model);
+  SynthOptions o;
+  o.trajectory.kind = TrajectoryKind::kViews;
+  o.trajectory.view_azimuths = 4;
+  o.trajectory.view_elevations_deg = {35};
+  o.depth_noise.enabled = true;
+  const auto dir = test::TempDir("views_box_on_block") / "scene";
+  if (!std::filesystem::exists(dir / "scene_gt.json")) SynthesizeScene(model, o, dir);
+  for (int k = 0; k < 4; ++k) {
+    SceneFrame s = test::LoadSceneFrame(dir, model, k);
+    // synth puts the model's lowest point on the table: model z is height.
+    const Eigen::Isometry3d model_from_cam = s.cam_from_model.inverse();
+    const Intrinsics& K = s.frame.camera;
+    for (int v = 0; v < K.height; ++v)
+      for (int u = 0; u < K.width; ++u) {
+        const float z = s.frame.depth.at(u, v);
+        if (s.mask.at(u, v) && !(z > 0 && (model_from_cam * K.Backproject(u, v, z)).z() > 0.053))
+          s.mask.at(u, v) = 0;
+      }
+    const DreamerResult r = Dream(s.frame, s.mask, DreamerOptions());
+    ASSERT_EQ(r.status, DreamStatus::kOk) << r.message;
+    const Mesh in_model = TransformedCopy(r.mesh, s.cam_from_model.inverse() * r.cam_from_obj);
+    const double height = in_model.GetMaxBound().z() - in_model.GetMinBound().z();
+    std::cout << "[ measured ] box on a block, azimuth " << 90 * k << ": height " << height * 1e3
+              << " mm (true 140), raised base " << r.raised_base << "\n";
+    EXPECT_TRUE(r.raised_base) << "azimuth " << 90 * k;
+    EXPECT_NEAR(height, 0.14, 0.015) << "azimuth " << 90 * k;
   }
 }
 

@@ -75,6 +75,9 @@ struct DreamerResult {
   bool depth_assumed = false;
   // builtin: ... or seen, from a flat top across the width (depth_from_top).
   bool depth_from_top = false;
+  // builtin: the base is the lowest seen point, not the support plane: a
+  // support was seen beside it (ShapePriorResult::raised_base).
+  bool raised_base = false;
   std::map<std::string, double> timings_ms;
   bool ok() const { return status == DreamStatus::kOk; }
 };

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 
 #include "hippo/dreamer/hull_prior.h"
@@ -170,6 +171,37 @@ double TopFarEdge(const Intrinsics& K, const MaskImage& silhouette, const Eigen:
   return hit[hit.size() / 2];
 }
 
+// The height above the plane up·x + d = 0 of what is seen just outside the
+// silhouette next to the object's lowest seen points (within 5 mm of
+// `lowest`): the median over the pixels within 8 px outside the silhouette
+// of those points' pixels [m]. A support under the object (another object)
+// is seen there at about `lowest`; the plane itself (an object bulging over
+// its base) at about 0. Returns +inf where nothing was measured there: no
+// evidence against the lowest point.
+double SupportNextToLowest(const RgbdFrame& frame, const MaskImage& silhouette,
+                           const std::vector<Eigen::Vector3d>& pts, const Eigen::Vector3d& up,
+                           double d, double lowest) {
+  const Intrinsics& K = frame.camera;
+  const int reach = 8;
+  MaskImage near(K.width, K.height, 1, 0);
+  for (const auto& p : pts) {
+    if (up.dot(p) + d > lowest + 0.005 || p.z() <= 0) continue;
+    const Eigen::Vector2d uv = K.Project(p);
+    const int u0 = int(std::lround(uv.x())), v0 = int(std::lround(uv.y()));
+    for (int v = std::max(0, v0 - reach); v <= std::min(K.height - 1, v0 + reach); ++v)
+      for (int u = std::max(0, u0 - reach); u <= std::min(K.width - 1, u0 + reach); ++u)
+        if (!silhouette.at(u, v)) near.at(u, v) = 255;
+  }
+  std::vector<double> h;
+  for (int v = 0; v < K.height; ++v)
+    for (int u = 0; u < K.width; ++u)
+      if (near.at(u, v) && frame.depth.at(u, v) > 0)
+        h.push_back(up.dot(K.Backproject(u, v, frame.depth.at(u, v))) + d);
+  if (h.empty()) return std::numeric_limits<double>::infinity();
+  std::nth_element(h.begin(), h.begin() + h.size() / 2, h.end());
+  return h[h.size() / 2];
+}
+
 }  // namespace
 
 namespace {
@@ -196,10 +228,14 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
   }
   res.up_cam = up;
   // An object resting on something else (another object) starts well above
-  // the plane: its base is then its lowest observed point.
+  // the plane: its base is then its lowest observed point. An object on the
+  // plane also starts above it in the view when it bulges over its own base
+  // (a bottle lying down, seen from above, shows nothing below its widest
+  // section): only a support seen next to its lowest points raises the base.
   double lowest = 1e300;
   for (const auto& p : obs.points_) lowest = std::min(lowest, up.dot(p) + d);
-  if (plane && lowest > o.base_gap_m) {
+  if (plane && lowest > o.base_gap_m &&
+      SupportNextToLowest(frame, silhouette, obs.points_, up, d, lowest) >= 0.5 * lowest) {
     d -= lowest;
     res.raised_base = true;
   }

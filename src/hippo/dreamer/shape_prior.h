@@ -71,8 +71,9 @@ struct ShapePriorOptions {
   double free_space_tol_m = 0.01;   // carve rotated points this far in front of the depth [m]
   double bottom_spacing_m = 0.003;  // grid spacing of the closing bottom [m]
   int normal_neighbours = 20;
-  // Lowest observed point higher than this above the plane: the object does
-  // not stand on the plane, its base is taken at that point [m].
+  // Lowest observed point higher than this above the plane, with a support
+  // seen beside it (at least half as high): the object does not stand on the
+  // plane, its base is taken at that point [m].
   double base_gap_m = 0.02;
   HullOptions hull;  // kHull: the silhouette hull (resolution, the back, the axis push)
   void Check() const;
