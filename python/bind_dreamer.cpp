@@ -23,6 +23,7 @@ void BindDreamer(py::module_& m) {
       .value("half_turn", HullBack::kHalfTurn)
       .value("mirror", HullBack::kMirror)
       .value("inversion", HullBack::kInversion)
+      .value("lying", HullBack::kLying)
       .value("columns", HullBack::kColumns);
   py::class_<HullOptions>(m, "HullOptions")
       .def(py::init<>())
@@ -44,6 +45,11 @@ void BindDreamer(py::module_& m) {
       .def_readwrite("axis_push_target", &HullOptions::axis_push_target)
       .def_readwrite("axis_push_max_outside", &HullOptions::axis_push_max_outside)
       .def_readwrite("mirror_if_better", &HullOptions::mirror_if_better)
+      .def_readwrite("lying_if_better", &HullOptions::lying_if_better)
+      .def_readwrite("lying_min_aspect", &HullOptions::lying_min_aspect)
+      .def_readwrite("lying_min_height", &HullOptions::lying_min_height)
+      .def_readwrite("lying_max_axis_cos", &HullOptions::lying_max_axis_cos)
+      .def_readwrite("lying_tie_aspect", &HullOptions::lying_tie_aspect)
       .def_readwrite("invert_boxes", &HullOptions::invert_boxes)
       .def_readwrite("invert_slack", &HullOptions::invert_slack)
       .def_readwrite("axis_push_ratio", &HullOptions::axis_push_ratio)
@@ -117,6 +123,7 @@ void BindDreamer(py::module_& m) {
       .value("mirror", BuiltBack::kMirror)
       .value("inversion", BuiltBack::kInversion)
       .value("revolution", BuiltBack::kRevolution)
+      .value("lying", BuiltBack::kLying)
       .value("columns", BuiltBack::kColumns);
   py::enum_<Footprint>(m, "Footprint")
       .value("none", Footprint::kNone)

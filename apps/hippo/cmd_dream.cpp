@@ -93,8 +93,8 @@ void AddDream(CLI::App& app) {
   cmd->add_option("--axis", a->axis, "symmetry axis: best | contour | fit")
       ->check(CLI::IsMember({"best", "contour", "fit"}));
   cmd->add_option("--hull-back", a->hull_back,
-                  "hull's unseen back: auto | half-turn | mirror | inversion | columns")
-      ->check(CLI::IsMember({"auto", "half-turn", "mirror", "inversion", "columns"}));
+                  "hull's unseen back: auto | half-turn | mirror | inversion | lying | columns")
+      ->check(CLI::IsMember({"auto", "half-turn", "mirror", "inversion", "lying", "columns"}));
   cmd->add_option("--axis-push-ratio", a->o.prior.hull.axis_push_ratio,
                   "hull: push the axis back up to this x footprint width (0: off)")
       ->capture_default_str();

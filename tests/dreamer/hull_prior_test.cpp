@@ -418,6 +418,73 @@ TEST(HullInversion, ShapePriorTakesItForASkewedBox) {
   EXPECT_NEAR((g.Image(X) - g.axis_point - 0.09 * g.up + 0.01 * g.away).norm(), 0.0, 1e-12);
 }
 
+// A bottle lying on its side: the YCB mustard bottle (YCB 006, tuning half)
+// on its broad face, seen side-on (azimuths 0° and 180°) from 15°, 35° and
+// 60°. Its symmetry is the half turn about its long, horizontal axis
+// (HullGeometry::lying), which keeps the cap at its own end; the vertical
+// half turn throws the cap onto the base, and the mirror and the inversion
+// that took its place built a wrong back (measured CD 13-27 at five of these
+// six views before the lying half turn, 0.6-3.8 with it).
+TEST(HullLying, ShapePriorTakesItForALyingBottle) {
+  HIPPO_REQUIRE_SHARED("ycb_textured/006_mustard_bottle");
+  Mesh model = ReadMesh(test::SharedData() /
+                        "ycb_textured/006_mustard_bottle/006_mustard_bottle_textured.obj");
+  SynthOptions so;
+  so.pose = "side";
+  so.trajectory.kind = TrajectoryKind::kViews;
+  so.trajectory.view_azimuths = 2;
+  so.trajectory.view_elevations_deg = {15, 35, 60};
+  so.depth_noise.enabled = true;
+  so.color_noise.enabled = true;
+  const auto dir = test::TempDir("hull_lying_mustard") / "scene";
+  if (!std::filesystem::exists(dir / "scene_gt.json")) SynthesizeScene(model, so, dir);
+  DreamerOptions without;
+  without.prior.hull.lying_if_better = 0;
+  without.prior.hull.lying_tie_aspect = 0;
+  int lying = 0, better = 0;
+  for (int k = 0; k < 6; ++k) {
+    const SceneFrame s = test::LoadSceneFrame(dir, model, k);
+    const DreamerResult r = Dream(s.frame, s.mask, DreamerOptions()),
+                        r0 = Dream(s.frame, s.mask, without);
+    ASSERT_EQ(r.status, DreamStatus::kOk) << r.message;
+    ASSERT_EQ(r0.status, DreamStatus::kOk) << r0.message;
+    const double cd = test::ChamferX1e3(r.mesh, r.cam_from_obj, s),
+                 cd0 = test::ChamferX1e3(r0.mesh, r0.cam_from_obj, s);
+    std::cout << "[ measured ] mustard lying, view " << k << ": CD x1e3 " << cd << " ("
+              << ToString(r.hull_back) << "), " << cd0 << " without the lying half turn ("
+              << ToString(r0.hull_back) << ")\n";
+    // Measured 0.6-3.8 where the lying half turn is built; from 60° above,
+    // side-on, the columns may keep more of what was seen (5.6).
+    EXPECT_LT(cd, 6.0) << "view " << k;
+    lying += r.hull_back == BuiltBack::kLying;
+    better += cd < 0.5 * cd0;
+  }
+  EXPECT_GE(lying, 4);
+  EXPECT_GE(better, 4);
+  // The lying half turn is an involution with det +1 that keeps its axis,
+  // turns `up` over and sends a height h to `height` - h.
+  HullGeometry g;
+  g.up = Eigen::Vector3d(0, -1, 0);
+  g.d = 0.1;
+  g.axis_point = Eigen::Vector3d(0.02, 0.1, 0.5);
+  g.axis_dir = Eigen::Vector3d(1, 0, 1).normalized();
+  g.away = g.up.cross(g.axis_dir);
+  g.lying = true;
+  g.height = 0.06;
+  Eigen::Matrix3d S;
+  for (int k = 0; k < 3; ++k)
+    S.col(k) = g.Image(g.axis_point + Eigen::Vector3d::Unit(k)) - g.Image(g.axis_point);
+  EXPECT_NEAR((S * S - Eigen::Matrix3d::Identity()).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(S.determinant(), 1.0, 1e-12);
+  EXPECT_NEAR((S * g.axis_dir - g.axis_dir).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((S * g.up + g.up).norm(), 0.0, 1e-12);
+  const Eigen::Vector3d X = g.axis_point + 0.01 * g.up + 0.02 * g.away;
+  EXPECT_NEAR(g.up.dot(g.Image(X) - g.axis_point), 0.05, 1e-12);
+  HullOptions o;
+  o.lying_if_better = 1.5;
+  EXPECT_THROW(o.Check(), InputError);
+}
+
 TEST(HullAxis, BadPushOptionsThrow) {
   HullOptions o;
   o.axis_push_step_m = 0;

@@ -37,18 +37,28 @@ void HullOptions::Check() const {
           "bad axis push options (step > 0; shares, mirror_if_better, invert_slack in [0, 1])");
   Require(axis_push_ratio >= 0 && axis_push_ratio <= 4, "hull prior",
           "axis_push_ratio must be in [0, 4]");
+  Require(lying_if_better >= 0 && lying_if_better <= 1 && lying_min_aspect >= 0 &&
+              lying_min_height >= 0 && lying_max_axis_cos >= 0 && lying_max_axis_cos <= 1 &&
+              lying_tie_aspect >= 0,
+          "hull prior",
+          "bad lying options (lying_if_better and lying_max_axis_cos in [0, 1], the rest >= 0)");
 }
 
 HIPPO_ENUM_NAMES(HullBack, "hull prior: back", {HullBack::kAuto, "auto"},
                  {HullBack::kHalfTurn, "half-turn"}, {HullBack::kMirror, "mirror"},
-                 {HullBack::kInversion, "inversion"}, {HullBack::kColumns, "columns"})
+                 {HullBack::kInversion, "inversion"}, {HullBack::kLying, "lying"},
+                 {HullBack::kColumns, "columns"})
 HIPPO_ENUM_NAMES(BuiltBack, "hull prior: built back", {BuiltBack::kNone, ""},
                  {BuiltBack::kHalfTurn, "half_turn"}, {BuiltBack::kMirror, "mirror"},
                  {BuiltBack::kInversion, "inversion"}, {BuiltBack::kRevolution, "revolution"},
-                 {BuiltBack::kColumns, "columns"})
+                 {BuiltBack::kColumns, "columns"}, {BuiltBack::kLying, "lying"})
 
 Eigen::Vector3d HullGeometry::Image(const Eigen::Vector3d& X) const {
   // S written out, no matrix: this runs twice per grid voxel.
+  if (lying) {
+    const Eigen::Vector3d c = axis_point + 0.5 * height * up;
+    return c + 2 * axis_dir.dot(X - c) * axis_dir - (X - c);
+  }
   const Eigen::Vector3d q = X - axis_point;
   if (Inverts()) return axis_point + height * up - q;
   if (mirror) return X - 2 * away.dot(q) * away;
@@ -327,6 +337,10 @@ SymmetryCheck CheckSymmetry(const ViewHull& view, const HullGeometry& g, const H
   Require(std::abs(g.away.norm() - 1) < 1e-6 && std::abs(g.away.dot(g.up)) < 1e-6, "hull prior",
           "HullGeometry::away must be a horizontal unit vector");
   Require(!g.Inverts() || g.height > 0, "hull prior", "the inversion needs the top's height > 0");
+  Require(!g.lying || (g.height > 0 && std::abs(g.axis_dir.norm() - 1) < 1e-6 &&
+                       std::abs(g.axis_dir.dot(g.up)) < 1e-6),
+          "hull prior",
+          "the lying half turn needs the top's height > 0 and a horizontal unit axis");
   const auto& seen = view.seen();
   const size_t stride = std::max<size_t>(1, seen.size() / 4000);  // enough for a share
   int n = 0, in_front = 0, outside = 0;
@@ -456,6 +470,7 @@ Mesh SymmetricHullMesh(const ViewHull& view, const HullGeometry& g, const HullOp
   if (built)
     *built = use_columns               ? BuiltBack::kColumns
              : seen_radius.has_value() ? BuiltBack::kRevolution
+             : g.lying                 ? BuiltBack::kLying
              : g.mirror                ? BuiltBack::kMirror
              : g.invert                ? BuiltBack::kInversion
                                        : BuiltBack::kHalfTurn;

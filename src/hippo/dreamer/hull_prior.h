@@ -41,10 +41,18 @@ struct HullGeometry {
   // [m], for `invert`: the top's height above the plane (the shape prior
   // takes the highest seen point). Nothing above it survives the inversion.
   double height = 0;
-  bool Inverts() const { return invert && !mirror; }
+  // With `lying` (before all of the above): the half turn about the
+  // horizontal line along `axis_dir` (unit, horizontal) through the point
+  // `height`/2 above axis_point. The symmetry of a bottle, a can or a mug
+  // lying on its side: it maps the seen top and front onto the hidden bottom
+  // and back, and keeps a cap or a base at its own end.
+  bool lying = false;
+  Eigen::Vector3d axis_dir = Eigen::Vector3d::UnitX();
+  bool Inverts() const { return invert && !mirror && !lying; }
   // The symmetric image of X (camera frame): axis_point + S (X - axis_point)
   // with S the half turn 2 up upᵀ - I, the mirror I - 2 away awayᵀ, or for
-  // invert -I, raised by `height`.
+  // invert -I, raised by `height`; for `lying`, 2 axis_dir axis_dirᵀ - I
+  // about the raised point.
   Eigen::Vector3d Image(const Eigen::Vector3d& X) const;
 };
 
@@ -61,6 +69,9 @@ enum class HullBack {
   // The same for the hull; the shape prior reads it as "the central
   // inversion" (HullGeometry::invert), for a box.
   kInversion,
+  // The same for the hull; the shape prior reads it as "the half turn about
+  // the horizontal axis" (HullGeometry::lying), for what lies on its side.
+  kLying,
   // (c') the point lies under the observed surface: the solid between what
   // was seen and the support plane. Right for an object seen from above
   // (a banana or scissors lying flat, any box whose top is in view), where
@@ -72,15 +83,15 @@ enum class HullBack {
   // HullOptions::invert_boxes).
   kAuto,
 };
-// "half-turn", "mirror", "inversion", "columns", "auto" (the CLI's and
+// "half-turn", "mirror", "inversion", "lying", "columns", "auto" (the CLI's and
 // options.json's names).
 const char* ToString(HullBack b);
 HullBack HullBackFromString(const std::string& s);  // throws InputError
 
 // The back that was built (result.json's hull_back): the symmetry, or the
 // solid of revolution, or the columns; kNone when no hull was built.
-enum class BuiltBack { kNone, kHalfTurn, kMirror, kInversion, kRevolution, kColumns };
-// "", "half_turn", "mirror", "inversion", "revolution", "columns".
+enum class BuiltBack { kNone, kHalfTurn, kMirror, kInversion, kRevolution, kColumns, kLying };
+// "", "half_turn", "mirror", "inversion", "revolution", "columns", "lying".
 const char* ToString(BuiltBack b);
 BuiltBack BuiltBackFromString(const std::string& s);
 
@@ -140,6 +151,21 @@ struct HullOptions {
   // box's faces parallel where the seen faces stand off square to the plane.
   bool invert_boxes = true;
   double invert_slack = 0.03;
+  // The half turn about a horizontal axis (HullGeometry::lying, for a
+  // bottle, a can or a mug on its side) is tried along the seen footprint's
+  // long side where that side is at least lying_min_aspect times the top's
+  // height, the top at least lying_min_height times the short side (not a
+  // flat object), and the axis at least acos(lying_max_axis_cos) off the line
+  // of sight (seen end-on it bounds nothing behind the near end). It is taken
+  // when it explains the view with at most lying_if_better times the share of
+  // contradicting images of the choice so far, or (lying_tie_aspect > 0,
+  // where the long side is at least that times the height, not over a box's
+  // inversion) with at most 1 % more.
+  double lying_if_better = 0.5;
+  double lying_min_aspect = 1.2;
+  double lying_min_height = 0.4;
+  double lying_max_axis_cos = 0.8;
+  double lying_tie_aspect = 1.4;
   void Check() const;
 };
 

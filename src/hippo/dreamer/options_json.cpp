@@ -31,7 +31,8 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(
     HullOptions, resolution, silhouette_dilate_px, depth_tol_m, rim_extrapolate_px, rim_max_step_m,
     mirror_tol_m, filled_bound_spread_m, occlusion_aware, occluder_gap_m, min_component_fraction,
     max_out_of_round, back, min_columns_kept, axis_push_step_m, axis_push_trigger, axis_push_target,
-    axis_push_max_outside, mirror_if_better, invert_boxes, invert_slack, axis_push_ratio)
+    axis_push_max_outside, mirror_if_better, invert_boxes, invert_slack, axis_push_ratio,
+    lying_if_better, lying_min_aspect, lying_min_height, lying_max_axis_cos, lying_tie_aspect)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(ShapePriorOptions, axis, variant, min_depth_ratio,
                                                 circle_width_tol, circle_rim_slack_m,
                                                 top_span_share, top_flat_tol_m, top_normal_cos,

@@ -202,6 +202,56 @@ double SupportNextToLowest(const RgbdFrame& frame, const MaskImage& silhouette,
   return h[h.size() / 2];
 }
 
+// The half turn about the horizontal axis along the seen footprint's long
+// side (HullGeometry::lying), at half the top's height, its axis pushed back
+// as the other symmetries' are, from two starts: the footprint centre the
+// others use, and the seen footprint's own centre put at least half the
+// height behind the nearest seen point (a round section; the first start is
+// a fitted circle's centre, which a lying bottle's footprint is not). The one
+// the view contradicts less is returned.
+struct LyingTry {
+  HullGeometry g;
+  AxisPush push;
+  double aspect = 0;       // the footprint's long side / the top's height
+  bool ok = false;         // an axis was found (a horizontal one, top > 0)
+  bool plausible = false;  // long, not flat, across the view (HullOptions::lying_*)
+};
+LyingTry TryLying(const ViewHull& view, const HullGeometry& current, const Eigen::Vector3d& centre,
+                  const Rect2& rect, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2, double d,
+                  double top, const std::vector<Eigen::Vector3d>& pts, double max_push,
+                  const HullOptions& o) {
+  LyingTry t;
+  if (!(top > 0) || rect.size.minCoeff() <= 0) return t;
+  const Eigen::Vector3d& up = current.up;
+  const Eigen::Vector2d l =
+      rect.size.x() >= rect.size.y() ? rect.dir : Eigen::Vector2d(-rect.dir.y(), rect.dir.x());
+  const Eigen::Vector3d a = (l.x() * e1 + l.y() * e2).normalized();
+  Eigen::Vector3d away = up.cross(a).normalized();
+  if (away.dot(e1) < 0) away = -away;
+  t.g = current;
+  t.g.mirror = t.g.invert = t.g.revolution = false;
+  t.g.lying = true;
+  t.g.axis_dir = a;
+  t.g.away = away;
+  t.g.height = top;
+  auto wrong = [](const SymmetryCheck& c) { return c.in_front + c.outside; };
+  t.g.axis_point = centre;
+  t.push = PushAxisBack(view, t.g, max_push, o);
+  Eigen::Vector3d c0 = rect.center.x() * e1 + rect.center.y() * e2 - d * up;
+  double front = 1e300;
+  for (const auto& p : pts) front = std::min(front, p.dot(away));
+  c0 += std::max(0.0, front + 0.5 * top - c0.dot(away)) * away;
+  t.g.axis_point = c0;
+  const AxisPush p0 = PushAxisBack(view, t.g, max_push, o);
+  if (wrong(p0.check) < wrong(t.push.check)) t.push = p0;
+  t.ok = true;
+  t.aspect = rect.size.maxCoeff() / top;
+  t.plausible = t.aspect >= o.lying_min_aspect &&
+                top >= o.lying_min_height * rect.size.minCoeff() &&
+                std::abs(a.dot(e1)) <= o.lying_max_axis_cos;
+  return t;
+}
+
 }  // namespace
 
 namespace {
@@ -389,13 +439,28 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
                             wrong(pi.check) <= wrong(push.check) + ho.invert_slack;
       if (ho.back == HullBack::kInversion || explains) g = iv, push = pi;
     }
+    // A lying object (HullOptions::lying_*): the half turn about the
+    // horizontal axis, taken when it explains the view clearly better than
+    // the choice so far, or as well where the footprint is long for its height.
+    if (ho.back == HullBack::kAuto || ho.back == HullBack::kLying) {
+      const LyingTry t =
+          TryLying(view, g, base_centre, rect, e1, e2, d, top, obs.points_, max_push, ho);
+      const bool explains = t.push.check.in_front <= ho.axis_push_trigger &&
+                            t.push.check.outside <= ho.axis_push_max_outside;
+      const bool better = wrong(t.push.check) <= ho.lying_if_better * wrong(push.check);
+      const bool as_well = ho.lying_tie_aspect > 0 && t.aspect >= ho.lying_tie_aspect &&
+                           !g.invert && wrong(t.push.check) <= wrong(push.check) + 0.01;
+      if ((ho.back == HullBack::kLying && t.ok) ||
+          (t.ok && t.plausible && explains && (better || as_well)))
+        g = t.g, push = t.push;
+    }
     g.axis_point = push.axis_point;
     res.axis_push_m = push.push_m;
     res.cam_from_obj.translation() = g.axis_point;
     // A pushed axis is not the centre of the fitted circle: the footprint is
     // not that circle, so no solid of revolution about it; nor after another
     // symmetry was chosen.
-    if (push.push_m > 0 || g.mirror || g.invert) g.revolution = false;
+    if (push.push_m > 0 || g.mirror || g.invert || g.lying) g.revolution = false;
     // The grid holds the seen points, their symmetric images and their feet.
     g.lo = Eigen::Vector3d::Constant(1e300), g.hi = -g.lo;
     for (const auto& p : obs.points_) {
