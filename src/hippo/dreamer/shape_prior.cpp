@@ -206,9 +206,9 @@ double SupportNextToLowest(const RgbdFrame& frame, const MaskImage& silhouette,
 // side (HullGeometry::lying), at half the top's height, its axis pushed back
 // as the other symmetries' are, from two starts: the footprint centre the
 // others use, and the seen footprint's own centre put at least half the
-// height behind the nearest seen point (a round section; the first start is
-// a fitted circle's centre, which a lying bottle's footprint is not). The one
-// the view contradicts less is returned.
+// height behind the nearest seen point (a round section; the first start may
+// be a fitted circle's centre, which a lying bottle's footprint is not). The
+// one the view contradicts less is returned.
 struct LyingTry {
   HullGeometry g;
   AxisPush push;
