@@ -423,8 +423,8 @@ TEST(HullInversion, ShapePriorTakesItForASkewedBox) {
 // 60°. Its symmetry is the half turn about its long, horizontal axis
 // (HullGeometry::lying), which keeps the cap at its own end; the vertical
 // half turn throws the cap onto the base, and the mirror and the inversion
-// that took its place built a wrong back (measured CD 13-27 at five of these
-// six views before the lying half turn, 0.6-3.8 with it).
+// that took its place built a wrong back (measured on this scene: CD 13-27 at
+// five of these six views before the lying half turn, 0.6-3.8 with it).
 TEST(HullLying, ShapePriorTakesItForALyingBottle) {
   HIPPO_REQUIRE_SHARED("ycb_textured/006_mustard_bottle");
   Mesh model = ReadMesh(test::SharedData() /
@@ -439,8 +439,7 @@ TEST(HullLying, ShapePriorTakesItForALyingBottle) {
   const auto dir = test::TempDir("hull_lying_mustard") / "scene";
   if (!std::filesystem::exists(dir / "scene_gt.json")) SynthesizeScene(model, so, dir);
   DreamerOptions without;
-  without.prior.hull.lying_if_better = 0;
-  without.prior.hull.lying_tie_aspect = 0;
+  without.prior.hull.lying_min_aspect = 1e9;  // never plausible: off
   int lying = 0, better = 0;
   for (int k = 0; k < 6; ++k) {
     const SceneFrame s = test::LoadSceneFrame(dir, model, k);
@@ -478,11 +477,22 @@ TEST(HullLying, ShapePriorTakesItForALyingBottle) {
   EXPECT_NEAR(S.determinant(), 1.0, 1e-12);
   EXPECT_NEAR((S * g.axis_dir - g.axis_dir).norm(), 0.0, 1e-12);
   EXPECT_NEAR((S * g.up + g.up).norm(), 0.0, 1e-12);
-  const Eigen::Vector3d X = g.axis_point + 0.01 * g.up + 0.02 * g.away;
-  EXPECT_NEAR(g.up.dot(g.Image(X) - g.axis_point), 0.05, 1e-12);
+  const Eigen::Vector3d X = g.axis_point + 0.01 * g.up + 0.02 * g.away + 0.03 * g.axis_dir;
+  EXPECT_NEAR(
+      (g.Image(X) - (g.axis_point + 0.05 * g.up - 0.02 * g.away + 0.03 * g.axis_dir)).norm(), 0.0,
+      1e-12);
   HullOptions o;
   o.lying_if_better = 1.5;
   EXPECT_THROW(o.Check(), InputError);
+  EXPECT_EQ(HullBackFromString("lying"), HullBack::kLying);
+  EXPECT_STREQ(ToString(BuiltBack::kLying), "lying");
+  // A lying half turn without a height is refused, not built.
+  const SceneFrame& b = Bottle();
+  HullGeometry flat = TrueGeometry(b);
+  flat.lying = true;
+  flat.axis_dir = flat.up.unitOrthogonal();
+  const ViewHull view(b.frame, b.mask, b.mask, flat, HullOptions());
+  EXPECT_THROW(CheckSymmetry(view, flat, HullOptions()), InputError);
 }
 
 TEST(HullAxis, BadPushOptionsThrow) {

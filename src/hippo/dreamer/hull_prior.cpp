@@ -407,6 +407,10 @@ Mesh SymmetricHullMesh(const ViewHull& view, const HullGeometry& g, const HullOp
                        BuiltBack* built) {
   o.Check();
   Require(!g.Inverts() || g.height > 0, "hull prior", "the inversion needs the top's height > 0");
+  Require(!g.lying || (g.height > 0 && std::abs(g.axis_dir.norm() - 1) < 1e-6 &&
+                       std::abs(g.axis_dir.dot(g.up)) < 1e-6),
+          "hull prior",
+          "the lying half turn needs the top's height > 0 and a horizontal unit axis");
   const double side = (g.hi - g.lo).maxCoeff();
   const int res = o.resolution;
   const double voxel = side / (res - 4);

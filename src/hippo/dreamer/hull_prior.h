@@ -4,7 +4,8 @@
 // i.e. not in observed free space), (b) above the support plane, and (c) the
 // same after a half turn about the vertical axis through the footprint
 // centre (or after the mirror through the vertical plane facing the camera,
-// or the central inversion of a box), or (c') under the observed surface
+// the central inversion of a box, or the half turn about a horizontal axis
+// for what lies on its side), or (c') under the observed surface
 // (HullBack). Expressed as a
 // signed-distance-like field on a grid (max of the constraints' signed
 // distances = their intersection) and meshed by marching cubes, so it is
@@ -38,8 +39,8 @@ struct HullGeometry {
   // onto the opposite one, parallel, also where the seen faces are not
   // quite square to the plane (the half turn tilts the back the other way).
   bool invert = false;
-  // [m], for `invert`: the top's height above the plane (the shape prior
-  // takes the highest seen point). Nothing above it survives the inversion.
+  // [m], for `invert` and `lying`: the top's height above the plane (the
+  // shape prior takes the highest seen point). Nothing above it survives.
   double height = 0;
   // With `lying` (before all of the above): the half turn about the
   // horizontal line along `axis_dir` (unit, horizontal) through the point
@@ -59,7 +60,8 @@ struct HullGeometry {
 // What the hull takes the unseen back to be.
 enum class HullBack {
   // (c) as above: the symmetric image of a point (HullGeometry::Image: the
-  // half turn, the mirror or the inversion) must pass (a) and (b) too (or, with
+  // half turn, the mirror, the inversion or the lying half turn) must pass (a)
+  // and (b) too (or, with
   // HullGeometry::revolution, the point lies within the seen radius of the
   // axis at its height). Builds the back of what stands upright: boxes,
   // cans, bottles. The shape prior reads it as "the half turn".
@@ -80,7 +82,7 @@ enum class HullBack {
   // kHalfTurn when its hull keeps at least min_columns_kept of the kColumns
   // hull (the symmetry agrees with what was seen), else kColumns. The shape
   // prior chooses the symmetry from the view (HullOptions::mirror_if_better,
-  // HullOptions::invert_boxes).
+  // HullOptions::invert_boxes, HullOptions::lying_*).
   kAuto,
 };
 // "half-turn", "mirror", "inversion", "lying", "columns", "auto" (the CLI's and
@@ -157,10 +159,12 @@ struct HullOptions {
   // height, the top at least lying_min_height times the short side (not a
   // flat object), and the axis at least acos(lying_max_axis_cos) off the line
   // of sight (seen end-on it bounds nothing behind the near end). It is taken
-  // when it explains the view with at most lying_if_better times the share of
-  // contradicting images of the choice so far, or (lying_tie_aspect > 0,
+  // when it explains the view (axis_push_trigger, axis_push_max_outside) and
+  // its share of contradicting images is at most lying_if_better times that
+  // of the choice so far (which must have some), or (lying_tie_aspect > 0,
   // where the long side is at least that times the height, not over a box's
-  // inversion) with at most 1 % more.
+  // inversion) at most one percentage point more. Forced (HullBack::kLying),
+  // it is built whatever the view.
   double lying_if_better = 0.5;
   double lying_min_aspect = 1.2;
   double lying_min_height = 0.4;

@@ -173,8 +173,9 @@ double TopFarEdge(const Intrinsics& K, const MaskImage& silhouette, const Eigen:
 
 // The height above the plane up·x + d = 0 of what is seen just outside the
 // silhouette next to the object's lowest seen points (within 5 mm of
-// `lowest`): the median over the pixels within 8 px outside the silhouette
-// of those points' pixels [m]. A support under the object (another object)
+// `lowest`): the median over the pixels outside the silhouette within 12 px
+// of those points' pixels [m] (the points come from the eroded mask, a few
+// px inside the silhouette). A support under the object (another object)
 // is seen there at about `lowest`; the plane itself (an object bulging over
 // its base) at about 0. Returns +inf where nothing was measured there: no
 // evidence against the lowest point.
@@ -182,7 +183,7 @@ double SupportNextToLowest(const RgbdFrame& frame, const MaskImage& silhouette,
                            const std::vector<Eigen::Vector3d>& pts, const Eigen::Vector3d& up,
                            double d, double lowest) {
   const Intrinsics& K = frame.camera;
-  const int reach = 8;
+  const int reach = 12;
   MaskImage near(K.width, K.height, 1, 0);
   for (const auto& p : pts) {
     if (up.dot(p) + d > lowest + 0.005 || p.z() <= 0) continue;
@@ -447,7 +448,10 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
           TryLying(view, g, base_centre, rect, e1, e2, d, top, obs.points_, max_push, ho);
       const bool explains = t.push.check.in_front <= ho.axis_push_trigger &&
                             t.push.check.outside <= ho.axis_push_max_outside;
-      const bool better = wrong(t.push.check) <= ho.lying_if_better * wrong(push.check);
+      // "Better" needs something wrong with the choice so far: at a tie at 0
+      // (a box's inversion that explains all) the choice stays.
+      const bool better =
+          wrong(push.check) > 0 && wrong(t.push.check) <= ho.lying_if_better * wrong(push.check);
       const bool as_well = ho.lying_tie_aspect > 0 && t.aspect >= ho.lying_tie_aspect &&
                            !g.invert && wrong(t.push.check) <= wrong(push.check) + 0.01;
       if ((ho.back == HullBack::kLying && t.ok) ||
