@@ -40,6 +40,18 @@ const SceneFrame& Bottle() {
   return s;
 }
 
+// Dreams `s` with `o`; a mesh is expected. The result and its CD x1e3.
+struct DreamCd {
+  DreamerResult r;
+  double cd = 1e9;
+};
+DreamCd DreamWithCd(const SceneFrame& s, const DreamerOptions& o) {
+  DreamCd d{Dream(s.frame, s.mask, o)};
+  EXPECT_EQ(d.r.status, DreamStatus::kOk) << d.r.message;
+  if (d.r.ok()) d.cd = test::ChamferX1e3(d.r.mesh, d.r.cam_from_obj, s);
+  return d;
+}
+
 // Horizontal, away from the camera (as the shape prior pushes).
 Eigen::Vector3d Away(const HullGeometry& g) {
   return (Eigen::Vector3d::UnitZ() - g.up * g.up.z()).normalized();
@@ -391,12 +403,9 @@ TEST(HullInversion, ShapePriorTakesItForASkewedBox) {
   }();
   DreamerOptions half;
   half.prior.hull.back = HullBack::kHalfTurn;
-  const DreamerResult r = Dream(s.frame, s.mask, DreamerOptions()),
-                      rh = Dream(s.frame, s.mask, half);
-  ASSERT_EQ(r.status, DreamStatus::kOk) << r.message;
-  ASSERT_EQ(rh.status, DreamStatus::kOk) << rh.message;
-  const double cd = test::ChamferX1e3(r.mesh, r.cam_from_obj, s),
-               cd_half = test::ChamferX1e3(rh.mesh, rh.cam_from_obj, s);
+  const DreamCd d = DreamWithCd(s, DreamerOptions()), dh = DreamWithCd(s, half);
+  const DreamerResult& r = d.r;
+  const double cd = d.cd, cd_half = dh.cd;
   std::cout << "[ measured ] skewed box frame 0: CD x1e3 " << cd << " (" << ToString(r.hull_back)
             << "), " << cd_half << " with the half turn\n";
   EXPECT_STREQ(ToString(r.hull_back), "inversion");
@@ -443,12 +452,9 @@ TEST(HullLying, ShapePriorTakesItForALyingBottle) {
   int lying = 0, better = 0;
   for (int k = 0; k < 6; ++k) {
     const SceneFrame s = test::LoadSceneFrame(dir, model, k);
-    const DreamerResult r = Dream(s.frame, s.mask, DreamerOptions()),
-                        r0 = Dream(s.frame, s.mask, without);
-    ASSERT_EQ(r.status, DreamStatus::kOk) << r.message;
-    ASSERT_EQ(r0.status, DreamStatus::kOk) << r0.message;
-    const double cd = test::ChamferX1e3(r.mesh, r.cam_from_obj, s),
-                 cd0 = test::ChamferX1e3(r0.mesh, r0.cam_from_obj, s);
+    const DreamCd d = DreamWithCd(s, DreamerOptions()), d0 = DreamWithCd(s, without);
+    const DreamerResult &r = d.r, &r0 = d0.r;
+    const double cd = d.cd, cd0 = d0.cd;
     std::cout << "[ measured ] mustard lying, view " << k << ": CD x1e3 " << cd << " ("
               << ToString(r.hull_back) << "), " << cd0 << " without the lying half turn ("
               << ToString(r0.hull_back) << ")\n";
