@@ -333,14 +333,22 @@ double ViewHull::Distance(const Eigen::Vector3d& X, double depth_tol, Eigen::Vec
   return std::max(s, -(up_.dot(X) + d_));
 }
 
-SymmetryCheck CheckSymmetry(const ViewHull& view, const HullGeometry& g, const HullOptions& o) {
-  Require(std::abs(g.away.norm() - 1) < 1e-6 && std::abs(g.away.dot(g.up)) < 1e-6, "hull prior",
-          "HullGeometry::away must be a horizontal unit vector");
+namespace {
+// The symmetries that need the top's height (the inversion, the lying half
+// turn) have one, and the lying one a horizontal unit axis.
+void RequireHeights(const HullGeometry& g) {
   Require(!g.Inverts() || g.height > 0, "hull prior", "the inversion needs the top's height > 0");
   Require(!g.lying || (g.height > 0 && std::abs(g.axis_dir.norm() - 1) < 1e-6 &&
                        std::abs(g.axis_dir.dot(g.up)) < 1e-6),
           "hull prior",
           "the lying half turn needs the top's height > 0 and a horizontal unit axis");
+}
+}  // namespace
+
+SymmetryCheck CheckSymmetry(const ViewHull& view, const HullGeometry& g, const HullOptions& o) {
+  Require(std::abs(g.away.norm() - 1) < 1e-6 && std::abs(g.away.dot(g.up)) < 1e-6, "hull prior",
+          "HullGeometry::away must be a horizontal unit vector");
+  RequireHeights(g);
   const auto& seen = view.seen();
   const size_t stride = std::max<size_t>(1, seen.size() / 4000);  // enough for a share
   int n = 0, in_front = 0, outside = 0;
@@ -406,11 +414,7 @@ AxisPush PushAxisBack(const ViewHull& view, const HullGeometry& g, double max_pu
 Mesh SymmetricHullMesh(const ViewHull& view, const HullGeometry& g, const HullOptions& o,
                        BuiltBack* built) {
   o.Check();
-  Require(!g.Inverts() || g.height > 0, "hull prior", "the inversion needs the top's height > 0");
-  Require(!g.lying || (g.height > 0 && std::abs(g.axis_dir.norm() - 1) < 1e-6 &&
-                       std::abs(g.axis_dir.dot(g.up)) < 1e-6),
-          "hull prior",
-          "the lying half turn needs the top's height > 0 and a horizontal unit axis");
+  RequireHeights(g);
   const double side = (g.hi - g.lo).maxCoeff();
   const int res = o.resolution;
   const double voxel = side / (res - 4);

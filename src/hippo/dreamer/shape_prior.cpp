@@ -203,6 +203,16 @@ double SupportNextToLowest(const RgbdFrame& frame, const MaskImage& silhouette,
   return h[h.size() / 2];
 }
 
+// The share of the seen points whose symmetric images contradict the view.
+double Wrong(const SymmetryCheck& c) { return c.in_front + c.outside; }
+
+// A symmetry explains the view when few of its images land in front of what
+// was seen and not many off the silhouette (HullOptions::axis_push_trigger,
+// axis_push_max_outside).
+bool Explains(const SymmetryCheck& c, const HullOptions& o) {
+  return c.in_front <= o.axis_push_trigger && c.outside <= o.axis_push_max_outside;
+}
+
 // The half turn about the horizontal axis along the seen footprint's long
 // side (HullGeometry::lying), at half the top's height, its axis pushed back
 // as the other symmetries' are, from two starts: the footprint centre the
@@ -235,7 +245,6 @@ LyingTry TryLying(const ViewHull& view, const HullGeometry& current, const Eigen
   t.g.axis_dir = a;
   t.g.away = away;
   t.g.height = top;
-  auto wrong = [](const SymmetryCheck& c) { return c.in_front + c.outside; };
   t.g.axis_point = centre;
   t.push = PushAxisBack(view, t.g, max_push, o);
   Eigen::Vector3d c0 = rect.center.x() * e1 + rect.center.y() * e2 - d * up;
@@ -244,7 +253,7 @@ LyingTry TryLying(const ViewHull& view, const HullGeometry& current, const Eigen
   c0 += std::max(0.0, front + 0.5 * top - c0.dot(away)) * away;
   t.g.axis_point = c0;
   const AxisPush p0 = PushAxisBack(view, t.g, max_push, o);
-  if (wrong(p0.check) < wrong(t.push.check)) t.push = p0;
+  if (Wrong(p0.check) < Wrong(t.push.check)) t.push = p0;
   t.ok = true;
   t.aspect = rect.size.maxCoeff() / top;
   t.plausible = t.aspect >= o.lying_min_aspect &&
@@ -416,14 +425,12 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
     // silhouette (a jug seen side-on: the handle's image lands beyond the
     // spout). Then the mirror is tried, and kept if it explains the view
     // clearly better (HullOptions::mirror_if_better).
-    const bool half_turn_fails =
-        push.check.in_front > ho.axis_push_trigger || push.check.outside > ho.axis_push_max_outside;
-    auto wrong = [](const SymmetryCheck& c) { return c.in_front + c.outside; };
+    const bool half_turn_fails = !Explains(push.check, ho);
     if (ho.back == HullBack::kAuto && half_turn_fails) {
       HullGeometry m = g;
       m.mirror = true;
       const AxisPush pm = PushAxisBack(view, m, max_push, ho);
-      if (wrong(pm.check) <= ho.mirror_if_better * wrong(push.check)) g.mirror = true, push = pm;
+      if (Wrong(pm.check) <= ho.mirror_if_better * Wrong(push.check)) g.mirror = true, push = pm;
     }
     // A box takes the central inversion when it explains the view as the
     // half turn must (HullOptions::invert_boxes): it maps each seen face
@@ -435,9 +442,8 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
       iv.invert = true;
       iv.height = top;
       const AxisPush pi = PushAxisBack(view, iv, max_push, ho);
-      const bool explains = pi.check.in_front <= ho.axis_push_trigger &&
-                            pi.check.outside <= ho.axis_push_max_outside &&
-                            wrong(pi.check) <= wrong(push.check) + ho.invert_slack;
+      const bool explains =
+          Explains(pi.check, ho) && Wrong(pi.check) <= Wrong(push.check) + ho.invert_slack;
       if (ho.back == HullBack::kInversion || explains) g = iv, push = pi;
     }
     // A lying object (HullOptions::lying_*): the half turn about the
@@ -446,16 +452,14 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
     if (ho.back == HullBack::kAuto || ho.back == HullBack::kLying) {
       const LyingTry t =
           TryLying(view, g, base_centre, rect, e1, e2, d, top, obs.points_, max_push, ho);
-      const bool explains = t.push.check.in_front <= ho.axis_push_trigger &&
-                            t.push.check.outside <= ho.axis_push_max_outside;
       // "Better" needs something wrong with the choice so far: at a tie at 0
       // (a box's inversion that explains all) the choice stays.
       const bool better =
-          wrong(push.check) > 0 && wrong(t.push.check) <= ho.lying_if_better * wrong(push.check);
+          Wrong(push.check) > 0 && Wrong(t.push.check) <= ho.lying_if_better * Wrong(push.check);
       const bool as_well = ho.lying_tie_aspect > 0 && t.aspect >= ho.lying_tie_aspect &&
-                           !g.invert && wrong(t.push.check) <= wrong(push.check) + 0.01;
+                           !g.invert && Wrong(t.push.check) <= Wrong(push.check) + 0.01;
       if ((ho.back == HullBack::kLying && t.ok) ||
-          (t.ok && t.plausible && explains && (better || as_well)))
+          (t.ok && t.plausible && Explains(t.push.check, ho) && (better || as_well)))
         g = t.g, push = t.push;
     }
     g.axis_point = push.axis_point;
