@@ -135,7 +135,9 @@ void BindPipeline(py::module_& m) {
       .def_readonly("new_surface_share", &FrameResult::new_surface_share)
       .def_readonly("color_residual", &FrameResult::color_residual)
       .def_readonly("surface_keyframe", &FrameResult::surface_keyframe)
-      .def_readonly("ambiguous", &FrameResult::ambiguous);
+      .def_readonly("ambiguous", &FrameResult::ambiguous)
+      .def_readonly("spin_checked", &FrameResult::spin_checked)
+      .def_readonly("spin_turn_deg", &FrameResult::spin_turn_deg);
   py::class_<MeshVersion>(m, "MeshVersion")
       .def_readonly("version", &MeshVersion::version)
       .def_readonly("newest_keyframe", &MeshVersion::newest_keyframe)

@@ -47,6 +47,18 @@ void BindTrack(py::module_& m) {
       .def_readwrite("keep", &RegisterOptions::keep)
       .def_readwrite("fine_iterations", &RegisterOptions::fine_iterations)
       .def_readwrite("silhouette_rotates", &RegisterOptions::silhouette_rotates);
+  py::class_<SpinCheckOptions>(m, "SpinCheckOptions")
+      .def(py::init<>())
+      .def_readwrite("drop", &SpinCheckOptions::drop)
+      .def_readwrite("margin", &SpinCheckOptions::margin)
+      .def_readwrite("ncc_margin", &SpinCheckOptions::ncc_margin)
+      .def_readwrite("ncc_floor_share", &SpinCheckOptions::ncc_floor_share)
+      .def_readwrite("gap_frames", &SpinCheckOptions::gap_frames)
+      .def_readwrite("angles_deg", &SpinCheckOptions::angles_deg)
+      .def_readwrite("distinct_deg", &SpinCheckOptions::distinct_deg)
+      .def_readwrite("tie", &SpinCheckOptions::tie)
+      .def("check", &SpinCheckOptions::Check);
+
   py::class_<TrackerOptions>(m, "TrackerOptions")
       .def(py::init<>())
       .def_readwrite("refine", &TrackerOptions::refine)
@@ -56,6 +68,7 @@ void BindTrack(py::module_& m) {
       .def_readwrite("bad_frames_to_lose", &TrackerOptions::bad_frames_to_lose)
       .def_readwrite("reregister_when_lost", &TrackerOptions::reregister_when_lost)
       .def_readwrite("velocity_gain", &TrackerOptions::velocity_gain)
+      .def_readwrite("spin", &TrackerOptions::spin)
       .def_readwrite("threads", &TrackerOptions::threads)
       .def_readwrite("reg", &TrackerOptions::reg);
 

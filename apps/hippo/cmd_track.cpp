@@ -26,6 +26,11 @@ void AddTrackerFlags(CLI::App* cmd, TrackerOptions* o) {
   cmd->add_option("--velocity-gain", o->velocity_gain,
                   "share of the last frame-to-frame motion each frame starts from (0: off)")
       ->capture_default_str();
+  cmd->add_option(
+         "--spin-check-drop", o->spin.drop,
+         "try turns about the object's up axis when a frame's score falls this share below the "
+         "recent ones (0: off)")
+      ->capture_default_str();
 }
 
 void AddTrackOnly(CLI::App& app) {
@@ -111,6 +116,7 @@ void AddTrackOnly(CLI::App& app) {
                    {"fine_rotation_step_deg", a->o.tracker.refine.fine_rotation_step_deg},
                    {"rotation_damping", a->o.tracker.refine.rotation_damping},
                    {"velocity_gain", a->o.tracker.velocity_gain},
+                   {"spin_check_drop", a->o.tracker.spin.drop},
                    {"relative_scores", a->o.tracker.relative_scores},
                    {"threads", a->o.tracker.threads},
                    {"gt_mask", a->o.use_gt_mask},

@@ -197,6 +197,20 @@ def test_every_hull_option_reaches_the_dreamer():
         o.patched('{"prior": {"hul": {}}}')
 
 
+def test_spin_check_options_reach_the_pipeline():
+    import json
+    o = hippo.PipelineOptions()
+    assert o.tracker.spin.gap_frames == 2 and max(abs(a) for a in o.tracker.spin.angles_deg) == 90
+    o.tracker.spin.drop = 0.1
+    o.tracker.spin.angles_deg = [-20.0, 20.0]
+    j = json.loads(o.to_json())["tracker"]["spin_check"]
+    assert j["drop"] == 0.1 and j["angles_deg"] == [-20.0, 20.0]
+    bad = hippo.SpinCheckOptions()
+    bad.angles_deg = [0.0]
+    with pytest.raises(ValueError, match="angles_deg"):
+        bad.check()
+
+
 def test_scene_layouts_and_live_example(scene, tmp_path):
     """hippo.Scene reads a converted FoundationPose folder like the BOP one; the live-camera
     example streams a pose line per frame from it; the examples answer --help."""

@@ -48,6 +48,13 @@ nlohmann::json PipelineOptions::ToJson() const {
         {"bad_frames_to_lose", tracker.bad_frames_to_lose},
         {"reregister_when_lost", tracker.reregister_when_lost},
         {"velocity_gain", tracker.velocity_gain},
+        {"spin_check",
+         {{"drop", tracker.spin.drop},
+          {"margin", tracker.spin.margin},
+          {"ncc_margin", tracker.spin.ncc_margin},
+          {"ncc_floor_share", tracker.spin.ncc_floor_share},
+          {"gap_frames", tracker.spin.gap_frames},
+          {"angles_deg", tracker.spin.angles_deg}}},
         {"threads", tracker.threads}}},
       {"viewpoints", {{"count", viewpoints.count}, {"tolerance_deg", viewpoints.tolerance_deg}}},
       {"update",
@@ -223,6 +230,8 @@ FrameResult Pipeline::TrackOnly(const RgbdFrame& frame, const MaskImage* mask) {
   out.message = tr.message;
   out.fit = tr.fit;
   out.ambiguous = tr.ambiguous;
+  out.spin_checked = tr.spin_checked;
+  out.spin_turn_deg = tr.spin_turn_deg;
   out.mesh_version = versions_.back().version;
   return out;
 }

@@ -73,7 +73,9 @@ struct FrameResult {
   double new_surface_share = -1;  // share of the seen vertices no keyframe measured (-1: not fused)
   double color_residual = -1;   // mean |observed − fused| intensity on confident vertices (-1: none)
   bool surface_keyframe = false;  // the keyframe came from new_surface_share, not the sphere
-  bool ambiguous = false;       // TrackResult::ambiguous (a re-registration among tied answers)
+  bool ambiguous = false;     // TrackResult::ambiguous (tied answers: re-registration, spin check)
+  bool spin_checked = false;  // TrackResult::spin_checked
+  double spin_turn_deg = 0;   // TrackResult::spin_turn_deg (0: the tracked pose stayed)
 };
 
 // One mesh the tracker used, and how it came about.

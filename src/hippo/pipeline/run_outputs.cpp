@@ -54,14 +54,33 @@ nlohmann::json WriteRunOutputs(const std::filesystem::path& dir, const Scene& sc
   std::vector<double> track_ms, wait_ms, with_fusion_ms;
   int keyframes = 0, lost = 0, tracked = 0, surface_keyframes = 0;
   for (const auto& f : run.frames) {
-    frames.push_back({{"im_id", f.im_id}, {"status", f.StatusName()}, {"message", f.message}, {"score", f.result.score},
-                      {"track_ms", f.result.track_ms}, {"threads", f.result.threads}, {"wait_ms", f.result.wait_ms}, {"waited", f.result.waited}, {"load_ms", f.load_ms}, {"rss_mib", f.rss_mib}, {"open_files", f.open_files}, {"threads_in_process", f.process_threads},
-                      {"mask_ms", f.mask_ms}, {"mask_px", f.mask_px}, {"keyframe", f.result.keyframe},
-                      {"viewpoint", f.result.viewpoint}, {"mesh_version", f.result.mesh_version},
-                      {"surface_keyframe", f.result.surface_keyframe}, {"fuse_ms", f.result.fuse_ms},
-                      {"new_surface_share", f.result.new_surface_share}, {"color_residual", f.result.color_residual},
-                      {"ambiguous", f.result.ambiguous}, {"depth_inlier", f.result.fit.depth_inlier},
-                      {"color_ncc", f.result.fit.color_ncc}, {"mask_iou", f.result.fit.mask_iou}});
+    frames.push_back({{"im_id", f.im_id},
+                      {"status", f.StatusName()},
+                      {"message", f.message},
+                      {"score", f.result.score},
+                      {"track_ms", f.result.track_ms},
+                      {"threads", f.result.threads},
+                      {"wait_ms", f.result.wait_ms},
+                      {"waited", f.result.waited},
+                      {"load_ms", f.load_ms},
+                      {"rss_mib", f.rss_mib},
+                      {"open_files", f.open_files},
+                      {"threads_in_process", f.process_threads},
+                      {"mask_ms", f.mask_ms},
+                      {"mask_px", f.mask_px},
+                      {"keyframe", f.result.keyframe},
+                      {"viewpoint", f.result.viewpoint},
+                      {"mesh_version", f.result.mesh_version},
+                      {"surface_keyframe", f.result.surface_keyframe},
+                      {"fuse_ms", f.result.fuse_ms},
+                      {"new_surface_share", f.result.new_surface_share},
+                      {"color_residual", f.result.color_residual},
+                      {"ambiguous", f.result.ambiguous},
+                      {"spin_checked", f.result.spin_checked},
+                      {"spin_turn_deg", f.result.spin_turn_deg},
+                      {"depth_inlier", f.result.fit.depth_inlier},
+                      {"color_ncc", f.result.fit.color_ncc},
+                      {"mask_iou", f.result.fit.mask_iou}});
     if (!f.started) continue;
     track_ms.push_back(f.result.track_ms);
     wait_ms.push_back(f.result.wait_ms);

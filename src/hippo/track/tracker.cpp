@@ -51,6 +51,7 @@ HIPPO_ENUM_NAMES(TrackStatus, "track status", {TrackStatus::kTracking, "tracking
 void TrackerOptions::Check() const {
   refine.Check();
   reg.Check();
+  spin.Check();
   Require(lost_score >= 0 && recover_score >= lost_score && recover_score <= 1, "tracker",
           "need 0 <= lost_score <= recover_score <= 1");
   Require(bad_frames_to_lose >= 1, "tracker", "bad_frames_to_lose must be >= 1");
@@ -73,6 +74,8 @@ void Tracker::Reset(const Eigen::Isometry3d& cam_from_obj) {
   status_ = TrackStatus::kTracking;
   bad_ = 0;
   first_score_ = -1;
+  recent_score_ = recent_ncc_ = -1;
+  since_spin_check_ = options_.spin.gap_frames;
 }
 
 RegisterResult Tracker::Start(const RgbdFrame& frame, const MaskImage& mask) {
@@ -85,6 +88,8 @@ RegisterResult Tracker::Start(const RgbdFrame& frame, const MaskImage& mask) {
         r.fit.score >= options_.recover_score ? TrackStatus::kTracking : TrackStatus::kUncertain;
     bad_ = 0;
     first_score_ = 1.0;  // a registered pose is not known to be right: absolute scores
+    recent_score_ = recent_ncc_ = -1;
+    since_spin_check_ = options_.spin.gap_frames;
   }
   return r;
 }
@@ -135,6 +140,10 @@ TrackResult Tracker::TrackFrame(const RgbdFrame& frame, const MaskImage* mask) {
     pending_new_geometry_ = false;
   }
   TrackResult out;
+  // A new mesh fits at its own level (its colours, its back): the spin
+  // check's reference starts again with it, and the check waits until the
+  // fused colours have been handed to it.
+  if (swapped) recent_score_ = -1, since_spin_check_ = 0;
   if (status_ == TrackStatus::kLost && options_.reregister_when_lost && mask &&
       CountMask(*mask) > 30) {
     // Lost: start again from the segmenter's mask, the last good pose
@@ -175,6 +184,26 @@ TrackResult Tracker::TrackFrame(const RgbdFrame& frame, const MaskImage* mask) {
   // Keep the old pose when the refinement had nothing to work with.
   const bool updated = r.has_pose() && r.cam_from_obj.matrix().allFinite();
   if (updated) pose_ = Orthonormalized(r.cam_from_obj);
+  // The spin check (track/spin_check.h): a fit that drops below the recent
+  // ones while the shape still fits is how a slipped turn about the up axis
+  // shows; the refined turns decide.
+  bool turned = false;
+  ++since_spin_check_;
+  const SpinCheckOptions& sc = options_.spin;
+  if (updated && !swapped && sc.drop > 0 && recent_score_ > 0 &&
+      since_spin_check_ >= sc.gap_frames && out.score < (1 - sc.drop) * recent_score_) {
+    since_spin_check_ = 0;
+    const SpinCheckResult c = CheckSpin(*refiner_, frame, mask, pose_, sc, recent_ncc_);
+    out.spin_checked = true;
+    out.ambiguous = out.ambiguous || c.ambiguous;
+    if (c.turned) {
+      turned = true;
+      pose_ = Orthonormalized(c.cam_from_obj);
+      out.fit = c.fit;
+      out.score = c.fit.score;
+      out.spin_turn_deg = c.turn_deg;
+    }
+  }
   out.cam_from_obj = pose_;
   // The motion is trusted only between two well-fitting frames on the same
   // mesh (a new mesh moves the refined pose by its own difference).
@@ -182,7 +211,8 @@ TrackResult Tracker::TrackFrame(const RgbdFrame& frame, const MaskImage* mask) {
   // known pose, so its score is what this mesh reaches when the pose is right
   // (no pose on that frame: the absolute scores).
   if (first_score_ < 0) first_score_ = updated ? out.score : 1.0;
-  const bool good = updated && out.score >= Recover() && !swapped;
+  // A turn the spin check took is a correction, not a motion.
+  const bool good = updated && out.score >= Recover() && !swapped && !turned;
   if (good && status_ == TrackStatus::kTracking && has_velocity_) {
     // How far each guess was from where the object turned out to be.
     const double a = kPredictionErrorDecay;
@@ -197,6 +227,11 @@ TrackResult Tracker::TrackFrame(const RgbdFrame& frame, const MaskImage* mask) {
     bad_ = 0;
     status_ = TrackStatus::kTracking;
     last_good_ = pose_;
+    // About 3 frames of memory: a slipped turn lowers the score over a few.
+    recent_score_ = recent_score_ < 0 ? out.score : 0.7 * recent_score_ + 0.3 * out.score;
+    // What a right pose has looked like lately: a decaying maximum, which a
+    // few poorly fitting frames (a swap's stale colours) do not pull down.
+    recent_ncc_ = std::max(out.fit.color_ncc, kNccDecay * recent_ncc_);
   } else if (out.score < Lost()) {
     if (++bad_ >= options_.bad_frames_to_lose)
       status_ = TrackStatus::kLost;

@@ -9,6 +9,7 @@
 
 #include "hippo/track/refiner.h"
 #include "hippo/track/register.h"
+#include "hippo/track/spin_check.h"
 #include "hippo/util/adaptive_team.h"
 
 namespace hippo {
@@ -51,6 +52,9 @@ struct TrackerOptions {
   // n > 0 always uses n. The poses are the same either way.
   int threads = 0;
   RegisterOptions reg;
+  // The turn about the object's up axis tried when a frame's fit drops
+  // (track/spin_check.h); spin.drop = 0 turns it off.
+  SpinCheckOptions spin;
   void Check() const;
 };
 
@@ -64,6 +68,10 @@ struct TrackResult {
   // turn, a box's flip; RegisterOptions::tie_share) and kept the one nearest
   // to the last good pose.
   bool ambiguous = false;
+  // The spin check ran on this frame (TrackerOptions::spin), and the turn it
+  // took [deg] (0: the tracked pose stayed).
+  bool spin_checked = false;
+  double spin_turn_deg = 0;
 };
 
 class Tracker {
@@ -117,6 +125,12 @@ class Tracker {
   double moving_error_ = 0, still_error_ = 0;  // decaying means [m]
   TrackStatus status_ = TrackStatus::kLost;
   int bad_ = 0;
+  // Decaying mean of the recent tracking frames' scores (-1: none yet;
+  // restarted at a mesh swap) and the frames since the last spin check.
+  double recent_score_ = -1;
+  double recent_ncc_ = -1;  // the colour NCC's decaying maximum, kept across mesh swaps
+  static constexpr double kNccDecay = 0.95;  // a share a frame
+  int since_spin_check_ = 0;
 };
 
 }  // namespace hippo

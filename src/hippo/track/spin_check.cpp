@@ -1,0 +1,74 @@
+#include "hippo/track/spin_check.h"
+
+#include <cmath>
+
+#include "hippo/util/error.h"
+
+namespace hippo {
+
+void SpinCheckOptions::Check() const {
+  Require(drop >= 0 && drop < 1, "spin check", "drop must be in [0, 1)");
+  Require(margin >= 0 && ncc_margin >= 0 && tie >= 0, "spin check",
+          "margin, ncc_margin and tie must be >= 0");
+  Require(ncc_floor_share >= 0 && ncc_floor_share <= 1, "spin check",
+          "ncc_floor_share must be in [0, 1]");
+  Require(gap_frames >= 1, "spin check", "gap_frames must be >= 1");
+  Require(distinct_deg > 0 && distinct_deg <= 180, "spin check",
+          "distinct_deg must be in (0, 180]");
+  for (double a : angles_deg)
+    Require(std::isfinite(a) && std::abs(a) <= 180 && a != 0, "spin check",
+            "angles_deg must be finite, non-zero and within [-180, 180]");
+}
+
+SpinCheckResult CheckSpin(const Refiner& refiner, const RgbdFrame& frame, const MaskImage* mask,
+                          const Eigen::Isometry3d& tracked, const SpinCheckOptions& o,
+                          double recent_ncc) {
+  SpinCheckResult out;
+  out.cam_from_obj = tracked;
+  const RefineResult base = refiner.Refine(frame, tracked, mask);
+  ++out.hypotheses;
+  if (!base.has_pose()) return out;
+  out.tracked_score = base.fit.score;
+  out.fit = base.fit;
+  // About the object's z axis through its centre (object frame): the start
+  // is off the true axis where the centre is (a handle moves the box
+  // centre); the refinement takes that translation out.
+  const Eigen::Vector3d c = refiner.center();
+  double best = base.fit.score, best_deg = 0;
+  Eigen::Isometry3d best_pose = base.cam_from_obj;
+  FitScore best_fit = base.fit;
+  std::vector<std::pair<double, double>> scored;  // (angle, score)
+  for (double deg : o.angles_deg) {
+    Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
+    turn.linear() =
+        Eigen::AngleAxisd(deg * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    turn.translation() = c - turn.linear() * c;
+    const RefineResult r = refiner.Refine(frame, tracked * turn, mask);
+    ++out.hypotheses;
+    if (!r.has_pose() || !r.cam_from_obj.matrix().allFinite()) continue;
+    scored.emplace_back(deg, r.fit.score);
+    // Appearance decides (issue 18): a turn must fit the confident colours
+    // better too, not only the depth and the outline, where the mesh's
+    // invented back (a handle the prior guessed) can fit better at a wrong
+    // turn.
+    const bool looks_better = r.fit.color_ncc >= base.fit.color_ncc + o.ncc_margin &&
+                              r.fit.color_ncc >= o.ncc_floor_share * recent_ncc;
+    if (looks_better && r.fit.score > best)
+      best = r.fit.score, best_deg = deg, best_pose = r.cam_from_obj, best_fit = r.fit;
+  }
+  // A tie between distinct turns: appearance cannot decide, keep the track.
+  for (const auto& [deg, score] : scored) {
+    const double apart = std::abs(std::remainder(deg - best_deg, 360.0));
+    if (apart > o.distinct_deg && score >= best - o.tie) out.ambiguous = true;
+  }
+  if (std::abs(base.fit.score - best) <= o.tie && best_deg != 0) out.ambiguous = true;
+  if (best_deg != 0 && !out.ambiguous && best >= base.fit.score + o.margin) {
+    out.turned = true;
+    out.cam_from_obj = best_pose;
+    out.fit = best_fit;
+    out.turn_deg = best_deg;
+  }
+  return out;
+}
+
+}  // namespace hippo

@@ -1,0 +1,70 @@
+#pragma once
+// The spin check (issue 18 item 4): when a tracked frame's fit drops, try the
+// pose turned about the object's up axis by a fixed set of angles, refine each
+// and keep the best when it fits and looks clearly better. Depth pins a mug's
+// or a can's shape but not its turn about that axis; a wrong pull there (a
+// handle the prior guessed, a smooth paint) grows by the refiner's first-step
+// clamp every frame, and no local step comes back from 30 degrees. The refined
+// hypotheses' scores (depth inliers x confident appearance x outline) rank
+// the turn well where the tracked pose has slipped: on the model-free painted
+// mug (YCB-V 14) 10-90 degrees off, the best of 13 turns landed 2-11 degrees
+// from the truth. Defaults and their measurements: docs/tracker-tuning.md.
+#include <Eigen/Geometry>
+#include <vector>
+
+#include "hippo/track/refiner.h"
+
+namespace hippo {
+
+struct SpinCheckOptions {
+  // Run when the frame's score falls below (1 - drop) x the recent scores'
+  // decaying mean; 0: never.
+  double drop = 0.07;
+  // A turned hypothesis replaces the tracked pose when its refined score
+  // exceeds the tracked pose's (refined the same way) by this much.
+  double margin = 0.03;
+  // ... and its colour NCC (confident colours only) that of the tracked pose
+  // by this much.
+  double ncc_margin = 0.05;
+  // ... and at least this share of the NCC the track has been seeing (a
+  // turn that is only less wrong is no evidence: right after a mesh swap the
+  // right pose of the mustard bottle showed 0.42 where it had shown 0.75,
+  // and its half turn 0.43).
+  double ncc_floor_share = 0.7;
+  // At most one check in this many frames (each costs one refinement per
+  // angle and one more, 11 x the frame's own), and none for this many after
+  // a mesh swap. 2, not 5: a slip runs away at up to 40 degrees a frame.
+  int gap_frames = 2;
+  // Turns tried about the object frame's z axis through its centre [deg].
+  // The dreamer's object frame has z along the support normal; a GT mesh's
+  // is the model's (the BOP / YCB convention puts a can's axis there). Up to
+  // 90 degrees: a slip is caught while it grows; a half turn is where a box
+  // or a bottle looks alike both ways, and with a swap's stale colours the
+  // sugar box and the mustard bottle took it wrongly.
+  std::vector<double> angles_deg = {-90, -60, -45, -30, -15, 15, 30, 45, 60, 90};
+  // Distinct turns (more than distinct_deg apart) scoring within tie of the
+  // best: the turn is ambiguous, reported, and the tracked pose stays.
+  double distinct_deg = 30;
+  double tie = 0.01;
+  void Check() const;
+};
+
+struct SpinCheckResult {
+  bool turned = false;  // the pose below replaces the tracked one
+  Eigen::Isometry3d cam_from_obj = Eigen::Isometry3d::Identity();
+  FitScore fit;
+  double turn_deg = 0;       // the kept turn (0: the tracked pose)
+  double tracked_score = 0;  // the tracked pose refined once more
+  bool ambiguous = false;    // a distinct turn tied with the best
+  int hypotheses = 0;        // refinements run
+};
+
+// `tracked`: the frame's refined pose. Refines it once more (the fair
+// baseline) and every turned hypothesis with `refiner`'s options.
+// `recent_ncc`: the colour NCC of the recent tracked frames (< 0: none, no
+// floor).
+SpinCheckResult CheckSpin(const Refiner& refiner, const RgbdFrame& frame, const MaskImage* mask,
+                          const Eigen::Isometry3d& tracked, const SpinCheckOptions& options,
+                          double recent_ncc = -1);
+
+}  // namespace hippo
