@@ -68,6 +68,11 @@ TEST(SpinCheck, TurnsBackASlippedPaintedMug) {
                               << ": the refiner came back alone, the test shows nothing";
       EXPECT_TRUE(c.turned) << "view " << k << ", " << deg;
       EXPECT_LT(after, 5.0) << "view " << k << ", " << deg;
+      // A track whose colours have matched far better than any turn does
+      // (the NCC floor): the same turn is not taken.
+      const SpinCheckResult floored =
+          CheckSpin(refiner, frame, &mask, r.cam_from_obj, SpinCheckOptions(), 2.0);
+      EXPECT_FALSE(floored.turned) << "view " << k << ", " << deg;
     }
     // At the right pose the check keeps it.
     const SpinCheckResult at_gt = CheckSpin(refiner, frame, &mask, gt, SpinCheckOptions());
@@ -106,6 +111,9 @@ TEST(SpinCheck, OptionsAreChecked) {
   EXPECT_THROW(o.Check(), InputError);
   o = SpinCheckOptions();
   o.drop = 1;
+  EXPECT_THROW(o.Check(), InputError);
+  o = SpinCheckOptions();
+  o.tie = o.margin;  // no turn could ever be taken
   EXPECT_THROW(o.Check(), InputError);
 }
 

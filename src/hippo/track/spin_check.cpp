@@ -8,6 +8,7 @@ namespace hippo {
 
 void SpinCheckOptions::Check() const {
   Require(drop >= 0 && drop < 1, "spin check", "drop must be in [0, 1)");
+  Require(tie < margin, "spin check", "tie must be below margin (no turn could be taken)");
   Require(margin >= 0 && ncc_margin >= 0 && tie >= 0, "spin check",
           "margin, ncc_margin and tie must be >= 0");
   Require(ncc_floor_share >= 0 && ncc_floor_share <= 1, "spin check",
@@ -37,7 +38,10 @@ SpinCheckResult CheckSpin(const Refiner& refiner, const RgbdFrame& frame, const 
   double best = base.fit.score, best_deg = 0;
   Eigen::Isometry3d best_pose = base.cam_from_obj;
   FitScore best_fit = base.fit;
-  std::vector<std::pair<double, double>> scored;  // (angle, score)
+  struct Tried {
+    double deg, score;
+  };
+  std::vector<Tried> tried;
   for (double deg : o.angles_deg) {
     Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
     turn.linear() =
@@ -46,22 +50,28 @@ SpinCheckResult CheckSpin(const Refiner& refiner, const RgbdFrame& frame, const 
     const RefineResult r = refiner.Refine(frame, tracked * turn, mask);
     ++out.hypotheses;
     if (!r.has_pose() || !r.cam_from_obj.matrix().allFinite()) continue;
-    scored.emplace_back(deg, r.fit.score);
     // Appearance decides (issue 18): a turn must fit the confident colours
     // better too, not only the depth and the outline, where the mesh's
     // invented back (a handle the prior guessed) can fit better at a wrong
-    // turn.
-    const bool looks_better = r.fit.color_ncc >= base.fit.color_ncc + o.ncc_margin &&
-                              r.fit.color_ncc >= o.ncc_floor_share * recent_ncc;
+    // turn. No floor without a positive recent NCC.
+    const bool looks_better =
+        r.fit.color_ncc >= base.fit.color_ncc + o.ncc_margin &&
+        (recent_ncc <= 0 || r.fit.color_ncc >= o.ncc_floor_share * recent_ncc);
+    tried.push_back({deg, r.fit.score});
     if (looks_better && r.fit.score > best)
       best = r.fit.score, best_deg = deg, best_pose = r.cam_from_obj, best_fit = r.fit;
   }
-  // A tie between distinct turns: appearance cannot decide, keep the track.
-  for (const auto& [deg, score] : scored) {
-    const double apart = std::abs(std::remainder(deg - best_deg, 360.0));
-    if (apart > o.distinct_deg && score >= best - o.tie) out.ambiguous = true;
+  // A tie between turns started more than distinct_deg apart, or with the
+  // tracked pose, any of them (also those appearance did not prefer): the
+  // view does not decide, keep the track. Comparing the refined poses
+  // instead (two starts refining to one answer are no tie) and only the
+  // preferred turns was tried: the painted mug's slip then went on at frame
+  // 49, ADD AUC 92.4 -> 67.2.
+  for (const Tried& t : tried) {
+    const double apart = std::abs(std::remainder(t.deg - best_deg, 360.0));
+    if (apart > o.distinct_deg && t.score >= best - o.tie) out.ambiguous = true;
   }
-  if (std::abs(base.fit.score - best) <= o.tie && best_deg != 0) out.ambiguous = true;
+  if (best_deg != 0 && std::abs(base.fit.score - best) <= o.tie) out.ambiguous = true;
   if (best_deg != 0 && !out.ambiguous && best >= base.fit.score + o.margin) {
     out.turned = true;
     out.cam_from_obj = best_pose;

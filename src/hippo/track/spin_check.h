@@ -32,8 +32,9 @@ struct SpinCheckOptions {
   // and its half turn 0.43).
   double ncc_floor_share = 0.7;
   // At most one check in this many frames (each costs one refinement per
-  // angle and one more, 11 x the frame's own), and none for this many after
-  // a mesh swap. 2, not 5: a slip runs away at up to 40 degrees a frame.
+  // angle and one more, 11 x the frame's own); after a mesh swap the first
+  // may come gap_frames - 1 frames later, against the swap frame's score.
+  // 2, not 5: a slip runs away at up to 40 degrees a frame.
   int gap_frames = 2;
   // Turns tried about the object frame's z axis through its centre [deg].
   // The dreamer's object frame has z along the support normal; a GT mesh's
@@ -42,8 +43,9 @@ struct SpinCheckOptions {
   // or a bottle looks alike both ways, and with a swap's stale colours the
   // sugar box and the mustard bottle took it wrongly.
   std::vector<double> angles_deg = {-90, -60, -45, -30, -15, 15, 30, 45, 60, 90};
-  // Distinct turns (more than distinct_deg apart) scoring within tie of the
-  // best: the turn is ambiguous, reported, and the tracked pose stays.
+  // Turns started more than distinct_deg apart (or a turn and the tracked
+  // pose) scoring within tie of the best: the turn is ambiguous, reported,
+  // and the tracked pose stays.
   double distinct_deg = 30;
   double tie = 0.01;
   void Check() const;
@@ -61,7 +63,7 @@ struct SpinCheckResult {
 
 // `tracked`: the frame's refined pose. Refines it once more (the fair
 // baseline) and every turned hypothesis with `refiner`'s options.
-// `recent_ncc`: the colour NCC of the recent tracked frames (< 0: none, no
+// `recent_ncc`: the colour NCC of the recent tracked frames (<= 0: none, no
 // floor).
 SpinCheckResult CheckSpin(const Refiner& refiner, const RgbdFrame& frame, const MaskImage* mask,
                           const Eigen::Isometry3d& tracked, const SpinCheckOptions& options,

@@ -1,5 +1,6 @@
 #include "hippo/track/tracker.h"
 
+#include <algorithm>
 #include <chrono>
 
 #include "hippo/geometry/masks.h"
@@ -127,8 +128,11 @@ TrackResult Tracker::Track(const RgbdFrame& frame, const MaskImage* mask) {
   last_threads_ = team_.Next();
   const TeamScope scope(last_threads_);
   const auto t0 = std::chrono::steady_clock::now();
+  last_check_ms_ = 0;
   TrackResult out = TrackFrame(frame, mask);
-  team_.Report(last_threads_, MsSince(t0));
+  // A spin check costs 11 refinements: left out of what the team choice
+  // learns a frame costs, or one check would make its setting look slow.
+  team_.Report(last_threads_, std::max(0.0, MsSince(t0) - last_check_ms_));
   return out;
 }
 
@@ -141,8 +145,7 @@ TrackResult Tracker::TrackFrame(const RgbdFrame& frame, const MaskImage* mask) {
   }
   TrackResult out;
   // A new mesh fits at its own level (its colours, its back): the spin
-  // check's reference starts again with it, and the check waits until the
-  // fused colours have been handed to it.
+  // check's reference starts again with it (SpinCheckOptions::gap_frames).
   if (swapped) recent_score_ = -1, since_spin_check_ = 0;
   if (status_ == TrackStatus::kLost && options_.reregister_when_lost && mask &&
       CountMask(*mask) > 30) {
@@ -159,6 +162,7 @@ TrackResult Tracker::TrackFrame(const RgbdFrame& frame, const MaskImage* mask) {
     if (g.ok() && g.fit.score >= Recover()) {
       pose_ = last_good_ = g.cam_from_obj;
       ForgetMotion();
+      recent_score_ = -1;  // the spin check's reference starts again here
       status_ = TrackStatus::kTracking;
       bad_ = 0;
       out.cam_from_obj = pose_;
@@ -193,7 +197,9 @@ TrackResult Tracker::TrackFrame(const RgbdFrame& frame, const MaskImage* mask) {
   if (updated && !swapped && sc.drop > 0 && recent_score_ > 0 &&
       since_spin_check_ >= sc.gap_frames && out.score < (1 - sc.drop) * recent_score_) {
     since_spin_check_ = 0;
+    const auto t0 = std::chrono::steady_clock::now();
     const SpinCheckResult c = CheckSpin(*refiner_, frame, mask, pose_, sc, recent_ncc_);
+    last_check_ms_ = MsSince(t0);
     out.spin_checked = true;
     out.ambiguous = out.ambiguous || c.ambiguous;
     if (c.turned) {
@@ -234,7 +240,7 @@ TrackResult Tracker::TrackFrame(const RgbdFrame& frame, const MaskImage* mask) {
     recent_ncc_ = std::max(out.fit.color_ncc, kNccDecay * recent_ncc_);
   } else if (out.score < Lost()) {
     if (++bad_ >= options_.bad_frames_to_lose)
-      status_ = TrackStatus::kLost;
+      status_ = TrackStatus::kLost, recent_score_ = -1;
     else if (status_ == TrackStatus::kTracking)
       status_ = TrackStatus::kUncertain;
   } else if (status_ == TrackStatus::kTracking) {

@@ -131,6 +131,7 @@ class Tracker {
   double recent_ncc_ = -1;  // the colour NCC's decaying maximum, kept across mesh swaps
   static constexpr double kNccDecay = 0.95;  // a share a frame
   int since_spin_check_ = 0;
+  double last_check_ms_ = 0;  // the spin check's share of this frame's time
 };
 
 }  // namespace hippo
