@@ -17,14 +17,6 @@
 namespace hippo {
 namespace {
 
-Eigen::Isometry3d TurnedAboutZ(const Eigen::Isometry3d& cam_from_obj, const Eigen::Vector3d& center,
-                               double deg) {
-  Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
-  turn.linear() = Eigen::AngleAxisd(deg * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  turn.translation() = center - turn.linear() * center;
-  return cam_from_obj * turn;
-}
-
 double RotationErrorDeg(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
   return Eigen::AngleAxisd(a.linear() * b.linear().transpose()).angle() * 180 / M_PI;
 }

@@ -21,6 +21,14 @@ void SpinCheckOptions::Check() const {
             "angles_deg must be finite, non-zero and within [-180, 180]");
 }
 
+Eigen::Isometry3d TurnedAboutZ(const Eigen::Isometry3d& cam_from_obj, const Eigen::Vector3d& center,
+                               double deg) {
+  Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
+  turn.linear() = Eigen::AngleAxisd(deg * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  turn.translation() = center - turn.linear() * center;
+  return cam_from_obj * turn;
+}
+
 SpinCheckResult CheckSpin(const Refiner& refiner, const RgbdFrame& frame, const MaskImage* mask,
                           const Eigen::Isometry3d& tracked, const SpinCheckOptions& o,
                           double recent_ncc) {
@@ -43,11 +51,7 @@ SpinCheckResult CheckSpin(const Refiner& refiner, const RgbdFrame& frame, const 
   };
   std::vector<Tried> tried;
   for (double deg : o.angles_deg) {
-    Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
-    turn.linear() =
-        Eigen::AngleAxisd(deg * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    turn.translation() = c - turn.linear() * c;
-    const RefineResult r = refiner.Refine(frame, tracked * turn, mask);
+    const RefineResult r = refiner.Refine(frame, TurnedAboutZ(tracked, c, deg), mask);
     ++out.hypotheses;
     if (!r.has_pose() || !r.cam_from_obj.matrix().allFinite()) continue;
     // Appearance decides (issue 18): a turn must fit the confident colours

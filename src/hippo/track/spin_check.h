@@ -61,6 +61,11 @@ struct SpinCheckResult {
   int hypotheses = 0;        // refinements run
 };
 
+// `cam_from_obj` turned by `deg` about the object frame's z axis through
+// `center` (object frame): the hypotheses CheckSpin refines.
+Eigen::Isometry3d TurnedAboutZ(const Eigen::Isometry3d& cam_from_obj, const Eigen::Vector3d& center,
+                               double deg);
+
 // `tracked`: the frame's refined pose. Refines it once more (the fair
 // baseline) and every turned hypothesis with `refiner`'s options.
 // `recent_ncc`: the colour NCC of the recent tracked frames (<= 0: none, no
