@@ -12,7 +12,8 @@
 #   Env: HIPPO, HIPPO_DATA_DIR, SEQS ("orbit1.2 orbit3.4 orbit6.8 handheld"; also side3.4, the
 #        3.4 deg orbit of the object lying on a side), MASKS ("gt"),
 #        OBJECTS (default: all, e.g. "ycb:005_tomato_soup_can ycbv:1 lm:5"), GT_BENCH (1; 0 skips the
-#        GT-mesh and ICP runs), TRACK_ARGS (more `hippo track` arguments, e.g. "--swap-after 10 --threads 1")
+#        GT-mesh and ICP runs), GT_ARGS (more `hippo bench track` arguments for hippo's side, e.g.
+#        "--color-fine-weight 0.5"), TRACK_ARGS (more `hippo track` arguments, e.g. "--swap-after 10 --threads 1")
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 H=${HIPPO:-$ROOT/build/hippo}
@@ -38,8 +39,9 @@ for o in $OBJECTS; do
     [[ -d $d/scene ]] || "$H" synth "${mesh[@]}" "${traj[@]}" --noise --out "$d/scene" >/dev/null ||
       { echo "$o $seq: synth failed" >&2; continue; }
     echo "$id" >"$d/id"
+    # shellcheck disable=SC2086
     [[ ${GT_BENCH:-1} == 0 ]] ||
-      "$H" bench track --scene "$d/scene" >"$d/bench_track.json" 2>/dev/null || echo "$o $seq: bench track exit $?" >&2
+      "$H" bench track --scene "$d/scene" ${GT_ARGS:-} >"$d/bench_track.json" 2>/dev/null || echo "$o $seq: bench track exit $?" >&2
     for m in $MASKS; do
       rm -rf "$d/free_$m"
       # shellcheck disable=SC2086

@@ -12,7 +12,8 @@ void BindTrack(py::module_& m) {
   py::class_<CropOptions>(m, "CropOptions")
       .def(py::init<>())
       .def_readwrite("size", &CropOptions::size)
-      .def_readwrite("pad", &CropOptions::pad);
+      .def_readwrite("pad", &CropOptions::pad)
+      .def_readwrite("depth_band_m", &CropOptions::depth_band_m);
   py::class_<RefineOptions>(m, "RefineOptions")
       .def(py::init<>())
       .def_readwrite("iterations", &RefineOptions::iterations)
@@ -29,6 +30,7 @@ void BindTrack(py::module_& m) {
       .def_readwrite("huber_m", &RefineOptions::huber_m)
       .def_readwrite("use_color", &RefineOptions::use_color)
       .def_readwrite("color_weight", &RefineOptions::color_weight)
+      .def_readwrite("color_fine_weight", &RefineOptions::color_fine_weight)
       .def_readwrite("unseen_color_weight", &RefineOptions::unseen_color_weight)
       .def_readwrite("inlier_m", &RefineOptions::inlier_m)
       .def_readwrite("silhouette_weight", &RefineOptions::silhouette_weight)

@@ -117,12 +117,14 @@ void AddBench(CLI::App& app) {
   struct TrackBench {
     std::string scene, model;
     int obj_id = 1;
+    TrackerOptions tracker;
   };
   auto tb = std::make_shared<TrackBench>();
   auto* track = bench->add_subcommand("track", "tracking accuracy and speed vs Open3D ICP");
   track->add_option("--scene", tb->scene, "BOP scene")->required();
   track->add_option("--obj-id", tb->obj_id, "object id")->capture_default_str();
   track->add_option("--model", tb->model, "mesh; default: the scene's models/");
+  AddTrackerFlags(track, &tb->tracker);  // hippo's side only
   track->callback([tb] {
     const Scene scene = Scene::Open(tb->scene);
     const auto path = tb->model.empty() ? scene.FindModel(tb->obj_id) : std::optional<fs::path>(tb->model);
@@ -131,6 +133,7 @@ void AddBench(CLI::App& app) {
     SequenceOptions so;
     so.obj_id = tb->obj_id;
     so.use_gt_mask = true;  // both trackers get the dataset mask
+    so.tracker = tb->tracker;
     const SequenceResult ours = TrackSceneFromGt(scene, mesh, so);
     const SequenceResult icp = TrackSceneIcpBaseline(scene, mesh, tb->obj_id, IcpTarget::kModel);
     const SequenceResult icp2 = TrackSceneIcpBaseline(scene, mesh, tb->obj_id, IcpTarget::kObserved);

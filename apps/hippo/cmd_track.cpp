@@ -31,6 +31,13 @@ void AddTrackerFlags(CLI::App* cmd, TrackerOptions* o) {
          "try turns about the object's up axis when a frame's score falls this share below the "
          "recent ones (0: off)")
       ->capture_default_str();
+  cmd->add_option("--color-fine-weight", o->refine.color_fine_weight,
+                  "share of the colour weight on the finest pyramid level (the crop's pixels)")
+      ->capture_default_str();
+  cmd->add_option("--depth-band", o->refine.crop.depth_band_m,
+                  "observed depth is interpolated where its 4 pixels span less than this [m] (0: "
+                  "nearest pixel)")
+      ->capture_default_str();
 }
 
 void AddTrackOnly(CLI::App& app) {
@@ -108,10 +115,12 @@ void AddTrackOnly(CLI::App& app) {
                   {{"obj_id", a->o.obj_id},
                    {"iterations", a->o.tracker.refine.iterations},
                    {"crop", a->o.tracker.refine.crop.size},
+                   {"depth_band_m", a->o.tracker.refine.crop.depth_band_m},
                    {"use_color", a->o.tracker.refine.use_color},
                    {"color_levels", a->o.tracker.refine.color_levels},
                    {"level_iterations", a->o.tracker.refine.level_iterations},
                    {"color_weight", a->o.tracker.refine.color_weight},
+                   {"color_fine_weight", a->o.tracker.refine.color_fine_weight},
                    {"max_rotation_step_deg", a->o.tracker.refine.max_rotation_step_deg},
                    {"fine_rotation_step_deg", a->o.tracker.refine.fine_rotation_step_deg},
                    {"rotation_damping", a->o.tracker.refine.rotation_damping},

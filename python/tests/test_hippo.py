@@ -211,6 +211,20 @@ def test_spin_check_options_reach_the_pipeline():
         bad.check()
 
 
+def test_crop_depth_band_and_fine_colour_weight_reach_the_pipeline():
+    import json
+    o = hippo.PipelineOptions()
+    assert o.tracker.refine.crop.depth_band_m == 0.01 and o.tracker.refine.color_fine_weight == 1.0
+    o.tracker.refine.crop.depth_band_m = 0.0  # the nearest pixel, as before
+    o.tracker.refine.color_fine_weight = 0.5
+    j = json.loads(o.to_json())["tracker"]
+    assert j["depth_band_m"] == 0.0 and j["color_fine_weight"] == 0.5
+    bad = hippo.PipelineOptions()
+    bad.tracker.refine.crop.depth_band_m = -1.0
+    with pytest.raises(ValueError, match="depth_band_m"):
+        bad.check()
+
+
 def test_scene_layouts_and_live_example(scene, tmp_path):
     """hippo.Scene reads a converted FoundationPose folder like the BOP one; the live-camera
     example streams a pose line per frame from it; the examples answer --help."""

@@ -272,7 +272,7 @@ AlignResult AlignRender(const AlignInput& in, const AlignSettings& s) {
         // point's projection against the template's, on level L.
         if (color && (t.color_levels >> L & 1)) {
           const double xl = (uv.x() + 0.5) * scale - 0.5, yl = (uv.y() + 0.5) * scale - 0.5;
-          const double w = s.color_weight * t.weight;
+          const double w = s.color_weight * t.weight * (L == 0 ? s.color_fine_weight : 1.0);
           double v[3];  // observed value, d/dx, d/dy on level L
           if (Sample3(in.observed->level[L], xl, yl, 3, v)) {
             const Eigen::Vector3d gp = Jp.transpose() * (Eigen::Vector2d(v[1], v[2]) * scale);

@@ -79,6 +79,7 @@ struct AlignSettings {
   bool silhouette_rotates = true;
   double gate_m = 0.03, normal_cos = 0.7, huber_m = 0.005;
   double color_weight = 0.0005;  // metres of depth residual per unit of normalised intensity
+  double color_fine_weight = 1.0;  // share of color_weight on level 0
   double silhouette_weight = 1.0;
   double max_rotation_step = 0.35;  // rotation clamp of the first step [rad]
   double fine_rotation_step = 0.035;  // of the later steps [rad]

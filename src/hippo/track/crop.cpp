@@ -12,6 +12,7 @@ namespace hippo {
 void CropOptions::Check() const {
   Require(size >= 16 && size <= 1024, "crop", "size must be in [16, 1024]");
   Require(pad >= 1.0 && pad <= 4.0, "crop", "pad must be in [1, 4]");
+  Require(depth_band_m >= 0 && depth_band_m <= 1, "crop", "depth_band_m must be in [0, 1] m");
 }
 
 Crop MakeCrop(const Intrinsics& K, const Eigen::Isometry3d& cam_from_obj, const Eigen::Vector3d& center_obj,
@@ -34,6 +35,7 @@ Crop MakeCrop(const Intrinsics& K, const Eigen::Isometry3d& cam_from_obj, const 
   c.camera.cx = c.scale * (K.cx - c.u0 + 0.5) - 0.5;
   c.camera.cy = c.scale * (K.cy - c.v0 + 0.5) - 0.5;
   c.camera.width = c.camera.height = o.size;
+  c.depth_band_m = o.depth_band_m;
   c.valid = true;
   return c;
 }
@@ -90,7 +92,22 @@ void WarpToCrop(const RgbdFrame& f, const Crop& c, const MaskImage* mask, CropOb
       for (int i = 0; i < n; ++i) {
         const Column& k = col[i];
         if (k.ui < 0) continue;
-        out->depth.at(i, j) = f.depth.at(k.ui, vi);
+        // Bilinear where the four source pixels are valid and lie within the
+        // band (one surface), else the nearest pixel (an edge, a hole): the
+        // nearest pixel's depth put at the crop pixel's centre is off by up
+        // to half a pixel of the surface's slope, and at a crop's usual
+        // scale (0.7 crop px per image px) it skips half the pixels.
+        float z = f.depth.at(k.ui, vi);
+        if (c.depth_band_m > 0 && z > 0) {
+          const float a = f.depth.at(k.x0, y0), b = f.depth.at(k.x0 + 1, y0);
+          const float e = f.depth.at(k.x0, y0 + 1), d = f.depth.at(k.x0 + 1, y0 + 1);
+          if (std::min({a, b, e, d}) > 0 &&
+              std::max({a, b, e, d}) - std::min({a, b, e, d}) < c.depth_band_m) {
+            const float fx = k.fx;
+            z = (1 - fx) * (1 - fy) * a + fx * (1 - fy) * b + (1 - fx) * fy * e + fx * fy * d;
+          }
+        }
+        out->depth.at(i, j) = z;
         if (!out->mask.empty()) out->mask.at(i, j) = mask->at(k.ui, vi);
         if (color) {
           const int x0 = k.x0;

@@ -38,6 +38,8 @@ void RefineOptions::Check() const {
   Require(unseen_color_weight >= 0 && unseen_color_weight <= 1, "refine", "unseen_color_weight must be in [0, 1]");
   Require(gate_m > 0 && huber_m > 0 && inlier_m > 0 && color_weight >= 0, "refine",
           "bad thresholds");
+  Require(color_fine_weight >= 0 && color_fine_weight <= 1, "refine",
+          "color_fine_weight must be in [0, 1]");
   Require(search_px >= 0 && search_px <= 8, "refine", "search_px must be in [0, 8]");
   Require(normal_cos >= -1 && normal_cos <= 1, "refine", "normal_cos must be in [-1, 1]");
   Require(texture_max_px >= 16, "refine", "texture_max_px must be >= 16");
@@ -258,6 +260,7 @@ RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& in
     as.silhouette_rotates = o.silhouette_rotates;
     as.gate_m = o.gate_m, as.normal_cos = o.normal_cos, as.huber_m = o.huber_m;
     as.color_weight = o.color_weight, as.silhouette_weight = o.silhouette_weight;
+    as.color_fine_weight = o.color_fine_weight;
     as.max_rotation_step = max_rot, as.max_translation_step = 0.5 * radius_;
     as.fine_rotation_step = o.fine_rotation_step_deg * M_PI / 180.0;
     as.rotation_damping = o.rotation_damping;

@@ -51,6 +51,14 @@ struct RefineOptions {
   int color_window_px = 3;
   double color_sigma0 = 0.03;
   double color_weight = 0.002;     // metres of depth residual per unit of normalised intensity
+  // The share of color_weight on the finest level (the crop's own pixels),
+  // where a residual carries the most image noise and, in flat paint, the
+  // shading an albedo render lacks. 1: on issue 18's model-free orbits the
+  // finest level holds the spin (at 0.5 the tomato soup can 99.0 -> 69.8
+  // ADD AUC, the painted mug 92.4 -> 56.3). With a known textured mesh 0.5
+  // is more precise: hippo >= Open3D's ICP on 120 of 120 object x speed
+  // sequences, against 107 at 1 (docs/tracker-tuning.md).
+  double color_fine_weight = 1.0;
   // The photometric weight of colours the mesh's confidence marks as
   // invented (0; the dreamer's unseen side), relative to measured ones (1),
   // in the alignment and in the score's NCC: a mirrored label fits the
