@@ -16,10 +16,10 @@ struct CropOptions {
   // The observed depth is interpolated bilinearly where its four source
   // pixels are valid and span less than this [m] (one surface), and taken
   // from the nearest pixel elsewhere (edges, holes); 0: the nearest pixel
-  // everywhere. Issue 18's GT-mesh benchmark: ADD 0.114 -> 0.077 mm mean on
-  // LINEMOD 5 at 1.2 deg a frame (docs/tracker-tuning.md). 1 cm: above a
-  // slanted surface's step between pixels and the D435's noise at 1 m
-  // (4 mm), below the 2 cm jumps that mark an object's outline.
+  // everywhere. The refiner's coarse pass always takes the nearest pixel. Issue 18's GT-mesh
+  // benchmark: ADD 0.114 -> 0.077 mm mean on LINEMOD 5 at 1.2 deg a frame (docs/tracker-tuning.md).
+  // 1 cm: above a slanted surface's step between pixels and the D435's noise at 1 m (4 mm), below
+  // the 2 cm jumps that mark an object's outline.
   double depth_band_m = 0.01;
   void Check() const;
 };

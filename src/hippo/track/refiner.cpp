@@ -177,7 +177,11 @@ RefineResult Refiner::Refine(const RgbdFrame& frame, const Eigen::Isometry3d& in
   for (int it = 0; it < n_iter; ++it) {
     const bool coarse = o.coarse_to_fine && o.iterations > 1 && it < o.iterations / 2;
     CropOptions co = o.crop;
-    if (coarse) co.size = std::max(16, co.size / 2);
+    // The coarse pass finds the basin, the full-size one measures: depth is
+    // interpolated there only (CropOptions::depth_band_m). Interpolated on
+    // the coarse pass too, the first unmasked frame of a 15 deg-a-frame
+    // orbit settled 10 mm off (SceneLayouts.FirstFrameMaskOnly).
+    if (coarse) co.size = std::max(16, co.size / 2), co.depth_band_m = 0;
     if (co.size != last_size) {
       // The window is fixed by the input pose; only its sampling changes.
       crop = MakeCrop(frame.camera, init, center_, radius_, co);

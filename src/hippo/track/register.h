@@ -13,7 +13,12 @@ namespace hippo {
 
 struct RegisterOptions {
   int icosphere_subdivisions = 1;  // 0: 12 viewpoints, 1: 42, 2: 162
-  int inplane = 6;                 // in-plane rotations per viewpoint
+  // In-plane rotations per viewpoint. 12 (was 6): from scratch on every 10th
+  // frame of issue 18's noisy handheld sequences (GT mesh and mask, a pose
+  // within 15 deg and 2 cm), chosen on the even-id half: 137 -> 140 of 144
+  // (the mug 10 -> 12); held out 199 -> 205 of 216 (the two scissors 11 ->
+  // 17 of 24); 0.33 -> 0.46 s a call (docs/tracker-tuning.md).
+  int inplane = 12;
   int coarse_crop = 48;            // crop side of the coarse pass [px]
   int coarse_iterations = 2;
   int keep = 12;  // hypotheses refined at full resolution
