@@ -101,8 +101,8 @@ void WarpToCrop(const RgbdFrame& f, const Crop& c, const MaskImage* mask, CropOb
         if (c.depth_band_m > 0 && z > 0) {
           const float a = f.depth.at(k.x0, y0), b = f.depth.at(k.x0 + 1, y0);
           const float e = f.depth.at(k.x0, y0 + 1), d = f.depth.at(k.x0 + 1, y0 + 1);
-          if (std::min({a, b, e, d}) > 0 &&
-              std::max({a, b, e, d}) - std::min({a, b, e, d}) < c.depth_band_m) {
+          const auto [lo, hi] = std::minmax({a, b, e, d});
+          if (lo > 0 && hi - lo < c.depth_band_m) {
             const float fx = k.fx;
             z = (1 - fx) * (1 - fy) * a + fx * (1 - fy) * b + (1 - fx) * fy * e + fx * fy * d;
           }
