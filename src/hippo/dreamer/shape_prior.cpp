@@ -185,17 +185,24 @@ double SupportNextToLowest(const RgbdFrame& frame, const MaskImage& silhouette,
   const Intrinsics& K = frame.camera;
   const int reach = 12;
   MaskImage near(K.width, K.height, 1, 0);
+  // The marked pixels' box: only it is read back (not the whole image).
+  int box_u0 = K.width, box_u1 = -1, box_v0 = K.height, box_v1 = -1;
   for (const auto& p : pts) {
     if (up.dot(p) + d > lowest + 0.005 || p.z() <= 0) continue;
     const Eigen::Vector2d uv = K.Project(p);
     const int u0 = int(std::lround(uv.x())), v0 = int(std::lround(uv.y()));
-    for (int v = std::max(0, v0 - reach); v <= std::min(K.height - 1, v0 + reach); ++v)
-      for (int u = std::max(0, u0 - reach); u <= std::min(K.width - 1, u0 + reach); ++u)
+    const int ua = std::max(0, u0 - reach), ub = std::min(K.width - 1, u0 + reach);
+    const int va = std::max(0, v0 - reach), vb = std::min(K.height - 1, v0 + reach);
+    if (ua > ub || va > vb) continue;
+    box_u0 = std::min(box_u0, ua), box_u1 = std::max(box_u1, ub);
+    box_v0 = std::min(box_v0, va), box_v1 = std::max(box_v1, vb);
+    for (int v = va; v <= vb; ++v)
+      for (int u = ua; u <= ub; ++u)
         if (!silhouette.at(u, v)) near.at(u, v) = 255;
   }
   std::vector<double> h;
-  for (int v = 0; v < K.height; ++v)
-    for (int u = 0; u < K.width; ++u)
+  for (int v = box_v0; v <= box_v1; ++v)
+    for (int u = box_u0; u <= box_u1; ++u)
       if (near.at(u, v) && frame.depth.at(u, v) > 0)
         h.push_back(up.dot(K.Backproject(u, v, frame.depth.at(u, v))) + d);
   if (h.empty()) return std::numeric_limits<double>::infinity();
