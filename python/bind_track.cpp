@@ -57,6 +57,9 @@ void BindTrack(py::module_& m) {
       .def_readwrite("ncc_floor_share", &SpinCheckOptions::ncc_floor_share)
       .def_readwrite("gap_frames", &SpinCheckOptions::gap_frames)
       .def_readwrite("angles_deg", &SpinCheckOptions::angles_deg)
+      .def_readwrite("screen_keep", &SpinCheckOptions::screen_keep)
+      .def_readwrite("screen_crop_px", &SpinCheckOptions::screen_crop_px)
+      .def_readwrite("screen_apart_deg", &SpinCheckOptions::screen_apart_deg)
       .def_readwrite("distinct_deg", &SpinCheckOptions::distinct_deg)
       .def_readwrite("tie", &SpinCheckOptions::tie)
       .def("check", &SpinCheckOptions::Check);

@@ -27,6 +27,7 @@ void AddBench(CLI::App& app) {
   bench->require_subcommand(1);
   AddBenchUpdate(bench);
   AddBenchRegister(bench);
+  AddBenchSpin(bench);
   auto mesh_path = std::make_shared<std::string>();
   auto repeats = std::make_shared<int>(30);
   auto* synth = bench->add_subcommand("synth", "render time of one 640×480 frame, one thread");

@@ -38,6 +38,15 @@ void AddTrackerFlags(CLI::App* cmd, TrackerOptions* o) {
                   "observed depth is interpolated where its 4 pixels span less than this [m] (0: "
                   "nearest pixel)")
       ->capture_default_str();
+  cmd->add_option("--spin-screen-keep", o->spin.screen_keep,
+                  "spin check: turns refined in full after a cheap screen of all (0: no screen)")
+      ->capture_default_str();
+  cmd->add_option("--spin-screen-crop", o->spin.screen_crop_px,
+                  "spin check: the screen's crop side [px]")
+      ->capture_default_str();
+  cmd->add_option("--spin-screen-apart", o->spin.screen_apart_deg,
+                  "spin check: turns kept after the screen at least this far apart [deg]")
+      ->capture_default_str();
 }
 
 void AddTrackOnly(CLI::App& app) {
@@ -126,6 +135,7 @@ void AddTrackOnly(CLI::App& app) {
                    {"rotation_damping", a->o.tracker.refine.rotation_damping},
                    {"velocity_gain", a->o.tracker.velocity_gain},
                    {"spin_check_drop", a->o.tracker.spin.drop},
+                   {"spin_screen_keep", a->o.tracker.spin.screen_keep},
                    {"relative_scores", a->o.tracker.relative_scores},
                    {"threads", a->o.tracker.threads},
                    {"gt_mask", a->o.use_gt_mask},

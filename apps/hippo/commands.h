@@ -19,6 +19,7 @@ void AddStandinPrior(CLI::App& app);
 void AddTrackOnly(CLI::App& app);
 void AddBenchUpdate(CLI::App* bench);  // `bench update`, `bench recon`
 void AddBenchRegister(CLI::App* bench);
+void AddBenchSpin(CLI::App* bench);  // `bench spin`
 void AddTrack(CLI::App& app);
 void AddConvert(CLI::App& app);
 

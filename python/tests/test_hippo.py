@@ -203,11 +203,16 @@ def test_spin_check_options_reach_the_pipeline():
     assert o.tracker.spin.gap_frames == 2 and max(abs(a) for a in o.tracker.spin.angles_deg) == 90
     o.tracker.spin.drop = 0.1
     o.tracker.spin.angles_deg = [-20.0, 20.0]
+    o.tracker.spin.screen_keep = 0
     j = json.loads(o.to_json())["tracker"]["spin_check"]
-    assert j["drop"] == 0.1 and j["angles_deg"] == [-20.0, 20.0]
+    assert j["drop"] == 0.1 and j["angles_deg"] == [-20.0, 20.0] and j["screen_keep"] == 0
     bad = hippo.SpinCheckOptions()
     bad.angles_deg = [0.0]
     with pytest.raises(ValueError, match="angles_deg"):
+        bad.check()
+    bad = hippo.SpinCheckOptions()
+    bad.screen_crop_px = 4
+    with pytest.raises(ValueError, match="screen_crop_px"):
         bad.check()
 
 

@@ -50,21 +50,25 @@ TEST(SpinCheck, TurnsBackASlippedPaintedMug) {
       const RefineResult r = refiner.Refine(frame, TurnedAboutZ(gt, refiner.center(), deg), &mask);
       ASSERT_TRUE(r.has_pose()) << k;
       const double before = RotationErrorDeg(r.cam_from_obj, gt);
-      const SpinCheckResult c =
-          CheckSpin(refiner, frame, &mask, r.cam_from_obj, SpinCheckOptions());
-      const double after = RotationErrorDeg(c.cam_from_obj, gt);
-      std::cout << "[ measured ] mug view " << k << ", turned " << deg << " deg: " << before
-                << " deg after refining, " << after << " deg after the check (turn " << c.turn_deg
-                << ", score " << c.tracked_score << " -> " << c.fit.score << ")\n";
       EXPECT_GT(before, 10.0) << "view " << k
                               << ": the refiner came back alone, the test shows nothing";
-      EXPECT_TRUE(c.turned) << "view " << k << ", " << deg;
-      EXPECT_LT(after, 5.0) << "view " << k << ", " << deg;
-      // A track whose colours have matched far better than any turn does
-      // (the NCC floor): the same turn is not taken.
-      const SpinCheckResult floored =
-          CheckSpin(refiner, frame, &mask, r.cam_from_obj, SpinCheckOptions(), 2.0);
-      EXPECT_FALSE(floored.turned) << "view " << k << ", " << deg;
+      // With the screen (the default) and without it (every turn refined).
+      for (const int keep : {SpinCheckOptions().screen_keep, 0}) {
+        SpinCheckOptions o;
+        o.screen_keep = keep;
+        const SpinCheckResult c = CheckSpin(refiner, frame, &mask, r.cam_from_obj, o);
+        const double after = RotationErrorDeg(c.cam_from_obj, gt);
+        std::cout << "[ measured ] mug view " << k << ", turned " << deg << " deg, screen keep "
+                  << keep << ": " << before << " deg after refining, " << after
+                  << " deg after the check (turn " << c.turn_deg << ", score " << c.tracked_score
+                  << " -> " << c.fit.score << ", " << c.hypotheses << " refinements)\n";
+        EXPECT_TRUE(c.turned) << "view " << k << ", " << deg << ", keep " << keep;
+        EXPECT_LT(after, 5.0) << "view " << k << ", " << deg << ", keep " << keep;
+        // A track whose colours have matched far better than any turn does
+        // (the NCC floor): the same turn is not taken.
+        const SpinCheckResult floored = CheckSpin(refiner, frame, &mask, r.cam_from_obj, o, 2.0);
+        EXPECT_FALSE(floored.turned) << "view " << k << ", " << deg << ", keep " << keep;
+      }
     }
     // At the right pose the check keeps it.
     const SpinCheckResult at_gt = CheckSpin(refiner, frame, &mask, gt, SpinCheckOptions());
@@ -89,8 +93,29 @@ TEST(SpinCheck, LeavesAnUntexturedCanAlone) {
     const SpinCheckResult c = CheckSpin(refiner, frame, &mask, start, SpinCheckOptions());
     EXPECT_FALSE(c.turned) << "view " << k << ": turned " << c.turn_deg;
     EXPECT_TRUE(c.ambiguous) << "view " << k;
-    EXPECT_EQ(c.hypotheses, 1 + int(SpinCheckOptions().angles_deg.size()));
+    // The tracked pose, every turn screened, the kept ones refined in full.
+    const SpinCheckOptions o;
+    EXPECT_EQ(c.hypotheses, 1 + int(o.angles_deg.size()) + o.screen_keep);
+    ASSERT_EQ(int(c.refined_deg.size()), o.screen_keep);
   }
+}
+
+// The screen's choice, with the screen scores of the model-free painted
+// mug's check at frame 60 of issue 18's 3.4 deg orbit (seed 0, the pose 70
+// deg off): the best three were neighbours (-60, -45, -30), and -60 refined
+// into a worse basin than -90, which the 30 deg spacing keeps.
+TEST(SpinCheck, ScreenKeepsTurnsApart) {
+  const std::vector<double> angles = {-90, -60, -45, -30, -15, 15, 30, 45, 60, 90};
+  const std::vector<double> scores = {0.564, 0.710, 0.647, 0.604, 0.538,
+                                      0.409, 0.396, 0.390, 0.400, 0.454};
+  EXPECT_EQ(KeptTurns(angles, scores, 3, 30), (std::vector<double>{-60, -30, -90}));
+  EXPECT_EQ(KeptTurns(angles, scores, 3, 0), (std::vector<double>{-60, -45, -30}));
+  // Fewer turns that far apart than slots: the next best fill up.
+  EXPECT_EQ(KeptTurns(angles, scores, 3, 140), (std::vector<double>{-60, 90, -45}));
+  EXPECT_EQ(KeptTurns(angles, scores, 12, 30).size(), angles.size());
+  // A half turn and its opposite are 0 deg apart, not 360.
+  EXPECT_EQ(KeptTurns({-180, 180, 90}, {0.9, 0.8, 0.1}, 2, 30), (std::vector<double>{-180, 90}));
+  EXPECT_THROW(KeptTurns(angles, {0.5}, 3, 30), InputError);
 }
 
 TEST(SpinCheck, OptionsAreChecked) {
@@ -106,6 +131,12 @@ TEST(SpinCheck, OptionsAreChecked) {
   EXPECT_THROW(o.Check(), InputError);
   o = SpinCheckOptions();
   o.tie = o.margin;  // no turn could ever be taken
+  EXPECT_THROW(o.Check(), InputError);
+  o = SpinCheckOptions();
+  o.screen_keep = -1;
+  EXPECT_THROW(o.Check(), InputError);
+  o = SpinCheckOptions();
+  o.screen_crop_px = 8;
   EXPECT_THROW(o.Check(), InputError);
 }
 

@@ -1,8 +1,11 @@
 #include "hippo/track/spin_check.h"
 
+#include <algorithm>
 #include <cmath>
+#include <numeric>
 
 #include "hippo/util/error.h"
+#include "hippo/util/parallel.h"
 
 namespace hippo {
 
@@ -14,6 +17,10 @@ void SpinCheckOptions::Check() const {
   Require(ncc_floor_share >= 0 && ncc_floor_share <= 1, "spin check",
           "ncc_floor_share must be in [0, 1]");
   Require(gap_frames >= 1, "spin check", "gap_frames must be >= 1");
+  Require(screen_keep >= 0 && screen_crop_px >= 16, "spin check",
+          "screen_keep must be >= 0 and screen_crop_px >= 16");
+  Require(screen_apart_deg >= 0 && screen_apart_deg <= 180, "spin check",
+          "screen_apart_deg must be in [0, 180]");
   Require(distinct_deg > 0 && distinct_deg <= 180, "spin check",
           "distinct_deg must be in (0, 180]");
   for (double a : angles_deg)
@@ -27,6 +34,29 @@ Eigen::Isometry3d TurnedAboutZ(const Eigen::Isometry3d& cam_from_obj, const Eige
   turn.linear() = Eigen::AngleAxisd(deg * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   turn.translation() = center - turn.linear() * center;
   return cam_from_obj * turn;
+}
+
+std::vector<double> KeptTurns(const std::vector<double>& angles_deg,
+                              const std::vector<double>& scores, int keep, double apart_deg) {
+  Require(angles_deg.size() == scores.size(), "spin check", "one screen score per turn");
+  std::vector<int> order(angles_deg.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return scores[a] > scores[b]; });
+  // The best, then the best at least apart_deg from every kept one:
+  // neighbouring starts tend to refine into one basin, so a slot goes to
+  // another basin (non-maximum suppression); then the rest fill up.
+  std::vector<double> kept;
+  std::vector<bool> taken(order.size(), false);
+  auto apart = [&](double a) {
+    for (double k : kept)
+      if (std::abs(std::remainder(a - k, 360.0)) < apart_deg) return false;
+    return true;
+  };
+  for (int pass = 0; pass < 2; ++pass)
+    for (int i : order)
+      if (int(kept.size()) < keep && !taken[i] && (pass == 1 || apart(angles_deg[i])))
+        kept.push_back(angles_deg[i]), taken[i] = true;
+  return kept;
 }
 
 SpinCheckResult CheckSpin(const Refiner& refiner, const RgbdFrame& frame, const MaskImage* mask,
@@ -50,7 +80,26 @@ SpinCheckResult CheckSpin(const Refiner& refiner, const RgbdFrame& frame, const 
     double deg, score;
   };
   std::vector<Tried> tried;
-  for (double deg : o.angles_deg) {
+  std::vector<double> angles = o.angles_deg;
+  if (o.screen_keep > 0 && size_t(o.screen_keep) < angles.size()) {
+    // The screen: the same refinement at registration's coarse settings.
+    // Independent turns, each into its own slot: the ranking does not
+    // depend on the scheduling.
+    RefineOptions cheap = refiner.options();
+    cheap.crop.size = o.screen_crop_px;
+    cheap.coarse_to_fine = false;
+    cheap.color_levels = 1, cheap.level_iterations = 1;
+    std::vector<double> screened(angles.size(), -1.0);
+    ParallelFor(int(angles.size()), [&](int i) {
+      const RefineResult r =
+          refiner.Refine(frame, TurnedAboutZ(tracked, c, angles[i]), mask, cheap);
+      if (r.has_pose()) screened[i] = r.fit.score;
+    });
+    out.hypotheses += int(angles.size());
+    angles = KeptTurns(angles, screened, o.screen_keep, o.screen_apart_deg);
+  }
+  out.refined_deg = angles;
+  for (double deg : angles) {
     const RefineResult r = refiner.Refine(frame, TurnedAboutZ(tracked, c, deg), mask);
     ++out.hypotheses;
     if (!r.has_pose() || !r.cam_from_obj.matrix().allFinite()) continue;

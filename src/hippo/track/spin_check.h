@@ -48,6 +48,18 @@ struct SpinCheckOptions {
   // and the tracked pose stays.
   double distinct_deg = 30;
   double tie = 0.01;
+  // Screening: every turn is first refined cheaply (a screen_crop_px crop,
+  // one pyramid level, one step per render, as registration's coarse pass),
+  // and only screen_keep of them are refined in full (0: all, no screen):
+  // the screen's best, then the best at least screen_apart_deg from every
+  // kept one (neighbouring starts tend to refine into one basin; a slot goes
+  // to another). A check then costs 2.4x less (11 full refinements -> 4 and
+  // 10 small ones). Chosen on the even half of issue 18's model-free orbits
+  // (docs/tracker-tuning.md): without the spacing the painted mug's check at
+  // frame 60 kept -60, -45, -30 and refined -60 into a worse basin than -90.
+  int screen_keep = 3;
+  int screen_crop_px = 32;
+  double screen_apart_deg = 30;
   void Check() const;
 };
 
@@ -58,13 +70,21 @@ struct SpinCheckResult {
   double turn_deg = 0;       // the kept turn (0: the tracked pose)
   double tracked_score = 0;  // the tracked pose refined once more
   bool ambiguous = false;    // a distinct turn tied with the best
-  int hypotheses = 0;        // refinements run
+  int hypotheses = 0;        // refinements run, the screen's included
+  std::vector<double> refined_deg;  // the turns refined in full (after the screen) [deg]
 };
 
 // `cam_from_obj` turned by `deg` about the object frame's z axis through
 // `center` (object frame): the hypotheses CheckSpin refines.
 Eigen::Isometry3d TurnedAboutZ(const Eigen::Isometry3d& cam_from_obj, const Eigen::Vector3d& center,
                                double deg);
+
+// The screen's choice: of `angles_deg` (their screen `scores`, higher is
+// better), the best, then the best at least `apart_deg` from every one kept,
+// up to `keep`; short of such turns, the next best fill up. Ties keep the
+// list's order.
+std::vector<double> KeptTurns(const std::vector<double>& angles_deg,
+                              const std::vector<double>& scores, int keep, double apart_deg);
 
 // `tracked`: the frame's refined pose. Refines it once more (the fair
 // baseline) and every turned hypothesis with `refiner`'s options.
