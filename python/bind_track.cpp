@@ -60,6 +60,7 @@ void BindTrack(py::module_& m) {
       .def_readwrite("screen_keep", &SpinCheckOptions::screen_keep)
       .def_readwrite("screen_crop_px", &SpinCheckOptions::screen_crop_px)
       .def_readwrite("screen_apart_deg", &SpinCheckOptions::screen_apart_deg)
+      .def_readwrite("axis_share", &SpinCheckOptions::axis_share)
       .def_readwrite("distinct_deg", &SpinCheckOptions::distinct_deg)
       .def_readwrite("tie", &SpinCheckOptions::tie)
       .def("check", &SpinCheckOptions::Check);

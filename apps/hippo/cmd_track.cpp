@@ -44,6 +44,10 @@ void AddTrackerFlags(CLI::App* cmd, TrackerOptions* o) {
   cmd->add_option("--spin-screen-crop", o->spin.screen_crop_px,
                   "spin check: the screen's crop side [px]")
       ->capture_default_str();
+  cmd->add_option("--spin-axis-share", o->spin.axis_share,
+                  "spin check: turn about the mesh's symmetry axis when turning it there moves its "
+                  "surface at most this share of a turn about z (0: always z)")
+      ->capture_default_str();
   cmd->add_option("--spin-screen-apart", o->spin.screen_apart_deg,
                   "spin check: turns kept after the screen at least this far apart [deg]")
       ->capture_default_str();

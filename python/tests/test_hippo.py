@@ -204,8 +204,10 @@ def test_spin_check_options_reach_the_pipeline():
     o.tracker.spin.drop = 0.1
     o.tracker.spin.angles_deg = [-20.0, 20.0]
     o.tracker.spin.screen_keep = 0
+    o.tracker.spin.axis_share = 0.0
     j = json.loads(o.to_json())["tracker"]["spin_check"]
     assert j["drop"] == 0.1 and j["angles_deg"] == [-20.0, 20.0] and j["screen_keep"] == 0
+    assert j["axis_share"] == 0.0
     bad = hippo.SpinCheckOptions()
     bad.angles_deg = [0.0]
     with pytest.raises(ValueError, match="angles_deg"):

@@ -91,6 +91,7 @@ Refiner::Refiner(const Mesh& input, const RefineOptions& options, const std::vec
     std::iota(coarse_source_.begin(), coarse_source_.end(), 0);
   }
   for (const auto& v : mesh.vertices_) radius_ = std::max(radius_, (v - center_).norm());
+  symmetry_ = FindSymmetryAxis(mesh, center_);
   const std::vector<float> weight = ColorWeights(vertex_confidence);
   render_ = std::make_shared<const CropRenderer>(mesh, options_.texture_max_px, weight);
   coarse_render_ = std::make_shared<const CropRenderer>(coarse, options_.texture_max_px, ToCoarse(weight));

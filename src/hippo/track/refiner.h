@@ -12,6 +12,7 @@
 
 #include "hippo/track/crop.h"
 #include "hippo/track/crop_render.h"
+#include "hippo/track/symmetry_axis.h"
 #include "hippo/types/frame.h"
 #include "hippo/types/mesh.h"
 
@@ -145,6 +146,9 @@ class Refiner {
   int vertices() const { return vertices_; }  // of the mesh given
   const Eigen::Vector3d& center() const { return center_; }  // object frame
   double radius() const { return radius_; }
+  // The mesh's axis of (near) rotational symmetry through center(), if it
+  // has one away from z (track/symmetry_axis.h; the spin check's turns).
+  const SymmetryAxis& symmetry() const { return symmetry_; }
 
  private:
   int vertices_ = 0;
@@ -157,6 +161,7 @@ class Refiner {
   RefineOptions options_;
   Eigen::Vector3d center_ = Eigen::Vector3d::Zero();
   double radius_ = 0;
+  SymmetryAxis symmetry_;
 };
 
 }  // namespace hippo

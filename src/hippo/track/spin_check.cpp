@@ -19,6 +19,7 @@ void SpinCheckOptions::Check() const {
   Require(gap_frames >= 1, "spin check", "gap_frames must be >= 1");
   Require(screen_keep >= 0 && screen_crop_px >= 16, "spin check",
           "screen_keep must be >= 0 and screen_crop_px >= 16");
+  Require(axis_share >= 0 && axis_share <= 1, "spin check", "axis_share must be in [0, 1]");
   Require(screen_apart_deg >= 0 && screen_apart_deg <= 180, "spin check",
           "screen_apart_deg must be in [0, 180]");
   Require(distinct_deg > 0 && distinct_deg <= 180, "spin check",
@@ -30,8 +31,13 @@ void SpinCheckOptions::Check() const {
 
 Eigen::Isometry3d TurnedAboutZ(const Eigen::Isometry3d& cam_from_obj, const Eigen::Vector3d& center,
                                double deg) {
+  return TurnedAbout(cam_from_obj, center, Eigen::Vector3d::UnitZ(), deg);
+}
+
+Eigen::Isometry3d TurnedAbout(const Eigen::Isometry3d& cam_from_obj, const Eigen::Vector3d& center,
+                              const Eigen::Vector3d& axis, double deg) {
   Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
-  turn.linear() = Eigen::AngleAxisd(deg * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  turn.linear() = Eigen::AngleAxisd(deg * M_PI / 180, axis.normalized()).toRotationMatrix();
   turn.translation() = center - turn.linear() * center;
   return cam_from_obj * turn;
 }
@@ -73,6 +79,12 @@ SpinCheckResult CheckSpin(const Refiner& refiner, const RgbdFrame& frame, const 
   // is off the true axis where the centre is (a handle moves the box
   // centre); the refinement takes that translation out.
   const Eigen::Vector3d c = refiner.center();
+  // Lying on its side, a can's turn that depth cannot see is about a
+  // horizontal axis (track/symmetry_axis.h).
+  const SymmetryAxis& sym = refiner.symmetry();
+  const bool other_axis = o.axis_share > 0 && sym.Share() <= o.axis_share;
+  const Eigen::Vector3d axis = other_axis ? sym.axis : Eigen::Vector3d::UnitZ();
+  out.axis = axis;
   double best = base.fit.score, best_deg = 0;
   Eigen::Isometry3d best_pose = base.cam_from_obj;
   FitScore best_fit = base.fit;
@@ -92,7 +104,7 @@ SpinCheckResult CheckSpin(const Refiner& refiner, const RgbdFrame& frame, const 
     std::vector<double> screened(angles.size(), -1.0);
     ParallelFor(int(angles.size()), [&](int i) {
       const RefineResult r =
-          refiner.Refine(frame, TurnedAboutZ(tracked, c, angles[i]), mask, cheap);
+          refiner.Refine(frame, TurnedAbout(tracked, c, axis, angles[i]), mask, cheap);
       if (r.has_pose()) screened[i] = r.fit.score;
     });
     out.hypotheses += int(angles.size());
@@ -100,7 +112,7 @@ SpinCheckResult CheckSpin(const Refiner& refiner, const RgbdFrame& frame, const 
   }
   out.refined_deg = angles;
   for (double deg : angles) {
-    const RefineResult r = refiner.Refine(frame, TurnedAboutZ(tracked, c, deg), mask);
+    const RefineResult r = refiner.Refine(frame, TurnedAbout(tracked, c, axis, deg), mask);
     ++out.hypotheses;
     if (!r.has_pose() || !r.cam_from_obj.matrix().allFinite()) continue;
     // Appearance decides (issue 18): a turn must fit the confident colours

@@ -57,6 +57,16 @@ struct SpinCheckOptions {
   // 10 small ones). Chosen on the even half of issue 18's model-free orbits
   // (docs/tracker-tuning.md): without the spacing the painted mug's check at
   // frame 60 kept -60, -45, -30 and refined -60 into a worse basin than -90.
+  // The turns go about the mesh's symmetry axis (Refiner::symmetry(), a
+  // principal axis more than 30 degrees from z) instead of z when turning
+  // the mesh about it moves its surface at most this share of what a turn
+  // about z does, above the samples' spacing (SymmetryAxis::Share; 0:
+  // always z): a can lying on its side. 0.2, chosen on the even half of
+  // issue 18's lying orbits: the painted tomato can's meshes 0.13-0.17, the
+  // banana's 0.27-0.46 (held out: the tomato soup can 0.13-0.18, the chef can
+  // 0.02-0.05; the YCB banana 0.22-0.35, the mustard bottle, scissors,
+  // pitcher and drill 0.25 and more). At 0.5 the banana took it and lost.
+  double axis_share = 0.2;
   int screen_keep = 3;
   int screen_crop_px = 32;
   double screen_apart_deg = 30;
@@ -71,11 +81,15 @@ struct SpinCheckResult {
   double tracked_score = 0;  // the tracked pose refined once more
   bool ambiguous = false;    // a distinct turn tied with the best
   int hypotheses = 0;        // refinements run, the screen's included
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  // the turns' axis (object frame)
   std::vector<double> refined_deg;  // the turns refined in full (after the screen) [deg]
 };
 
-// `cam_from_obj` turned by `deg` about the object frame's z axis through
+// `cam_from_obj` turned by `deg` about `axis` (object frame) through
 // `center` (object frame): the hypotheses CheckSpin refines.
+Eigen::Isometry3d TurnedAbout(const Eigen::Isometry3d& cam_from_obj, const Eigen::Vector3d& center,
+                              const Eigen::Vector3d& axis, double deg);
+// The same about the object frame's z axis.
 Eigen::Isometry3d TurnedAboutZ(const Eigen::Isometry3d& cam_from_obj, const Eigen::Vector3d& center,
                                double deg);
 
