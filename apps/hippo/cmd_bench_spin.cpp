@@ -56,6 +56,7 @@ void AddBenchSpin(CLI::App* bench) {
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
   cmd->callback([a] {
+    a->screened.Check();
     const Scene scene = Scene::Open(a->scene);
     const auto path =
         a->model.empty() ? scene.FindModel(a->obj_id) : std::optional<fs::path>(fs::path(a->model));

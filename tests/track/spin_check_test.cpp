@@ -104,6 +104,29 @@ TEST(SpinCheck, LeavesAnUntexturedCanAlone) {
 // mug's check at frame 60 of issue 18's 3.4 deg orbit (seed 0, the pose 70
 // deg off): the best three were neighbours (-60, -45, -30), and -60 refined
 // into a worse basin than -90, which the 30 deg spacing keeps.
+// A grey can lying on its side (its axis along the object frame's x): the
+// check turns about that axis, not about z; with axis_share 0 about z.
+TEST(SpinCheck, TurnsALyingCanAboutItsOwnAxis) {
+  Mesh can = *open3d::geometry::TriangleMesh::CreateCylinder(0.035, 0.1, 48, 8);
+  can.Rotate(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix(),
+             Eigen::Vector3d::Zero());
+  can.Translate(Eigen::Vector3d(0, 0, 0.035));  // resting on z = 0
+  can.PaintUniformColor(Eigen::Vector3d(0.6, 0.6, 0.6));
+  can.ComputeVertexNormals();
+  const Scene scene = Orbit(can, "spin_check_lying_can", 4);
+  const Refiner refiner(can, RefineOptions());
+  const RgbdFrame frame = scene.LoadFrame(0);
+  const MaskImage mask = *scene.ObjectMask(0, 1);
+  const Eigen::Isometry3d gt = scene.gt().at(0)[0].cam_from_model;
+  const SpinCheckResult c = CheckSpin(refiner, frame, &mask, gt, SpinCheckOptions());
+  std::cout << "[ measured ] lying can: axis " << c.axis.transpose() << ", share "
+            << refiner.symmetry().Share() << "\n";
+  EXPECT_GT(std::abs(c.axis.x()), 0.99);
+  SpinCheckOptions z_only;
+  z_only.axis_share = 0;
+  EXPECT_GT(CheckSpin(refiner, frame, &mask, gt, z_only).axis.z(), 0.999);
+}
+
 TEST(SpinCheck, ScreenKeepsTurnsApart) {
   const std::vector<double> angles = {-90, -60, -45, -30, -15, 15, 30, 45, 60, 90};
   const std::vector<double> scores = {0.564, 0.710, 0.647, 0.604, 0.538,
@@ -116,6 +139,8 @@ TEST(SpinCheck, ScreenKeepsTurnsApart) {
   // A half turn and its opposite are 0 deg apart, not 360.
   EXPECT_EQ(KeptTurns({-180, 180, 90}, {0.9, 0.8, 0.1}, 2, 30), (std::vector<double>{-180, 90}));
   EXPECT_THROW(KeptTurns(angles, {0.5}, 3, 30), InputError);
+  // A turn whose screen failed (< 0) is never kept, also to fill up.
+  EXPECT_EQ(KeptTurns({-30, 30, 90}, {0.9, -1, 0.2}, 3, 30), (std::vector<double>{-30, 90}));
 }
 
 TEST(SpinCheck, OptionsAreChecked) {

@@ -40,7 +40,9 @@ TEST(SymmetryAxis, FindsALyingCansAxis) {
 TEST(SymmetryAxis, KeepsZForAnUprightCanAndFindsNoneInABox) {
   const SymmetryAxis up =
       FindSymmetryAxis(Cylinder(Eigen::Vector3d::UnitZ()), Eigen::Vector3d::Zero());
-  EXPECT_GT(up.Share(), 1.0);
+  // About z the can moves no more than its samples' spacing; about the
+  // other axes by far more.
+  EXPECT_LT(up.z_residual_m - up.floor_m, 0.1 * (up.residual_m - up.floor_m));
   Mesh box = *open3d::geometry::TriangleMesh::CreateBox(0.092, 0.045, 0.175);
   box = *box.SubdivideMidpoint(3);
   const SymmetryAxis b = FindSymmetryAxis(box, 0.5 * (box.GetMinBound() + box.GetMaxBound()));

@@ -146,8 +146,9 @@ class Refiner {
   int vertices() const { return vertices_; }  // of the mesh given
   const Eigen::Vector3d& center() const { return center_; }  // object frame
   double radius() const { return radius_; }
-  // The mesh's axis of (near) rotational symmetry through center(), if it
-  // has one away from z (track/symmetry_axis.h; the spin check's turns).
+  // The candidate for the mesh's axis of (near) rotational symmetry through
+  // center(), away from z; one where its Share() is small
+  // (track/symmetry_axis.h; the spin check's turns).
   const SymmetryAxis& symmetry() const { return symmetry_; }
 
  private:

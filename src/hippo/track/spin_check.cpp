@@ -17,8 +17,8 @@ void SpinCheckOptions::Check() const {
   Require(ncc_floor_share >= 0 && ncc_floor_share <= 1, "spin check",
           "ncc_floor_share must be in [0, 1]");
   Require(gap_frames >= 1, "spin check", "gap_frames must be >= 1");
-  Require(screen_keep >= 0 && screen_crop_px >= 16, "spin check",
-          "screen_keep must be >= 0 and screen_crop_px >= 16");
+  Require(screen_keep >= 0 && screen_crop_px >= 16 && screen_crop_px <= 1024, "spin check",
+          "screen_keep must be >= 0 and screen_crop_px in [16, 1024]");
   Require(axis_share >= 0 && axis_share <= 1, "spin check", "axis_share must be in [0, 1]");
   Require(screen_apart_deg >= 0 && screen_apart_deg <= 180, "spin check",
           "screen_apart_deg must be in [0, 180]");
@@ -60,7 +60,8 @@ std::vector<double> KeptTurns(const std::vector<double>& angles_deg,
   };
   for (int pass = 0; pass < 2; ++pass)
     for (int i : order)
-      if (int(kept.size()) < keep && !taken[i] && (pass == 1 || apart(angles_deg[i])))
+      if (int(kept.size()) < keep && !taken[i] && scores[i] >= 0 &&
+          (pass == 1 || apart(angles_deg[i])))
         kept.push_back(angles_deg[i]), taken[i] = true;
   return kept;
 }
@@ -75,7 +76,7 @@ SpinCheckResult CheckSpin(const Refiner& refiner, const RgbdFrame& frame, const 
   if (!base.has_pose()) return out;
   out.tracked_score = base.fit.score;
   out.fit = base.fit;
-  // About the object's z axis through its centre (object frame): the start
+  // About an axis through the object's centre (object frame): the start
   // is off the true axis where the centre is (a handle moves the box
   // centre); the refinement takes that translation out.
   const Eigen::Vector3d c = refiner.center();
@@ -94,7 +95,8 @@ SpinCheckResult CheckSpin(const Refiner& refiner, const RgbdFrame& frame, const 
   std::vector<Tried> tried;
   std::vector<double> angles = o.angles_deg;
   if (o.screen_keep > 0 && size_t(o.screen_keep) < angles.size()) {
-    // The screen: the same refinement at registration's coarse settings.
+    // The screen: the same refinement at registration's coarse settings
+    // (but the outline does not turn the pose, as when tracking).
     // Independent turns, each into its own slot: the ranking does not
     // depend on the scheduling.
     RefineOptions cheap = refiner.options();
@@ -105,7 +107,8 @@ SpinCheckResult CheckSpin(const Refiner& refiner, const RgbdFrame& frame, const 
     ParallelFor(int(angles.size()), [&](int i) {
       const RefineResult r =
           refiner.Refine(frame, TurnedAbout(tracked, c, axis, angles[i]), mask, cheap);
-      if (r.has_pose()) screened[i] = r.fit.score;
+      if (r.has_pose() && r.cam_from_obj.matrix().allFinite() && std::isfinite(r.fit.score))
+        screened[i] = r.fit.score;
     });
     out.hypotheses += int(angles.size());
     angles = KeptTurns(angles, screened, o.screen_keep, o.screen_apart_deg);

@@ -11,9 +11,9 @@ namespace hippo {
 
 SymmetryAxis FindSymmetryAxis(const Mesh& mesh, const Eigen::Vector3d& center, double turn_deg) {
   SymmetryAxis out;
+  if (!(mesh.GetSurfaceArea() > 0)) return out;  // nothing to sample: z, share 1e9
   const std::vector<Eigen::Vector3d> probe = SampleSurfaceUniform(mesh, 2000, 7);
   const std::vector<Eigen::Vector3d> surface = SampleSurfaceUniform(mesh, 8000, 11);
-  if (probe.empty() || surface.empty()) return out;
   auto residual = [&](const Eigen::Vector3d& axis, double deg) {
     const Eigen::Matrix3d R = Eigen::AngleAxisd(deg * M_PI / 180, axis).toRotationMatrix();
     std::vector<Eigen::Vector3d> turned;

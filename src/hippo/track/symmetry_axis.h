@@ -21,7 +21,8 @@ struct SymmetryAxis {
   // The same unturned: the samples' own spacing, the floor of both.
   double floor_m = 0;
   // (residual_m - floor_m) / (z_residual_m - floor_m): how far a turn about
-  // `axis` moves the surface, as a share of a turn about z.
+  // `axis` moves the surface, as a share of a turn about z. 1e9 where a turn
+  // about z moves nothing measurable (z is the symmetry axis, or no surface).
   double Share() const {
     const double z = z_residual_m - floor_m;
     return z > 0 ? std::max(0.0, residual_m - floor_m) / z : 1e9;
@@ -30,8 +31,9 @@ struct SymmetryAxis {
 
 // Of the principal axes of the surface's spread about `center` (object
 // frame) that lie more than 30 degrees from z, the one about which a turn by
-// `turn_deg` moves the surface least. 2,000 area-uniform samples against
-// 8,000 (fixed seeds: the same mesh gives the same axis).
+// `turn_deg` moves the surface least: a candidate, a symmetry axis only where
+// Share() is small (every mesh has one; a box's Share() is about 1). 2,000 area-uniform samples
+// against 8,000 (fixed seeds: the same mesh gives the same axis).
 SymmetryAxis FindSymmetryAxis(const Mesh& mesh, const Eigen::Vector3d& center,
                               double turn_deg = 30);
 
