@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "hippo/geometry/surface_sampling.h"
-#include "hippo/geometry/vertex_confidence.h"
+#include "hippo/util/kdtree.h"
 
 namespace hippo {
 
@@ -14,15 +14,21 @@ SymmetryAxis FindSymmetryAxis(const Mesh& mesh, const Eigen::Vector3d& center, d
   if (!(mesh.GetSurfaceArea() > 0)) return out;  // nothing to sample: z, share 1e9
   const std::vector<Eigen::Vector3d> probe = SampleSurfaceUniform(mesh, 2000, 7);
   const std::vector<Eigen::Vector3d> surface = SampleSurfaceUniform(mesh, 8000, 11);
+  // One tree over the surface samples for every residual below.
+  PointsAdaptor adaptor{&surface};
+  KdTree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+  tree.buildIndex();
   auto residual = [&](const Eigen::Vector3d& axis, double deg) {
     const Eigen::Matrix3d R = Eigen::AngleAxisd(deg * M_PI / 180, axis).toRotationMatrix();
-    std::vector<Eigen::Vector3d> turned;
-    turned.reserve(probe.size());
-    for (const auto& p : probe) turned.push_back(center + R * (p - center));
-    const std::vector<int> near = NearestIndices(surface, turned);
     double sum = 0;
-    for (size_t i = 0; i < turned.size(); ++i) sum += (turned[i] - surface[near[i]]).norm();
-    return sum / double(turned.size());
+    for (const auto& p : probe) {
+      const Eigen::Vector3d turned = center + R * (p - center);
+      size_t idx = 0;
+      double d2 = 0;
+      tree.knnSearch(turned.data(), 1, &idx, &d2);
+      sum += (turned - surface[idx]).norm();
+    }
+    return sum / double(probe.size());
   };
   out.floor_m = residual(Eigen::Vector3d::UnitZ(), 0);
   out.z_residual_m = out.residual_m = residual(Eigen::Vector3d::UnitZ(), turn_deg);
