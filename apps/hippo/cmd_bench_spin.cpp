@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "commands.h"
+#include "hippo/geometry/rotation.h"
 #include "hippo/io/mesh_io.h"
 #include "hippo/io/scene.h"
 #include "hippo/track/spin_check.h"
@@ -16,13 +17,6 @@
 #include "hippo/util/timer.h"
 
 namespace hippo::cli {
-namespace {
-
-double RotationErrorDeg(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
-  return Eigen::AngleAxisd(a.linear() * b.linear().transpose()).angle() * 180 / M_PI;
-}
-
-}  // namespace
 
 void AddBenchSpin(CLI::App* bench) {
   struct Args {

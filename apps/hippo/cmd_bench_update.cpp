@@ -11,6 +11,7 @@
 #include "commands.h"
 #include "hippo/dreamer/dreamer.h"
 #include "hippo/eval/mesh_metrics.h"
+#include "hippo/geometry/rotation.h"
 #include "hippo/io/image_io.h"
 #include "hippo/io/mesh_io.h"
 #include "hippo/io/scene.h"
@@ -233,10 +234,9 @@ void AddBenchUpdate(CLI::App* bench) {
           ro.iterations = 10;
           const RefineResult rr = refiner->Refine(f, poses.back(), &mask, ro);
           if (rr.has_pose()) pose = rr.cam_from_obj;
-          const Eigen::AngleAxisd err(
-              (pose.linear() * GtRelative(l.scene, id, d.cam_from_obj).linear().transpose()));
-          rot_err_max = std::max(rot_err_max, err.angle() * 180 / M_PI);
-          j["tracked_rotation_error_deg"].push_back(err.angle() * 180 / M_PI);
+          const double err = RotationErrorDeg(pose, GtRelative(l.scene, id, d.cam_from_obj));
+          rot_err_max = std::max(rot_err_max, err);
+          j["tracked_rotation_error_deg"].push_back(err);
         }
         poses.push_back(pose);
         if (r->tsdf_voxel > 0)

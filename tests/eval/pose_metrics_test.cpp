@@ -2,6 +2,7 @@
 // alignment). Suite names contain "Metric" / "Auc" so `--gtest_filter='*Metric*:*Auc*'` selects
 // them.
 #include "hippo/eval/pose_metrics.h"
+#include "hippo/geometry/rotation.h"
 
 #include <cmath>
 #include <limits>
@@ -115,6 +116,24 @@ TEST(PoseMetricsTest, AddsNeverExceedsAddOnRandomPoses) {
     if (adds < add - 1e-6) ++strictly_smaller;
   }
   EXPECT_GT(strictly_smaller, 100);  // the inequality is not trivially an equality
+}
+
+TEST(PoseMetricsTest, RotationErrorIsTheTurnBetweenTwoPosesOnEitherSide) {
+  std::mt19937 rng(11);
+  for (int k = 0; k < 50; ++k) {
+    const Isometry3d gt = CameraPose(rng);
+    const double deg = 3.6 * k;  // 0 .. 176.4
+    std::normal_distribution<double> g(0.0, 1.0);
+    const Eigen::AngleAxisd turn(deg * M_PI / 180, Vector3d(g(rng), g(rng), g(rng)).normalized());
+    Isometry3d in_cam = gt, in_model = gt;
+    in_cam.linear() = turn.toRotationMatrix() * gt.linear();    // turned in the camera frame
+    in_model.linear() = gt.linear() * turn.toRotationMatrix();  // turned in the model frame
+    in_cam.translation() += Vector3d(0.1, 0, 0);                // translation plays no part
+    EXPECT_NEAR(RotationErrorDeg(in_cam, gt), deg, 1e-6) << k;
+    EXPECT_NEAR(RotationErrorDeg(gt, in_cam), deg, 1e-6) << k;
+    EXPECT_NEAR(RotationErrorDeg(in_model, gt), deg, 1e-6) << k;
+    EXPECT_NEAR(RotationErrorDeg(gt.linear(), in_model.linear()), deg, 1e-6) << k;
+  }
 }
 
 TEST(PoseMetricsTest, AddsIsZeroForSphereRotatedAboutItsCentre) {

@@ -11,8 +11,9 @@
 #include "../test_data.h"
 #include "hippo/eval/pose_metrics.h"
 #include "hippo/eval/sequence_eval.h"
-#include "hippo/io/scene.h"
+#include "hippo/geometry/rotation.h"
 #include "hippo/io/mesh_io.h"
+#include "hippo/io/scene.h"
 #include "hippo/synth/procedural.h"
 #include "hippo/synth/synth.h"
 #include "hippo/track/sequence.h"
@@ -135,8 +136,7 @@ double MaxRotationErrorDeg(const Scene& scene, const SequenceResult& r) {
   double worst = 0;
   for (const PoseResult& p : r.poses) {
     const Eigen::Isometry3d gt = scene.gt().at(p.im_id)[0].cam_from_model;
-    const Eigen::AngleAxisd e(gt.linear().transpose() * p.cam_from_obj.linear());
-    worst = std::max(worst, e.angle() * 180 / M_PI);
+    worst = std::max(worst, RotationErrorDeg(gt, p.cam_from_obj));
   }
   return worst;
 }

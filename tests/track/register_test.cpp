@@ -9,10 +9,11 @@
 
 #include "../test_data.h"
 #include "hippo/eval/pose_metrics.h"
-#include "hippo/io/scene.h"
-#include "hippo/io/mesh_io.h"
-#include "hippo/synth/procedural.h"
 #include "hippo/geometry/rasterizer.h"
+#include "hippo/geometry/rotation.h"
+#include "hippo/io/mesh_io.h"
+#include "hippo/io/scene.h"
+#include "hippo/synth/procedural.h"
 
 namespace hippo {
 namespace {
@@ -143,9 +144,6 @@ TEST(TrackRegister, TiesAreFlaggedAndThePriorDecides) {
   flip.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   flip.translation() = c - flip.linear() * c;
   const Eigen::Isometry3d flipped = gt * flip;
-  auto rot_err = [](const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
-    return Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle() * 180 / M_PI;
-  };
   auto frame_of = [&](const Mesh& m) {
     Rasterizer raster(K);
     raster.Add(m, gt);
@@ -168,8 +166,8 @@ TEST(TrackRegister, TiesAreFlaggedAndThePriorDecides) {
     EXPECT_TRUE(a.ambiguous);
     EXPECT_TRUE(b.ambiguous);
     EXPECT_GT(a.runner_up_deg, 30);
-    EXPECT_LT(rot_err(a.cam_from_obj, gt), 5);
-    EXPECT_LT(rot_err(b.cam_from_obj, flipped), 5);
+    EXPECT_LT(RotationErrorDeg(a.cam_from_obj, gt), 5);
+    EXPECT_LT(RotationErrorDeg(b.cam_from_obj, flipped), 5);
   }
   {
     // Brightness varies across the long axis, which the flip reverses.
@@ -182,7 +180,7 @@ TEST(TrackRegister, TiesAreFlaggedAndThePriorDecides) {
     const RegisterResult r = Register(refiner, f, mask, RegisterOptions{}, &near_flip);
     ASSERT_TRUE(r.ok());
     EXPECT_FALSE(r.ambiguous) << "runner-up " << r.runner_up_score << " vs " << r.fit.score;
-    EXPECT_LT(rot_err(r.cam_from_obj, gt), 5);
+    EXPECT_LT(RotationErrorDeg(r.cam_from_obj, gt), 5);
   }
 }
 

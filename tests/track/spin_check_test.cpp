@@ -8,6 +8,7 @@
 #include <open3d/geometry/TriangleMesh.h>
 
 #include "../test_data.h"
+#include "hippo/geometry/rotation.h"
 #include "hippo/io/mesh_io.h"
 #include "hippo/io/scene.h"
 #include "hippo/synth/procedural.h"
@@ -16,10 +17,6 @@
 
 namespace hippo {
 namespace {
-
-double RotationErrorDeg(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
-  return Eigen::AngleAxisd(a.linear() * b.linear().transpose()).angle() * 180 / M_PI;
-}
 
 Scene Orbit(const Mesh& mesh, const std::string& name, int frames) {
   const auto dir = test::TempDir(name) / "scene";

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "hippo/geometry/rotation.h"
 #include "hippo/util/enum_names.h"
 #include "hippo/util/error.h"
 #include "hippo/util/parallel.h"
@@ -144,15 +145,14 @@ RegisterResult Register(const Refiner& refiner, const RgbdFrame& frame, const Ma
   const bool found = top >= 0;
   if (found) {
     const double best = scored[top].fit.score;
-    auto angle = [&](const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
-      return Eigen::AngleAxisd(a.transpose() * b).angle() * 180 / M_PI;
-    };
     const Eigen::Matrix3d& top_rot = fine_res[top].cam_from_obj.linear();
     for (size_t i = 0; i < cands.size(); ++i) {
-      if (!scored[i].has_pose() || angle(fine_res[i].cam_from_obj.linear(), top_rot) <= o.distinct_deg) continue;
+      if (!scored[i].has_pose() ||
+          RotationErrorDeg(fine_res[i].cam_from_obj.linear(), top_rot) <= o.distinct_deg)
+        continue;
       if (scored[i].fit.score > res.runner_up_score) {
         res.runner_up_score = scored[i].fit.score;
-        res.runner_up_deg = angle(fine_res[i].cam_from_obj.linear(), top_rot);
+        res.runner_up_deg = RotationErrorDeg(fine_res[i].cam_from_obj.linear(), top_rot);
       }
     }
     res.ambiguous = res.runner_up_score >= (1 - o.tie_share) * best;
@@ -162,7 +162,7 @@ RegisterResult Register(const Refiner& refiner, const RgbdFrame& frame, const Ma
       double nearest = 1e9;
       for (size_t i = 0; i < cands.size(); ++i) {
         if (!scored[i].has_pose() || scored[i].fit.score < (1 - o.tie_share) * best) continue;
-        const double a = angle(fine_res[i].cam_from_obj.linear(), prior->linear());
+        const double a = RotationErrorDeg(fine_res[i].cam_from_obj.linear(), prior->linear());
         if (a < nearest) nearest = a, pick = int(i);
       }
     }
