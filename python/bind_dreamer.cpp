@@ -141,6 +141,7 @@ void BindDreamer(py::module_& m) {
       .def_readonly("depth_assumed", &DreamerResult::depth_assumed)
       .def_readonly("depth_from_top", &DreamerResult::depth_from_top)
       .def_readonly("raised_base", &DreamerResult::raised_base)
+      .def_readonly("back_contradicted", &DreamerResult::back_contradicted)
       .def_readonly("timings_ms", &DreamerResult::timings_ms)
       .def_property_readonly("ok", &DreamerResult::ok)
       .def_property_readonly("cam_from_obj",

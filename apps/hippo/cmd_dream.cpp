@@ -141,6 +141,7 @@ void AddDream(CLI::App& app) {
                         {"depth_assumed", r.depth_assumed},
                         {"depth_from_top", r.depth_from_top},
                         {"raised_base", r.raised_base},
+                        {"back_contradicted", r.back_contradicted},
                         {"scale_s", r.scale}};
     if (!r.ok()) {
       std::cout << j.dump(1) << "\n";

@@ -54,6 +54,9 @@ def test_python_equals_cli(scene, tmp_path):
     m = p.mesh()
     assert m["vertices"].shape[1] == 3 and m["faces"].dtype == np.int32
     assert m["colors"].shape == m["vertices"].shape
+    # The builtin hull reports the share of contradicting images of each back it tried.
+    tried = p.last_dream.back_contradicted
+    assert "half_turn" in tried and all(0 <= v <= 1 for v in tried.values()), tried
 
 
 def frame_arrays(h=48, w=64):

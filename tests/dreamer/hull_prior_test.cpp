@@ -410,6 +410,11 @@ TEST(HullInversion, ShapePriorTakesItForASkewedBox) {
             << "), " << cd_half << " with the half turn\n";
   EXPECT_STREQ(ToString(r.hull_back), "inversion");
   EXPECT_LT(cd, 0.7 * cd_half);
+  // result.json's back_contradicted: the inversion was taken within
+  // invert_slack of the half turn's share of contradicting images.
+  ASSERT_TRUE(r.back_contradicted.count("half_turn") && r.back_contradicted.count("inversion"));
+  EXPECT_LE(r.back_contradicted.at("inversion"),
+            r.back_contradicted.at("half_turn") + HullOptions().invert_slack);
   // The bottle's cap is not a box's: under the inversion the body's bottom
   // lands beside the cap, off the silhouette, and the half turn stays.
   const SceneFrame& b = Bottle();
@@ -461,6 +466,12 @@ TEST(HullLying, ShapePriorTakesItForALyingBottle) {
     // Measured 0.6-3.8 where the lying half turn is built; from 60° above,
     // side-on, the columns may keep more of what was seen (5.6).
     EXPECT_LT(cd, 6.0) << "view " << k;
+    // Taken at most a percentage point worse than the choice before it
+    // (lying_tie_aspect), every share in [0, 1].
+    for (const auto& [back, share] : r.back_contradicted)
+      EXPECT_TRUE(share >= 0 && share <= 1) << back;
+    if (r.hull_back == BuiltBack::kLying)
+      EXPECT_LE(r.back_contradicted.at("lying"), r.back_contradicted.at("half_turn") + 0.01);
     lying += r.hull_back == BuiltBack::kLying;
     better += cd < 0.5 * cd0;
   }

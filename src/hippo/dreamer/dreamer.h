@@ -78,6 +78,9 @@ struct DreamerResult {
   // builtin: the base is the lowest seen point, not the support plane: a
   // support was seen beside it (ShapePriorResult::raised_base).
   bool raised_base = false;
+  // builtin hull: the share of contradicting images of each back tried
+  // (ShapePriorResult::back_contradicted; result.json's back_contradicted).
+  std::map<std::string, double> back_contradicted;
   std::map<std::string, double> timings_ms;
   bool ok() const { return status == DreamStatus::kOk; }
 };

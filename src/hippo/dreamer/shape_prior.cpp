@@ -427,6 +427,8 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
     const double max_push = ho.axis_push_ratio * width;
     if (ho.back == HullBack::kMirror) g.mirror = true;
     AxisPush push = PushAxisBack(view, g, max_push, ho);
+    auto& tried = res.back_contradicted;
+    tried[ho.back == HullBack::kMirror ? "mirror" : "half_turn"] = Wrong(push.check);
     // The half turn fails when no depth of its axis explains the view: its
     // images stay in front of what was seen, or many fall off the
     // silhouette (a jug seen side-on: the handle's image lands beyond the
@@ -437,6 +439,7 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
       HullGeometry m = g;
       m.mirror = true;
       const AxisPush pm = PushAxisBack(view, m, max_push, ho);
+      tried["mirror"] = Wrong(pm.check);
       if (Wrong(pm.check) <= ho.mirror_if_better * Wrong(push.check)) g.mirror = true, push = pm;
     }
     // A box takes the central inversion when it explains the view as the
@@ -449,6 +452,7 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
       iv.invert = true;
       iv.height = top;
       const AxisPush pi = PushAxisBack(view, iv, max_push, ho);
+      tried["inversion"] = Wrong(pi.check);
       const bool explains =
           Explains(pi.check, ho) && Wrong(pi.check) <= Wrong(push.check) + ho.invert_slack;
       if (ho.back == HullBack::kInversion || explains) g = iv, push = pi;
@@ -459,6 +463,7 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
     if (ho.back == HullBack::kAuto || ho.back == HullBack::kLying) {
       const LyingTry t =
           TryLying(view, g, base_centre, rect, e1, e2, d, top, obs.points_, max_push, ho);
+      if (t.ok) tried["lying"] = Wrong(t.push.check);
       // "Better" needs something wrong with the choice so far: at a tie at 0
       // (a box's inversion that explains all) the choice stays.
       const bool better =

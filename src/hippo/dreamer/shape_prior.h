@@ -12,6 +12,7 @@
 // about the axis and carve what lands in observed free space; kRaw is the
 // partial cloud alone (a baseline).
 #include <Eigen/Geometry>
+#include <map>
 #include <optional>
 #include <string>
 
@@ -96,6 +97,12 @@ struct ShapePriorResult {
   // The footprint's depth is the far edge of a flat top seen across the
   // width, which capped the assumption (ShapePriorOptions::top_span_share).
   bool depth_from_top = false;
+  // kHull, back kAuto or forced: each symmetry tried for the back ("half_turn",
+  // "mirror", "inversion", "lying") and the share of the seen points whose
+  // images under it contradict the view (in front of what was seen, or off the
+  // silhouette), at the axis depth it was pushed to. The view decides between
+  // backs only through these shares (HullOptions::*_if_better).
+  std::map<std::string, double> back_contradicted;
 };
 
 // `partial`: the measured object points (camera frame, SOR-filtered, with
