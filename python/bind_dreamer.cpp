@@ -50,6 +50,8 @@ void BindDreamer(py::module_& m) {
       .def_readwrite("lying_min_height", &HullOptions::lying_min_height)
       .def_readwrite("lying_max_axis_cos", &HullOptions::lying_max_axis_cos)
       .def_readwrite("lying_tie_aspect", &HullOptions::lying_tie_aspect)
+      .def_readwrite("lying_round_tol", &HullOptions::lying_round_tol)
+      .def_readwrite("lying_round_rest", &HullOptions::lying_round_rest)
       .def_readwrite("invert_boxes", &HullOptions::invert_boxes)
       .def_readwrite("invert_slack", &HullOptions::invert_slack)
       .def_readwrite("axis_push_ratio", &HullOptions::axis_push_ratio)
@@ -124,6 +126,7 @@ void BindDreamer(py::module_& m) {
       .value("inversion", BuiltBack::kInversion)
       .value("revolution", BuiltBack::kRevolution)
       .value("lying", BuiltBack::kLying)
+      .value("lying_revolution", BuiltBack::kLyingRevolution)
       .value("columns", BuiltBack::kColumns);
   py::enum_<Footprint>(m, "Footprint")
       .value("none", Footprint::kNone)

@@ -432,6 +432,64 @@ TEST(HullInversion, ShapePriorTakesItForASkewedBox) {
   EXPECT_NEAR((g.Image(X) - g.axis_point - 0.09 * g.up + 0.01 * g.away).norm(), 0.0, 1e-12);
 }
 
+// A can lying on its side, painted, seen side-on (azimuths 0° and 180°)
+// from 15°, 35° and 60°. Its seen side is a circular arc resting on the
+// table, so the hull builds the solid of revolution about the lying axis
+// (HullOptions::lying_round_tol); the half turns leave the section a few
+// millimetres out of round (measured on the sweep's lying tomato cans: the
+// vertical half turn 27-35 mm for a 33 mm radius, the lying half turn
+// 33-40 mm), and a tracked can then turns with the camera (issue 18).
+TEST(HullLying, RoundSectionTakesTheSolidOfRevolution) {
+  constexpr double kRadius = 0.033, kLength = 0.10;
+  Mesh model = *Mesh::CreateCylinder(kRadius, kLength, 96, 12);
+  model.Translate(Eigen::Vector3d(0, 0, 0.5 * kLength));
+  PaintProcedural(&model, 5);
+  model.ComputeVertexNormals();
+  SynthOptions so;
+  so.pose = "side";
+  so.trajectory.kind = TrajectoryKind::kViews;
+  so.trajectory.view_azimuths = 2;
+  so.trajectory.view_elevations_deg = {15, 35, 60};
+  so.depth_noise.enabled = true;
+  so.color_noise.enabled = true;
+  const auto dir = test::TempDir("hull_lying_round_can") / "scene";
+  if (!std::filesystem::exists(dir / "scene_gt.json")) SynthesizeScene(model, so, dir);
+  // The dreamed section's radius about the can's axis (model z) in its
+  // middle, 5th and 95th percentile over the vertices there.
+  auto section = [&](const SceneFrame& s, const DreamerResult& r) {
+    const Eigen::Isometry3d model_from_obj = s.cam_from_model.inverse() * r.cam_from_obj;
+    std::vector<double> radius;
+    for (const auto& v : r.mesh.vertices_) {
+      const Eigen::Vector3d m = model_from_obj * v;
+      if (std::abs(m.z() - 0.5 * kLength) < 0.3 * kLength) radius.push_back(m.head<2>().norm());
+    }
+    std::sort(radius.begin(), radius.end());
+    return radius.empty() ? std::pair(0.0, 0.0)
+                          : std::pair(radius[radius.size() / 20], radius[radius.size() * 19 / 20]);
+  };
+  DreamerOptions off;
+  off.prior.hull.lying_round_tol = 0;  // never round: the half turns only
+  int revolution = 0, round = 0, round_off = 0;
+  for (int k = 0; k < 6; ++k) {
+    const SceneFrame s = test::LoadSceneFrame(dir, model, k);
+    const DreamCd d = DreamWithCd(s, DreamerOptions()), d0 = DreamWithCd(s, off);
+    const auto [lo, hi] = section(s, d.r);
+    const auto [lo0, hi0] = section(s, d0.r);
+    std::cout << "[ measured ] can lying, view " << k << ": " << ToString(d.r.hull_back)
+              << ", CD x1e3 " << d.cd << ", section " << lo * 1e3 << "-" << hi * 1e3
+              << " mm; without: " << ToString(d0.r.hull_back) << ", " << d0.cd << ", " << lo0 * 1e3
+              << "-" << hi0 * 1e3 << " mm (true " << kRadius * 1e3 << ")\n";
+    revolution += d.r.hull_back == BuiltBack::kLyingRevolution;
+    auto is_round = [&](double a, double b) { return a > 0.92 * kRadius && b < 1.08 * kRadius; };
+    round += is_round(lo, hi);
+    round_off += is_round(lo0, hi0);
+    EXPECT_NE(d0.r.hull_back, BuiltBack::kLyingRevolution);
+  }
+  EXPECT_GE(revolution, 5);
+  EXPECT_GE(round, 5);
+  EXPECT_LE(round_off, 2);  // the half turns are what left it out of round
+}
+
 // A bottle lying on its side: the YCB mustard bottle (YCB 006, tuning half)
 // on its broad face, seen side-on (azimuths 0° and 180°) from 15°, 35° and
 // 60°. Its symmetry is the half turn about its long, horizontal axis

@@ -39,7 +39,7 @@ void HullOptions::Check() const {
           "axis_push_ratio must be in [0, 4]");
   Require(lying_if_better >= 0 && lying_if_better <= 1 && lying_min_aspect >= 0 &&
               lying_min_height >= 0 && lying_max_axis_cos >= 0 && lying_max_axis_cos <= 1 &&
-              lying_tie_aspect >= 0,
+              lying_tie_aspect >= 0 && lying_round_tol >= 0 && lying_round_rest >= 0,
           "hull prior",
           "bad lying options (lying_if_better and lying_max_axis_cos in [0, 1], the rest >= 0)");
 }
@@ -51,7 +51,8 @@ HIPPO_ENUM_NAMES(HullBack, "hull prior: back", {HullBack::kAuto, "auto"},
 HIPPO_ENUM_NAMES(BuiltBack, "hull prior: built back", {BuiltBack::kNone, ""},
                  {BuiltBack::kHalfTurn, "half_turn"}, {BuiltBack::kMirror, "mirror"},
                  {BuiltBack::kInversion, "inversion"}, {BuiltBack::kRevolution, "revolution"},
-                 {BuiltBack::kColumns, "columns"}, {BuiltBack::kLying, "lying"})
+                 {BuiltBack::kColumns, "columns"}, {BuiltBack::kLying, "lying"},
+                 {BuiltBack::kLyingRevolution, "lying_revolution"})
 
 Eigen::Vector3d HullGeometry::Image(const Eigen::Vector3d& X) const {
   // S written out, no matrix: this runs twice per grid voxel.
@@ -120,6 +121,16 @@ class SeenRadius {
   // `seen`: the trusted measured points (camera frame).
   SeenRadius(const std::vector<Eigen::Vector3d>& seen, const HullGeometry& g, double slice)
       : g_(g), slice_(slice) {
+    // Lying: the axis through the raised centre (HullGeometry::Image), the
+    // slices along it from two slices before the first seen point.
+    if (g.lying) {
+      dir_ = g.axis_dir, centre_ = g.axis_point + 0.5 * g.height * g.up;
+      start_ = 1e300;
+      for (const Eigen::Vector3d& p : seen) start_ = std::min(start_, dir_.dot(p - centre_));
+      start_ -= 2 * slice;
+    } else {
+      dir_ = g.up, centre_ = g.axis_point;
+    }
     std::vector<std::vector<double>> dist;
     for (const Eigen::Vector3d& p : seen) {
       const int i = Slice(p);
@@ -164,15 +175,17 @@ class SeenRadius {
 
  private:
   int Slice(const Eigen::Vector3d& p) const {
-    const double h = g_.up.dot(p) + g_.d;
+    const double h = g_.lying ? dir_.dot(p - centre_) - start_ : g_.up.dot(p) + g_.d;
     return h < 0 ? -1 : int(h / slice_);
   }
   double Radius(const Eigen::Vector3d& p) const {
-    const Eigen::Vector3d q = p - g_.axis_point;
-    return (q - g_.up.dot(q) * g_.up).norm();
+    const Eigen::Vector3d q = p - centre_;
+    return (q - dir_.dot(q) * dir_).norm();
   }
   const HullGeometry& g_;
   double slice_;
+  Eigen::Vector3d dir_, centre_;  // the axis
+  double start_ = 0;              // lying: the first slice's position along it
   std::vector<double> radius_;
   double out_of_round_ = 1;
 };
@@ -476,12 +489,13 @@ Mesh SymmetricHullMesh(const ViewHull& view, const HullGeometry& g, const HullOp
       (o.back == HullBack::kAuto && in_cols > 0 && in_both < o.min_columns_kept * in_cols);
   const int inside = use_columns ? in_cols : in_half;
   if (built)
-    *built = use_columns               ? BuiltBack::kColumns
-             : seen_radius.has_value() ? BuiltBack::kRevolution
-             : g.lying                 ? BuiltBack::kLying
-             : g.mirror                ? BuiltBack::kMirror
-             : g.invert                ? BuiltBack::kInversion
-                                       : BuiltBack::kHalfTurn;
+    *built = use_columns ? BuiltBack::kColumns
+             : seen_radius.has_value()
+                 ? (g.lying ? BuiltBack::kLyingRevolution : BuiltBack::kRevolution)
+             : g.lying  ? BuiltBack::kLying
+             : g.mirror ? BuiltBack::kMirror
+             : g.invert ? BuiltBack::kInversion
+                        : BuiltBack::kHalfTurn;
   open3d::pipelines::integration::UniformTSDFVolume vol(
       res * voxel, res, trunc, open3d::pipelines::integration::TSDFVolumeColorType::RGB8, origin);
   const std::vector<float>& sdf = use_columns ? s_cols : s_half;

@@ -25,7 +25,8 @@ struct HullGeometry {
   Eigen::Vector3d lo, hi;      // grid bounds in the camera frame [m]
   // The footprint is a circle (a can, a jar): the symmetric back is the
   // solid of revolution about the axis, its radius at each height taken
-  // from the seen points, instead of the half turn.
+  // from the seen points, instead of the half turn. With `lying`: about the
+  // lying axis (below), its radius at each position along it.
   bool revolution = false;
   // The symmetry of (c): false, the half turn about the axis; true, the
   // mirror through the vertical plane through the axis whose normal is
@@ -92,8 +93,18 @@ HullBack HullBackFromString(const std::string& s);  // throws InputError
 
 // The back that was built (result.json's hull_back): the symmetry, or the
 // solid of revolution, or the columns; kNone when no hull was built.
-enum class BuiltBack { kNone, kHalfTurn, kMirror, kInversion, kRevolution, kColumns, kLying };
-// "", "half_turn", "mirror", "inversion", "revolution", "columns", "lying".
+enum class BuiltBack {
+  kNone,
+  kHalfTurn,
+  kMirror,
+  kInversion,
+  kRevolution,
+  kColumns,
+  kLying,
+  kLyingRevolution
+};
+// "", "half_turn", "mirror", "inversion", "revolution", "columns", "lying",
+// "lying_revolution".
 const char* ToString(BuiltBack b);
 BuiltBack BuiltBackFromString(const std::string& s);
 
@@ -170,6 +181,17 @@ struct HullOptions {
   double lying_min_height = 0.4;
   double lying_max_axis_cos = 0.8;
   double lying_tie_aspect = 1.4;
+  // A plausible lying axis whose seen section is round takes the solid of
+  // revolution about it (HullGeometry::lying + revolution), over any other
+  // back: the seen side (normals at most 17° off square to the axis), seen
+  // along the axis, fits a circle with a mean residual of at most
+  // lying_round_tol times its radius, and the circle rests on the plane (its
+  // centre's height within lying_round_rest times the radius of it). A can or
+  // a jar on its side; a box's corner, a bottle's shoulder and a flat face do
+  // not fit. The half turn it replaces leaves the section out of round, and
+  // the tracker's depth term then turns the can with the camera (issue 18).
+  double lying_round_tol = 0.03;
+  double lying_round_rest = 0.15;
   void Check() const;
 };
 

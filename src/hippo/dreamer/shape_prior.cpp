@@ -233,10 +233,34 @@ struct LyingTry {
   double aspect = 0;       // the footprint's long side / the top's height
   bool ok = false;         // an axis was found (a horizontal one, top > 0)
   bool plausible = false;  // long, not flat, across the view (HullOptions::lying_*)
+  // The seen section is round and rests on the plane (lying_round_*): the
+  // solid of revolution about the circle's centre, and its check there.
+  bool round = false;
+  HullGeometry round_g;
+  SymmetryCheck round_check;
 };
+
+// The seen side of a lying object, seen along its axis `a` (coordinates
+// along `away` and `up`): the points whose normals are at most 17° off
+// square to the axis, so an end face does not pull the fit inwards. Fits a
+// circle; `round` when it fits within lying_round_tol of its radius and
+// rests on the plane (HullOptions::lying_round_*).
+bool RoundSection(const std::vector<Eigen::Vector3d>& pts,
+                  const std::vector<Eigen::Vector3d>& normals, const Eigen::Vector3d& a,
+                  const Eigen::Vector3d& away, const Eigen::Vector3d& up, double d,
+                  const HullOptions& o, Eigen::Vector2d* centre, double* radius) {
+  std::vector<Eigen::Vector2d> q;
+  for (size_t i = 0; i < pts.size() && i < normals.size(); ++i)
+    if (std::abs(normals[i].dot(a)) < 0.3) q.emplace_back(pts[i].dot(away), pts[i].dot(up));
+  double res = 0;
+  if (q.size() < 50 || !FitCircle(q, centre, radius, &res)) return false;
+  return res <= o.lying_round_tol * *radius &&
+         std::abs(centre->y() + d - *radius) <= o.lying_round_rest * *radius;
+}
 LyingTry TryLying(const ViewHull& view, const HullGeometry& current, const Eigen::Vector3d& centre,
                   const Rect2& rect, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2, double d,
-                  double top, const std::vector<Eigen::Vector3d>& pts, double max_push,
+                  double top, const std::vector<Eigen::Vector3d>& pts,
+                  const std::vector<Eigen::Vector3d>& normals, double max_push,
                   const HullOptions& o) {
   LyingTry t;
   if (!(top > 0) || rect.size.minCoeff() <= 0) return t;
@@ -266,6 +290,18 @@ LyingTry TryLying(const ViewHull& view, const HullGeometry& current, const Eigen
   t.plausible = t.aspect >= o.lying_min_aspect &&
                 top >= o.lying_min_height * rect.size.minCoeff() &&
                 std::abs(a.dot(e1)) <= o.lying_max_axis_cos;
+  Eigen::Vector2d cc;
+  double r;
+  if (t.plausible && RoundSection(pts, normals, a, away, up, d, o, &cc, &r)) {
+    // The circle's centre, raised cc.y() + d above the plane (HullGeometry::
+    // Image turns about the point height / 2 above axis_point).
+    t.round = true;
+    t.round_g = t.g;
+    t.round_g.revolution = true;
+    t.round_g.height = 2 * (cc.y() + d);
+    t.round_g.axis_point = cc.x() * away - d * up + a.dot(centre) * a;
+    t.round_check = CheckSymmetry(view, t.round_g, o);
+  }
   return t;
 }
 
@@ -435,6 +471,7 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
     // spout). Then the mirror is tried, and kept if it explains the view
     // clearly better (HullOptions::mirror_if_better).
     const bool half_turn_fails = !Explains(push.check, ho);
+    bool lying_round = false;  // the solid of revolution about a lying axis
     if (ho.back == HullBack::kAuto && half_turn_fails) {
       HullGeometry m = g;
       m.mirror = true;
@@ -461,9 +498,10 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
     // horizontal axis, taken when it explains the view clearly better than
     // the choice so far, or as well where the footprint is long for its height.
     if (ho.back == HullBack::kAuto || ho.back == HullBack::kLying) {
-      const LyingTry t =
-          TryLying(view, g, base_centre, rect, e1, e2, d, top, obs.points_, max_push, ho);
+      const LyingTry t = TryLying(view, g, base_centre, rect, e1, e2, d, top, obs.points_,
+                                  obs.normals_, max_push, ho);
       if (t.ok) tried["lying"] = Wrong(t.push.check);
+      if (t.round) tried["lying_revolution"] = Wrong(t.round_check);
       // "Better" needs something wrong with the choice so far: at a tie at 0
       // (a box's inversion that explains all) the choice stays.
       const bool better =
@@ -473,6 +511,14 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
       if ((ho.back == HullBack::kLying && t.ok) ||
           (t.ok && t.plausible && Explains(t.push.check, ho) && (better || as_well)))
         g = t.g, push = t.push;
+      // A round section on the plane is a solid of revolution about its
+      // centre, whatever else the shares say (HullOptions::lying_round_tol).
+      if (t.round && Explains(t.round_check, ho)) {
+        g = t.round_g;
+        push = AxisPush();
+        push.axis_point = g.axis_point, push.check = t.round_check;
+        lying_round = true;
+      }
     }
     g.axis_point = push.axis_point;
     res.axis_push_m = push.push_m;
@@ -480,7 +526,7 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
     // A pushed axis is not the centre of the fitted circle: the footprint is
     // not that circle, so no solid of revolution about it; nor after another
     // symmetry was chosen.
-    if (push.push_m > 0 || g.mirror || g.invert || g.lying) g.revolution = false;
+    if (!lying_round && (push.push_m > 0 || g.mirror || g.invert || g.lying)) g.revolution = false;
     // The grid holds the seen points, their symmetric images and their feet.
     g.lo = Eigen::Vector3d::Constant(1e300), g.hi = -g.lo;
     for (const auto& p : obs.points_) {
