@@ -432,6 +432,22 @@ TEST(HullInversion, ShapePriorTakesItForASkewedBox) {
   EXPECT_NEAR((g.Image(X) - g.axis_point - 0.09 * g.up + 0.01 * g.away).norm(), 0.0, 1e-12);
 }
 
+// `model` laid on its side (synth --pose side), seen side-on (azimuths 0°
+// and 180°) from 15°, 35° and 60°, with noise: six views, rendered once into
+// the TempDir `name`.
+std::filesystem::path SideOnLyingViews(const Mesh& model, const std::string& name) {
+  SynthOptions so;
+  so.pose = "side";
+  so.trajectory.kind = TrajectoryKind::kViews;
+  so.trajectory.view_azimuths = 2;
+  so.trajectory.view_elevations_deg = {15, 35, 60};
+  so.depth_noise.enabled = true;
+  so.color_noise.enabled = true;
+  const auto dir = test::TempDir(name) / "scene";
+  if (!std::filesystem::exists(dir / "scene_gt.json")) SynthesizeScene(model, so, dir);
+  return dir;
+}
+
 // A can lying on its side, painted, seen side-on (azimuths 0° and 180°)
 // from 15°, 35° and 60°. Its seen side is a circular arc resting on the
 // table, so the hull builds the solid of revolution about the lying axis
@@ -445,15 +461,7 @@ TEST(HullLying, RoundSectionTakesTheSolidOfRevolution) {
   model.Translate(Eigen::Vector3d(0, 0, 0.5 * kLength));
   PaintProcedural(&model, 5);
   model.ComputeVertexNormals();
-  SynthOptions so;
-  so.pose = "side";
-  so.trajectory.kind = TrajectoryKind::kViews;
-  so.trajectory.view_azimuths = 2;
-  so.trajectory.view_elevations_deg = {15, 35, 60};
-  so.depth_noise.enabled = true;
-  so.color_noise.enabled = true;
-  const auto dir = test::TempDir("hull_lying_round_can") / "scene";
-  if (!std::filesystem::exists(dir / "scene_gt.json")) SynthesizeScene(model, so, dir);
+  const auto dir = SideOnLyingViews(model, "hull_lying_round_can");
   // The dreamed section's radius about the can's axis (model z) in its
   // middle, 5th and 95th percentile over the vertices there.
   auto section = [&](const SceneFrame& s, const DreamerResult& r) {
@@ -501,15 +509,7 @@ TEST(HullLying, ShapePriorTakesItForALyingBottle) {
   HIPPO_REQUIRE_SHARED("ycb_textured/006_mustard_bottle");
   Mesh model = ReadMesh(test::SharedData() /
                         "ycb_textured/006_mustard_bottle/006_mustard_bottle_textured.obj");
-  SynthOptions so;
-  so.pose = "side";
-  so.trajectory.kind = TrajectoryKind::kViews;
-  so.trajectory.view_azimuths = 2;
-  so.trajectory.view_elevations_deg = {15, 35, 60};
-  so.depth_noise.enabled = true;
-  so.color_noise.enabled = true;
-  const auto dir = test::TempDir("hull_lying_mustard") / "scene";
-  if (!std::filesystem::exists(dir / "scene_gt.json")) SynthesizeScene(model, so, dir);
+  const auto dir = SideOnLyingViews(model, "hull_lying_mustard");
   DreamerOptions without;
   without.prior.hull.lying_min_aspect = 1e9;  // never plausible: off
   int lying = 0, better = 0;

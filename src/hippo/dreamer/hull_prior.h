@@ -175,11 +175,12 @@ struct HullOptions {
   // of the choice so far (which must have some), or (lying_tie_aspect > 0,
   // where the long side is at least that times the height, not over a box's
   // inversion) at most one percentage point more. Forced (HullBack::kLying),
-  // it is built whatever the view.
+  // it is built whatever the view (as the solid of revolution where the
+  // section is round, below).
   double lying_if_better = 0.5;
   double lying_min_aspect = 1.2;
   double lying_min_height = 0.4;
-  double lying_max_axis_cos = 0.8;
+  double lying_max_axis_cos = 0.9;
   double lying_tie_aspect = 1.4;
   // A plausible lying axis whose seen section is round takes the solid of
   // revolution about it (HullGeometry::lying + revolution), over any other

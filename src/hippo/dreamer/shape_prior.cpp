@@ -525,7 +525,8 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
     res.cam_from_obj.translation() = g.axis_point;
     // A pushed axis is not the centre of the fitted circle: the footprint is
     // not that circle, so no solid of revolution about it; nor after another
-    // symmetry was chosen.
+    // symmetry was chosen, but for the lying one whose axis is the centre of
+    // the seen section's circle.
     if (!lying_round && (push.push_m > 0 || g.mirror || g.invert || g.lying)) g.revolution = false;
     // The grid holds the seen points, their symmetric images and their feet.
     g.lo = Eigen::Vector3d::Constant(1e300), g.hi = -g.lo;
