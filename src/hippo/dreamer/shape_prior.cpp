@@ -471,7 +471,6 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
     // spout). Then the mirror is tried, and kept if it explains the view
     // clearly better (HullOptions::mirror_if_better).
     const bool half_turn_fails = !Explains(push.check, ho);
-    bool lying_round = false;  // the solid of revolution about a lying axis
     if (ho.back == HullBack::kAuto && half_turn_fails) {
       HullGeometry m = g;
       m.mirror = true;
@@ -517,7 +516,6 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
         g = t.round_g;
         push = AxisPush();
         push.axis_point = g.axis_point, push.check = t.round_check;
-        lying_round = true;
       }
     }
     g.axis_point = push.axis_point;
@@ -525,9 +523,9 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
     res.cam_from_obj.translation() = g.axis_point;
     // A pushed axis is not the centre of the fitted circle: the footprint is
     // not that circle, so no solid of revolution about it; nor after another
-    // symmetry was chosen, but for the lying one whose axis is the centre of
-    // the seen section's circle.
-    if (!lying_round && (push.push_m > 0 || g.mirror || g.invert || g.lying)) g.revolution = false;
+    // symmetry was chosen. A lying geometry revolves only where its section
+    // was round (LyingTry::round_g), about that circle's centre.
+    if (!g.lying && (push.push_m > 0 || g.mirror || g.invert)) g.revolution = false;
     // The grid holds the seen points, their symmetric images and their feet.
     g.lo = Eigen::Vector3d::Constant(1e300), g.hi = -g.lo;
     for (const auto& p : obs.points_) {

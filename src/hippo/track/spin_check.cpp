@@ -42,6 +42,11 @@ Eigen::Isometry3d TurnedAbout(const Eigen::Isometry3d& cam_from_obj, const Eigen
   return cam_from_obj * turn;
 }
 
+namespace {
+// How far apart two turns about one axis are [deg], in [0, 180].
+double TurnsApartDeg(double a, double b) { return std::abs(std::remainder(a - b, 360.0)); }
+}  // namespace
+
 std::vector<double> KeptTurns(const std::vector<double>& angles_deg,
                               const std::vector<double>& scores, int keep, double apart_deg) {
   Require(angles_deg.size() == scores.size(), "spin check", "one screen score per turn");
@@ -55,7 +60,7 @@ std::vector<double> KeptTurns(const std::vector<double>& angles_deg,
   std::vector<bool> taken(order.size(), false);
   auto apart = [&](double a) {
     for (double k : kept)
-      if (std::abs(std::remainder(a - k, 360.0)) < apart_deg) return false;
+      if (TurnsApartDeg(a, k) < apart_deg) return false;
     return true;
   };
   for (int pass = 0; pass < 2; ++pass)
@@ -136,8 +141,8 @@ SpinCheckResult CheckSpin(const Refiner& refiner, const RgbdFrame& frame, const 
   // preferred turns was tried: the painted mug's slip then went on at frame
   // 49, ADD AUC 92.4 -> 67.2.
   for (const Tried& t : tried) {
-    const double apart = std::abs(std::remainder(t.deg - best_deg, 360.0));
-    if (apart > o.distinct_deg && t.score >= best - o.tie) out.ambiguous = true;
+    if (TurnsApartDeg(t.deg, best_deg) > o.distinct_deg && t.score >= best - o.tie)
+      out.ambiguous = true;
   }
   if (best_deg != 0 && std::abs(base.fit.score - best) <= o.tie) out.ambiguous = true;
   if (best_deg != 0 && !out.ambiguous && best >= base.fit.score + o.margin) {
