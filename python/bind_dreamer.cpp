@@ -50,6 +50,7 @@ void BindDreamer(py::module_& m) {
       .def_readwrite("lying_min_height", &HullOptions::lying_min_height)
       .def_readwrite("lying_max_axis_cos", &HullOptions::lying_max_axis_cos)
       .def_readwrite("lying_tie_aspect", &HullOptions::lying_tie_aspect)
+      .def_readwrite("lying_flat_top_upright", &HullOptions::lying_flat_top_upright)
       .def_readwrite("lying_round_tol", &HullOptions::lying_round_tol)
       .def_readwrite("lying_round_rest", &HullOptions::lying_round_rest)
       .def_readwrite("invert_boxes", &HullOptions::invert_boxes)

@@ -570,6 +570,37 @@ TEST(HullLying, ShapePriorTakesItForALyingBottle) {
   EXPECT_THROW(CheckSymmetry(view, flat, HullOptions()), InputError);
 }
 
+// A short object lying down: the LINEMOD hole puncher (LM 12, tuning half)
+// on its side, seen on its long face (azimuth 0°) from 15°, 35° and 60°. Its
+// footprint's long side is 0.95-0.97 times its height, under the 1.2 that
+// lying_min_aspect was before: the vertical half turn threw its handle onto
+// the table side, CD up to 93 (and model-free tracking of it lost the turn,
+// ADD AUC 55-60). Its seen top is not flat (heights spread over 15-70 mm),
+// so the rule that keeps an upright box upright (lying_flat_top_upright)
+// does not bar it.
+TEST(HullLying, ShortLyingShapeTakesIt) {
+  HIPPO_REQUIRE_SHARED("lm_models/obj_000012.ply");
+  Mesh model = ReadMesh(test::SharedData() / "lm_models/obj_000012.ply");
+  PaintProcedural(&model);
+  const auto dir = SideOnLyingViews(model, "hull_lying_puncher");
+  DreamerOptions before;
+  before.prior.hull.lying_min_aspect = 1.2;
+  int lying = 0;
+  double worst = 0, worst_before = 0;
+  for (const int k : {0, 2, 4}) {
+    const SceneFrame s = test::LoadSceneFrame(dir, model, k);
+    const DreamCd d = DreamWithCd(s, DreamerOptions()), d0 = DreamWithCd(s, before);
+    std::cout << "[ measured ] hole puncher lying, view " << k << ": CD x1e3 " << d.cd << " ("
+              << ToString(d.r.hull_back) << "), " << d0.cd << " at aspect 1.2 ("
+              << ToString(d0.r.hull_back) << ")\n";
+    lying += d.r.hull_back == BuiltBack::kLying;
+    worst = std::max(worst, d.cd), worst_before = std::max(worst_before, d0.cd);
+  }
+  EXPECT_GE(lying, 2);
+  EXPECT_LT(worst, 40.0);         // measured 25.9-29.7 (the lying half turn at all three)
+  EXPECT_GT(worst_before, 60.0);  // measured 24.0-84.7: the aspect is what fixed it
+}
+
 TEST(HullAxis, BadPushOptionsThrow) {
   HullOptions o;
   o.axis_push_step_m = 0;

@@ -79,9 +79,15 @@ TEST(DreamerViews, CanSeenFromFifteenDegreesStaysRound) {
 // seen width (ShapePriorOptions::circle_width_tol). Seen on its 60 mm face
 // from 15°, the top recedes 10 cm, beyond the cleanup's 3 cm depth window,
 // and was cut: the box came out 40 % too shallow (CD 103). Far depth joined
-// by small steps is kept (MaskCleanupOptions::connect_step_m).
+// by small steps is kept (MaskCleanupOptions::connect_step_m). Seen on its
+// 102 mm face from 15°, its footprint is 1.11 times its height, and the
+// lying half turn (lying_min_aspect 0.9) explained the view best: CD 71.
+// Its seen top is flat, a lid: an upright object (lying_flat_top_upright).
 TEST(DreamerViews, RoundedBoxFromEveryAzimuthKeepsItsDepth) {
   HIPPO_REQUIRE_SHARED("ycbv_models/obj_000009.ply");
+  DreamerOptions no_flat_top;
+  no_flat_top.prior.hull.lying_flat_top_upright = false;
+  int fails_without = 0;
   for (int k = 0; k < 8; ++k) {
     const SceneFrame s =
         RenderView("ycbv_models/obj_000009.ply", {15, 35}, k, "views_meat_can_15_35");
@@ -94,7 +100,11 @@ TEST(DreamerViews, RoundedBoxFromEveryAzimuthKeepsItsDepth) {
     // Measured CD 1.9-7.1, extents 4-15 %; before: CD up to 1232, 236 %.
     EXPECT_LT(cd, 10.0) << "view " << k;
     EXPECT_LT(err, 0.20) << "view " << k;
+    const DreamerResult r0 = Dream(s.frame, s.mask, no_flat_top);
+    fails_without +=
+        r0.hull_back == BuiltBack::kLying && test::ChamferX1e3(r0.mesh, r0.cam_from_obj, s) > 10.0;
   }
+  EXPECT_GE(fails_without, 1);  // the flat-top rule is what holds it
 }
 
 // Issue 19 item 4: a flat object seen face-on. The YCB mustard bottle (YCB

@@ -176,12 +176,17 @@ struct HullOptions {
   // where the long side is at least that times the height, not over a box's
   // inversion) at most one percentage point more. Forced (HullBack::kLying),
   // it is built whatever the view (as the solid of revolution where the
-  // section is round, below).
+  // section is round, below). With lying_flat_top_upright, a seen top that is
+  // flat (ShapePriorOptions::top_flat_tol_m) rules the lying half turn out:
+  // it is an upright object's lid (a box seen across its top, whose footprint
+  // may be as long as it is high); a lying can, bottle or hole puncher shows
+  // a curved or stepped top, and a lying box keeps the inversion.
   double lying_if_better = 0.5;
-  double lying_min_aspect = 1.2;
+  double lying_min_aspect = 0.9;
   double lying_min_height = 0.4;
   double lying_max_axis_cos = 0.9;
   double lying_tie_aspect = 1.4;
+  bool lying_flat_top_upright = true;
   // A plausible lying axis whose seen section is round takes the solid of
   // revolution about it (HullGeometry::lying + revolution), over any other
   // back: the seen side (normals at most 17° off square to the axis), seen

@@ -259,7 +259,7 @@ bool RoundSection(const std::vector<Eigen::Vector3d>& pts,
 }
 LyingTry TryLying(const ViewHull& view, const HullGeometry& current, const Eigen::Vector3d& centre,
                   const Rect2& rect, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2, double d,
-                  double top, const std::vector<Eigen::Vector3d>& pts,
+                  double top, bool flat_top, const std::vector<Eigen::Vector3d>& pts,
                   const std::vector<Eigen::Vector3d>& normals, double max_push,
                   const HullOptions& o) {
   LyingTry t;
@@ -287,7 +287,7 @@ LyingTry TryLying(const ViewHull& view, const HullGeometry& current, const Eigen
   if (Wrong(p0.check) < Wrong(t.push.check)) t.push = p0;
   t.ok = true;
   t.aspect = rect.size.maxCoeff() / top;
-  t.plausible = t.aspect >= o.lying_min_aspect &&
+  t.plausible = t.aspect >= o.lying_min_aspect && !(flat_top && o.lying_flat_top_upright) &&
                 top >= o.lying_min_height * rect.size.minCoeff() &&
                 std::abs(a.dot(e1)) <= o.lying_max_axis_cos;
   Eigen::Vector2d cc;
@@ -357,6 +357,14 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
   }
 
   // Footprint centre (2-D, plane coordinates).
+  // The seen top (e1, e2, height above the plane): the points whose normals
+  // are within acos(top_normal_cos) of up.
+  std::vector<Eigen::Vector3d> pts, top_pts;
+  for (size_t i = 0; i < obs.points_.size(); ++i) {
+    pts.emplace_back(foot[i].x(), foot[i].y(), up.dot(obs.points_[i]) + d);
+    if (std::abs(obs.normals_[i].dot(up)) > o.top_normal_cos) top_pts.push_back(pts.back());
+  }
+  const bool flat_top = top_pts.size() >= 20 && TopIsFlat(top_pts, o.top_flat_tol_m);
   Rect2 rect = MinAreaRect(foot);
   Eigen::Vector2d centre = rect.center;
   res.footprint = Footprint::kRect;
@@ -409,11 +417,6 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
     // min_depth_ratio × width, pushing the centre away from the camera; but
     // never beyond the far edge of a flat top seen across (nearly) the whole
     // width (TopFarEdge), which bounds the silhouette.
-    std::vector<Eigen::Vector3d> pts, top_pts;  // (e1, e2, height)
-    for (size_t i = 0; i < obs.points_.size(); ++i) {
-      pts.emplace_back(foot[i].x(), foot[i].y(), up.dot(obs.points_[i]) + d);
-      if (std::abs(obs.normals_[i].dot(up)) > o.top_normal_cos) top_pts.push_back(pts.back());
-    }
     double far = std::nan("");
     if (o.top_span_share > 0 && top_pts.size() >= 20) {
       std::vector<double> top_e2;
@@ -421,7 +424,7 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
       std::sort(top_e2.begin(), top_e2.end());
       const size_t trim = top_e2.size() / 50;
       const double lo = top_e2[trim], hi = top_e2[top_e2.size() - 1 - trim];
-      if (hi - lo >= o.top_span_share * (e2_hi - e2_lo) && TopIsFlat(top_pts, o.top_flat_tol_m))
+      if (hi - lo >= o.top_span_share * (e2_hi - e2_lo) && flat_top)
         far = TopFarEdge(frame.camera, silhouette, up, d, e1, e2, lo, hi, pts);
     }
     const double width =
@@ -497,7 +500,7 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
     // horizontal axis, taken when it explains the view clearly better than
     // the choice so far, or as well where the footprint is long for its height.
     if (ho.back == HullBack::kAuto || ho.back == HullBack::kLying) {
-      const LyingTry t = TryLying(view, g, base_centre, rect, e1, e2, d, top, obs.points_,
+      const LyingTry t = TryLying(view, g, base_centre, rect, e1, e2, d, top, flat_top, obs.points_,
                                   obs.normals_, max_push, ho);
       if (t.ok) tried["lying"] = Wrong(t.push.check);
       if (t.round) tried["lying_revolution"] = Wrong(t.round_check);
