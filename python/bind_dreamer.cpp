@@ -24,7 +24,8 @@ void BindDreamer(py::module_& m) {
       .value("mirror", HullBack::kMirror)
       .value("inversion", HullBack::kInversion)
       .value("lying", HullBack::kLying)
-      .value("columns", HullBack::kColumns);
+      .value("columns", HullBack::kColumns)
+      .value("tube", HullBack::kTube);
   py::class_<HullOptions>(m, "HullOptions")
       .def(py::init<>())
       .def_readwrite("resolution", &HullOptions::resolution)
@@ -53,6 +54,7 @@ void BindDreamer(py::module_& m) {
       .def_readwrite("lying_flat_top_upright", &HullOptions::lying_flat_top_upright)
       .def_readwrite("lying_round_tol", &HullOptions::lying_round_tol)
       .def_readwrite("lying_round_rest", &HullOptions::lying_round_rest)
+      .def_readwrite("tube_if_wrong", &HullOptions::tube_if_wrong)
       .def_readwrite("invert_boxes", &HullOptions::invert_boxes)
       .def_readwrite("invert_slack", &HullOptions::invert_slack)
       .def_readwrite("axis_push_ratio", &HullOptions::axis_push_ratio)
@@ -128,7 +130,8 @@ void BindDreamer(py::module_& m) {
       .value("revolution", BuiltBack::kRevolution)
       .value("lying", BuiltBack::kLying)
       .value("lying_revolution", BuiltBack::kLyingRevolution)
-      .value("columns", BuiltBack::kColumns);
+      .value("columns", BuiltBack::kColumns)
+      .value("tube", BuiltBack::kTube);
   py::enum_<Footprint>(m, "Footprint")
       .value("none", Footprint::kNone)
       .value("contour", Footprint::kContour)
@@ -144,6 +147,7 @@ void BindDreamer(py::module_& m) {
       .def_readonly("axis_push_m", &DreamerResult::axis_push_m)
       .def_readonly("depth_assumed", &DreamerResult::depth_assumed)
       .def_readonly("depth_from_top", &DreamerResult::depth_from_top)
+      .def_readonly("flat_top", &DreamerResult::flat_top)
       .def_readonly("raised_base", &DreamerResult::raised_base)
       .def_readonly("back_contradicted", &DreamerResult::back_contradicted)
       .def_readonly("timings_ms", &DreamerResult::timings_ms)

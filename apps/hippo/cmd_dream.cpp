@@ -92,9 +92,11 @@ void AddDream(CLI::App& app) {
   cmd->add_option("--resolution", a->o.meshing.resolution, "sdf grid cells")->capture_default_str();
   cmd->add_option("--axis", a->axis, "symmetry axis: best | contour | fit")
       ->check(CLI::IsMember({"best", "contour", "fit"}));
-  cmd->add_option("--hull-back", a->hull_back,
-                  "hull's unseen back: auto | half-turn | mirror | inversion | lying | columns")
-      ->check(CLI::IsMember({"auto", "half-turn", "mirror", "inversion", "lying", "columns"}));
+  cmd->add_option(
+         "--hull-back", a->hull_back,
+         "hull's unseen back: auto | half-turn | mirror | inversion | lying | columns | tube")
+      ->check(
+          CLI::IsMember({"auto", "half-turn", "mirror", "inversion", "lying", "columns", "tube"}));
   cmd->add_option("--axis-push-ratio", a->o.prior.hull.axis_push_ratio,
                   "hull: push the axis back up to this x footprint width (0: off)")
       ->capture_default_str();
@@ -140,6 +142,7 @@ void AddDream(CLI::App& app) {
                         {"axis_push_mm", r.axis_push_m * 1e3},
                         {"depth_assumed", r.depth_assumed},
                         {"depth_from_top", r.depth_from_top},
+                        {"flat_top", r.flat_top},
                         {"raised_base", r.raised_base},
                         {"back_contradicted", r.back_contradicted},
                         {"scale_s", r.scale}};

@@ -601,6 +601,42 @@ TEST(HullLying, ShortLyingShapeTakesIt) {
   EXPECT_GT(worst_before, 60.0);  // measured 24.0-84.7: the aspect is what fixed it
 }
 
+// A banana (YCB-V 10, tuning half) turned onto its side (synth --pose side:
+// it stands on its curve), seen side-on from 15°, 35° and 60°. No symmetry
+// explains the view (on the sweep 20-46 % of the images contradict it), and the
+// columns keep only the seen shell, a third of its thickness: CD 7-81. The
+// tube (HullOptions::tube_if_wrong) gives each part of the silhouette a
+// round section as deep as the widest disc that covers it is wide.
+TEST(HullTube, BananaOnItsSideIsRound) {
+  HIPPO_REQUIRE_SHARED("ycbv_models/obj_000010.ply");
+  Mesh model = ReadMesh(test::SharedData() / "ycbv_models/obj_000010.ply");
+  PaintProcedural(&model);
+  const auto dir = SideOnLyingViews(model, "hull_tube_banana");
+  DreamerOptions off;
+  off.prior.hull.tube_if_wrong = 1;  // never
+  int tube = 0, better = 0;
+  for (int k = 0; k < 6; ++k) {
+    const SceneFrame s = test::LoadSceneFrame(dir, model, k);
+    const DreamCd d = DreamWithCd(s, DreamerOptions()), d0 = DreamWithCd(s, off);
+    std::cout << "[ measured ] banana on its side, view " << k << ": CD x1e3 " << d.cd << " ("
+              << ToString(d.r.hull_back) << "), " << d0.cd << " without the tube ("
+              << ToString(d0.r.hull_back) << ")\n";
+    tube += d.r.hull_back == BuiltBack::kTube;
+    // Measured 0.50-0.64 from 15° and 35°, without: 7.5-82. From 60° the
+    // columns are kept (12.6-15.8), as the rule against them decides.
+    if (d.r.hull_back == BuiltBack::kTube) EXPECT_LT(d.cd, 5.0) << "view " << k;
+    better += d.cd < 0.5 * d0.cd;
+    EXPECT_NE(d0.r.hull_back, BuiltBack::kTube);
+  }
+  EXPECT_GE(tube, 4);
+  EXPECT_GE(better, 4);  // the tube is what fixed it
+  HullOptions o;
+  o.tube_if_wrong = 1.5;
+  EXPECT_THROW(o.Check(), InputError);
+  EXPECT_EQ(HullBackFromString("tube"), HullBack::kTube);
+  EXPECT_STREQ(ToString(BuiltBack::kTube), "tube");
+}
+
 TEST(HullAxis, BadPushOptionsThrow) {
   HullOptions o;
   o.axis_push_step_m = 0;

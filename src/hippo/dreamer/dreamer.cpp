@@ -97,6 +97,7 @@ DreamerResult Dream(const RgbdFrame& frame, const MaskImage& mask, const Dreamer
     r.footprint = sp.footprint;
     r.depth_assumed = sp.depth_assumed;
     r.depth_from_top = sp.depth_from_top;
+    r.flat_top = sp.flat_top;
     r.raised_base = sp.raised_base;
     r.back_contradicted = std::move(sp.back_contradicted);
     if (!sp.used_plane) r.warnings.push_back("no support plane found: up is taken as image up");

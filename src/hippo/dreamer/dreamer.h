@@ -75,6 +75,8 @@ struct DreamerResult {
   bool depth_assumed = false;
   // builtin: ... or seen, from a flat top across the width (depth_from_top).
   bool depth_from_top = false;
+  // builtin: the seen top is flat (ShapePriorResult::flat_top).
+  bool flat_top = false;
   // builtin: the base is the lowest seen point, not the support plane: a
   // support was seen beside it (ShapePriorResult::raised_base).
   bool raised_base = false;

@@ -39,20 +39,22 @@ void HullOptions::Check() const {
           "axis_push_ratio must be in [0, 4]");
   Require(lying_if_better >= 0 && lying_if_better <= 1 && lying_min_aspect >= 0 &&
               lying_min_height >= 0 && lying_max_axis_cos >= 0 && lying_max_axis_cos <= 1 &&
-              lying_tie_aspect >= 0 && lying_round_tol >= 0 && lying_round_rest >= 0,
+              lying_tie_aspect >= 0 && lying_round_tol >= 0 && lying_round_rest >= 0 &&
+              tube_if_wrong >= 0 && tube_if_wrong <= 1,
           "hull prior",
-          "bad lying options (lying_if_better and lying_max_axis_cos in [0, 1], the rest >= 0)");
+          "bad lying or tube options (lying_if_better, lying_max_axis_cos, tube_if_wrong in [0, "
+          "1], the rest >= 0)");
 }
 
 HIPPO_ENUM_NAMES(HullBack, "hull prior: back", {HullBack::kAuto, "auto"},
                  {HullBack::kHalfTurn, "half-turn"}, {HullBack::kMirror, "mirror"},
                  {HullBack::kInversion, "inversion"}, {HullBack::kLying, "lying"},
-                 {HullBack::kColumns, "columns"})
+                 {HullBack::kColumns, "columns"}, {HullBack::kTube, "tube"})
 HIPPO_ENUM_NAMES(BuiltBack, "hull prior: built back", {BuiltBack::kNone, ""},
                  {BuiltBack::kHalfTurn, "half_turn"}, {BuiltBack::kMirror, "mirror"},
                  {BuiltBack::kInversion, "inversion"}, {BuiltBack::kRevolution, "revolution"},
                  {BuiltBack::kColumns, "columns"}, {BuiltBack::kLying, "lying"},
-                 {BuiltBack::kLyingRevolution, "lying_revolution"})
+                 {BuiltBack::kLyingRevolution, "lying_revolution"}, {BuiltBack::kTube, "tube"})
 
 Eigen::Vector3d HullGeometry::Image(const Eigen::Vector3d& X) const {
   // S written out, no matrix: this runs twice per grid voxel.
@@ -192,6 +194,47 @@ class SeenRadius {
 
 }  // namespace
 
+namespace {
+// The back of the local round section per pixel (ViewHull::TubeBeyond).
+// The largest inscribed disc covering a pixel is one centred on a ridge of
+// the distance to the boundary (a local maximum): each ridge pixel paints
+// its disc with its radius, the largest wins (the "local thickness" of a
+// shape). Only ridge pixels paint, so the cost is their number times their
+// discs' area, a few ms for a silhouette of 100 x 300 px.
+DepthImage TubeBack(const Image<float>& sd, float dilate, const DepthImage& front, double fx) {
+  const int w = sd.width, h = sd.height;
+  Image<float> R(w, h, 1, 0.f);
+  for (int v = 1; v < h - 1; ++v)
+    for (int u = 1; u < w - 1; ++u) {
+      const float r = dilate - sd.at(u, v);
+      if (r < 1) continue;
+      bool ridge = true;
+      for (int dv = -1; dv <= 1 && ridge; ++dv)
+        for (int du = -1; du <= 1; ++du)
+          if (dilate - sd.at(u + du, v + dv) > r) {
+            ridge = false;
+            break;
+          }
+      if (!ridge) continue;
+      const int ri = int(std::ceil(r));
+      for (int dv = -ri; dv <= ri; ++dv)
+        for (int du = -ri; du <= ri; ++du) {
+          const int uu = u + du, vv = v + dv;
+          if (uu < 0 || vv < 0 || uu >= w || vv >= h || du * du + dv * dv > r * r) continue;
+          R.at(uu, vv) = std::max(R.at(uu, vv), r);
+        }
+    }
+  DepthImage back(w, h, 1, 0.f);
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const float z = front.at(u, v), r = dilate - sd.at(u, v), big = std::max(R.at(u, v), r);
+      if (z <= 0 || r <= 0) continue;
+      back.at(u, v) = z + float(2 * std::sqrt(r * (2 * big - r)) * z / fx);
+    }
+  return back;
+}
+}  // namespace
+
 ViewHull::ViewHull(const RgbdFrame& f, const MaskImage& silhouette, const MaskImage& depth_mask,
                    const HullGeometry& g, const HullOptions& o)
     : frame_(f), up_(g.up), d_(g.d), o_(o), sd_(SignedDistancePx(silhouette)) {
@@ -299,6 +342,7 @@ ViewHull::ViewHull(const RgbdFrame& f, const MaskImage& silhouette, const MaskIm
       if (sd_.at(u, v) <= o.silhouette_dilate_px && front_.at(u, v) <= 0 && from >= 0)
         front_.at(u, v) = f.depth.data[size_t(from)];
     }
+  tube_back_ = TubeBack(sd_, float(o.silhouette_dilate_px), front_, K.fx);
   seen_ = BackprojectMasked(f, depth_mask).points_;
   for (int v = 0; v < K.height; ++v)
     for (int u = 0; u < K.width; ++u)
@@ -310,6 +354,15 @@ bool ViewHull::Measured(const Eigen::Vector3d& X) const {
   const Eigen::Vector2d uv = frame_.camera.Project(X);
   const int u = int(std::lround(uv.x())), v = int(std::lround(uv.y()));
   return u >= 0 && v >= 0 && u < measured_.width && v < measured_.height && measured_.at(u, v);
+}
+
+double ViewHull::TubeBeyond(const Eigen::Vector3d& X) const {
+  if (X.z() <= 1e-3) return 1.0;
+  const Eigen::Vector2d uv = frame_.camera.Project(X);
+  const int u = int(std::lround(uv.x())), v = int(std::lround(uv.y()));
+  if (u < 0 || v < 0 || u >= tube_back_.width || v >= tube_back_.height) return 1.0;
+  const float back = tube_back_.at(u, v);
+  return back > 0 ? X.z() - back : 1.0;
 }
 
 double ViewHull::Distance(const Eigen::Vector3d& X, double depth_tol, Eigen::Vector3d* color,
@@ -425,7 +478,7 @@ AxisPush PushAxisBack(const ViewHull& view, const HullGeometry& g, double max_pu
 }
 
 Mesh SymmetricHullMesh(const ViewHull& view, const HullGeometry& g, const HullOptions& o,
-                       BuiltBack* built) {
+                       BuiltBack* built, bool tube_for_symmetry) {
   o.Check();
   RequireHeights(g);
   const double side = (g.hi - g.lo).maxCoeff();
@@ -447,6 +500,10 @@ Mesh SymmetricHullMesh(const ViewHull& view, const HullGeometry& g, const HullOp
   upright.invert = false;
   // Both backs on the grid; the TSDF gets the chosen one.
   const size_t n = size_t(res) * res * res;
+  // Forced, the tube takes the columns' place; in the symmetry's place, it
+  // is weighed against the columns as the symmetric hull would be.
+  const bool tube = o.back == HullBack::kTube;
+  const bool tube_half = tube_for_symmetry && !tube;
   std::vector<float> s_half(n), s_cols(n);
   std::vector<Eigen::Vector3d> c_half(n), c_cols(n);
   // One x slab per block, every voxel writes its own slot: the same grid
@@ -466,15 +523,20 @@ Mesh SymmetricHullMesh(const ViewHull& view, const HullGeometry& g, const HullOp
         // also symmetric under the half turn, whose image keeps it upright.
         double gap_upright;  // the choice of colour below stays with the inversion's gap
         if (g.Inverts()) view.Distance(upright.Image(X), o.mirror_tol_m, &c2, &gap_upright);
-        double sh = std::max(seen_hull, seen_radius ? seen_radius->Beyond(X, big) : mirror);
-        double sc = std::max(seen_hull, columns(X));
+        // The tube in the symmetry's place is weighed against the columns
+        // below as the symmetric hull would be.
+        double sh = std::max(seen_hull, tube_half     ? view.TubeBeyond(X)
+                                        : seen_radius ? seen_radius->Beyond(X, big)
+                                                      : mirror);
+        double sc = std::max(seen_hull, tube ? view.TubeBeyond(X) : columns(X));
         // The outermost layer is outside, so the surface always closes.
         if (x == 0 || y == 0 || z == 0 || x == res - 1 || y == res - 1 || z == res - 1)
           sh = std::max(sh, trunc), sc = std::max(sc, trunc);
         s_half[i] = float(sh), s_cols[i] = float(sc);
         // Texture from the view where the point is nearest the measured
         // surface: the front itself, or its mirror image for the back.
-        c_half[i] = gap1 <= gap2 ? c1 : c2;
+        // The tube's back, like the columns', takes the colour of the front.
+        c_half[i] = gap1 <= gap2 || tube_half ? c1 : c2;
         c_cols[i] = c1;
         counts[x][0] += sh < 0, counts[x][1] += sc < 0, counts[x][2] += sh < 0 && sc < 0;
       }
@@ -484,12 +546,16 @@ Mesh SymmetricHullMesh(const ViewHull& view, const HullGeometry& g, const HullOp
   // The columns lie under what was seen, so an object without overhangs
   // holds them; a symmetric hull that leaves many of them out contradicts
   // the view, and its symmetry is the wrong guess.
-  const bool use_columns =
-      o.back == HullBack::kColumns ||
-      (o.back == HullBack::kAuto && in_cols > 0 && in_both < o.min_columns_kept * in_cols);
+  // The tube, a guess, also yields to the columns where they hold most of
+  // it (the same share): they are what was seen.
+  const bool use_columns = o.back == HullBack::kColumns || tube ||
+                           (o.back == HullBack::kAuto && in_cols > 0 &&
+                            (in_both < o.min_columns_kept * in_cols ||
+                             (tube_half && in_both >= o.min_columns_kept * in_half)));
   const int inside = use_columns ? in_cols : in_half;
   if (built)
-    *built = use_columns ? BuiltBack::kColumns
+    *built = tube || (tube_half && !use_columns) ? BuiltBack::kTube
+             : use_columns                       ? BuiltBack::kColumns
              : seen_radius.has_value()
                  ? (g.lying ? BuiltBack::kLyingRevolution : BuiltBack::kRevolution)
              : g.lying  ? BuiltBack::kLying

@@ -80,13 +80,21 @@ enum class HullBack {
   // (a banana or scissors lying flat, any box whose top is in view), where
   // a half turn cuts a curved or asymmetric outline down to a wedge.
   kColumns,
+  // (c'') the point lies within the local thickness behind the observed
+  // surface: every part of the silhouette is taken to have a round section
+  // as wide along the line of sight as the widest disc inside the
+  // silhouette that covers it (ViewHull::TubeBeyond). A tube of any bend:
+  // a banana, a handle, a limb of a toy seen from the side, where a half turn
+  // throws the seen outline where it was not and the columns keep only the
+  // seen shell.
+  kTube,
   // kHalfTurn when its hull keeps at least min_columns_kept of the kColumns
   // hull (the symmetry agrees with what was seen), else kColumns. The shape
   // prior chooses the symmetry from the view (HullOptions::mirror_if_better,
   // HullOptions::invert_boxes, HullOptions::lying_*).
   kAuto,
 };
-// "half-turn", "mirror", "inversion", "lying", "columns", "auto" (the CLI's and
+// "half-turn", "mirror", "inversion", "lying", "columns", "tube", "auto" (the CLI's and
 // options.json's names).
 const char* ToString(HullBack b);
 HullBack HullBackFromString(const std::string& s);  // throws InputError
@@ -101,10 +109,11 @@ enum class BuiltBack {
   kRevolution,
   kColumns,
   kLying,
-  kLyingRevolution
+  kLyingRevolution,
+  kTube
 };
 // "", "half_turn", "mirror", "inversion", "revolution", "columns", "lying",
-// "lying_revolution".
+// "lying_revolution", "tube".
 const char* ToString(BuiltBack b);
 BuiltBack BuiltBackFromString(const std::string& s);
 
@@ -198,6 +207,13 @@ struct HullOptions {
   // the tracker's depth term then turns the can with the camera (issue 18).
   double lying_round_tol = 0.03;
   double lying_round_rest = 0.15;
+  // Where the symmetry chosen above still has more than this share of
+  // contradicting images (in front plus off), no symmetry explains the view
+  // and the tube (HullBack::kTube) is built instead: it makes no image, so
+  // the view contradicts nothing of it (issue 19 item 2: the hypothesis the
+  // view contradicts least). A banana, a toy, scissors seen from the side.
+  // 1: never.
+  double tube_if_wrong = 0.15;
   void Check() const;
 };
 
@@ -221,6 +237,13 @@ class ViewHull {
   // depth, or filled in where the trusted depths around it (within 6 px)
   // span at most HullOptions::filled_bound_spread_m.
   bool Measured(const Eigen::Vector3d& X) const;
+  // HullBack::kTube: how far [m] X lies beyond the back of the local round
+  // section along its ray (negative: in front of it), 1 m off the silhouette
+  // or where the pixel has no depth bound. The section at a silhouette pixel
+  // q at distance r from the boundary, inside the largest inscribed disc of
+  // radius R that covers q, is a circle of radius R: its chord along the ray
+  // is 2 sqrt(r (2R - r)) pixels, scaled to metres at the front depth.
+  double TubeBeyond(const Eigen::Vector3d& X) const;
   // The trusted measured points (camera frame).
   const std::vector<Eigen::Vector3d>& seen() const { return seen_; }
 
@@ -232,6 +255,7 @@ class ViewHull {
   Image<float> sd_;              // signed distance to the silhouette [px]
   DepthImage front_;             // depth bound per silhouette pixel
   MaskImage measured_;           // per pixel: the depth bound is evidence (Measured)
+  DepthImage tube_back_;         // per silhouette pixel: the round section's back [m] (0: none)
   std::vector<int> color_from_;  // per pixel: the trusted pixel its colour comes from (-1: itself)
   std::vector<Eigen::Vector3d> seen_;
 };
@@ -260,8 +284,11 @@ AxisPush PushAxisBack(const ViewHull& view, const HullGeometry& geometry, double
                       const HullOptions& options);
 
 // Returns a coloured mesh in the camera frame (empty when the hull is
-// empty). `built`, if given, receives the back that was built.
+// empty). `built`, if given, receives the back that was built. With
+// `tube_for_symmetry` (HullOptions::tube_if_wrong), the tube is built where
+// the symmetric back would have been; the columns stay as they were chosen.
 Mesh SymmetricHullMesh(const ViewHull& view, const HullGeometry& geometry,
-                       const HullOptions& options, BuiltBack* built = nullptr);
+                       const HullOptions& options, BuiltBack* built = nullptr,
+                       bool tube_for_symmetry = false);
 
 }  // namespace hippo

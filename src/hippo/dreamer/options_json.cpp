@@ -33,7 +33,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(
     max_out_of_round, back, min_columns_kept, axis_push_step_m, axis_push_trigger, axis_push_target,
     axis_push_max_outside, mirror_if_better, invert_boxes, invert_slack, axis_push_ratio,
     lying_if_better, lying_min_aspect, lying_min_height, lying_max_axis_cos, lying_tie_aspect,
-    lying_flat_top_upright, lying_round_tol, lying_round_rest)
+    lying_flat_top_upright, lying_round_tol, lying_round_rest, tube_if_wrong)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(ShapePriorOptions, axis, variant, min_depth_ratio,
                                                 circle_width_tol, circle_rim_slack_m,
                                                 top_span_share, top_flat_tol_m, top_normal_cos,

@@ -365,6 +365,7 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
     if (std::abs(obs.normals_[i].dot(up)) > o.top_normal_cos) top_pts.push_back(pts.back());
   }
   const bool flat_top = top_pts.size() >= 20 && TopIsFlat(top_pts, o.top_flat_tol_m);
+  res.flat_top = flat_top;
   Rect2 rect = MinAreaRect(foot);
   Eigen::Vector2d centre = rect.center;
   res.footprint = Footprint::kRect;
@@ -537,7 +538,11 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
       g.lo = g.lo.cwiseMin(p).cwiseMin(m).cwiseMin(b),
       g.hi = g.hi.cwiseMax(p).cwiseMax(m).cwiseMax(b);
     }
-    res.mesh = SymmetricHullMesh(view, g, ho, &res.hull_back);
+    // No symmetry explains the view: the tube, which makes no image, in
+    // the symmetry's place (HullOptions::tube_if_wrong).
+    const bool tube =
+        ho.back == HullBack::kAuto && Wrong(push.check) > ho.tube_if_wrong && !flat_top;
+    res.mesh = SymmetricHullMesh(view, g, ho, &res.hull_back, tube);
     res.cloud.points_ = res.mesh.vertices_;
     res.cloud.colors_ = res.mesh.vertex_colors_;
     if (!res.mesh.vertices_.empty()) {

@@ -97,6 +97,10 @@ struct ShapePriorResult {
   // The footprint's depth is the far edge of a flat top seen across the
   // width, which capped the assumption (ShapePriorOptions::top_span_share).
   bool depth_from_top = false;
+  // The seen top is flat (TopIsFlat, top_flat_tol_m): an upright object's
+  // lid or a box's face. It rules out the lying half turn
+  // (HullOptions::lying_flat_top_upright) and the tube (tube_if_wrong).
+  bool flat_top = false;
   // kHull, back kAuto or forced: each symmetry tried for the back ("half_turn",
   // "mirror", "inversion", "lying") and the share of the seen points whose
   // images under it contradict the view (in front of what was seen, or off the
