@@ -448,6 +448,14 @@ std::filesystem::path SideOnLyingViews(const Mesh& model, const std::string& nam
   return dir;
 }
 
+// A geometry-only model of `../shared/data` (`path` under it), painted with
+// the procedural texture.
+Mesh PaintedShared(const char* path) {
+  Mesh model = ReadMesh(test::SharedData() / path);
+  PaintProcedural(&model);
+  return model;
+}
+
 // A can lying on its side, painted, seen side-on (azimuths 0° and 180°)
 // from 15°, 35° and 60°. Its seen side is a circular arc resting on the
 // table, so the hull builds the solid of revolution about the lying axis
@@ -580,8 +588,7 @@ TEST(HullLying, ShapePriorTakesItForALyingBottle) {
 // does not bar it.
 TEST(HullLying, ShortLyingShapeTakesIt) {
   HIPPO_REQUIRE_SHARED("lm_models/obj_000012.ply");
-  Mesh model = ReadMesh(test::SharedData() / "lm_models/obj_000012.ply");
-  PaintProcedural(&model);
+  const Mesh model = PaintedShared("lm_models/obj_000012.ply");
   const auto dir = SideOnLyingViews(model, "hull_lying_puncher");
   DreamerOptions before;
   before.prior.hull.lying_min_aspect = 1.2;
@@ -609,8 +616,7 @@ TEST(HullLying, ShortLyingShapeTakesIt) {
 // round section as deep as the widest disc that covers it is wide.
 TEST(HullTube, BananaOnItsSideIsRound) {
   HIPPO_REQUIRE_SHARED("ycbv_models/obj_000010.ply");
-  Mesh model = ReadMesh(test::SharedData() / "ycbv_models/obj_000010.ply");
-  PaintProcedural(&model);
+  const Mesh model = PaintedShared("ycbv_models/obj_000010.ply");
   const auto dir = SideOnLyingViews(model, "hull_tube_banana");
   DreamerOptions off;
   off.prior.hull.tube_if_wrong = 1;  // never
