@@ -194,14 +194,16 @@ class SeenRadius {
 
 }  // namespace
 
-namespace {
-// The back of the local round section per pixel (ViewHull::TubeBeyond).
 // The largest inscribed disc covering a pixel is one centred on a ridge of
 // the distance to the boundary (a local maximum): each ridge pixel paints
 // its disc with its radius, the largest wins (the "local thickness" of a
 // shape). Only ridge pixels paint, so the cost is their number times their
 // discs' area, a few ms for a silhouette of 100 x 300 px.
-DepthImage TubeBack(const Image<float>& sd, float dilate, const DepthImage& front, double fx) {
+DepthImage ViewHull::TubeBack() const {
+  const Image<float>& sd = sd_;
+  const DepthImage& front = front_;
+  const float dilate = float(o_.silhouette_dilate_px);
+  const double fx = frame_.camera.fx;
   const int w = sd.width, h = sd.height;
   Image<float> R(w, h, 1, 0.f);
   for (int v = 1; v < h - 1; ++v)
@@ -233,7 +235,6 @@ DepthImage TubeBack(const Image<float>& sd, float dilate, const DepthImage& fron
     }
   return back;
 }
-}  // namespace
 
 ViewHull::ViewHull(const RgbdFrame& f, const MaskImage& silhouette, const MaskImage& depth_mask,
                    const HullGeometry& g, const HullOptions& o)
@@ -342,7 +343,6 @@ ViewHull::ViewHull(const RgbdFrame& f, const MaskImage& silhouette, const MaskIm
       if (sd_.at(u, v) <= o.silhouette_dilate_px && front_.at(u, v) <= 0 && from >= 0)
         front_.at(u, v) = f.depth.data[size_t(from)];
     }
-  tube_back_ = TubeBack(sd_, float(o.silhouette_dilate_px), front_, K.fx);
   seen_ = BackprojectMasked(f, depth_mask).points_;
   for (int v = 0; v < K.height; ++v)
     for (int u = 0; u < K.width; ++u)
@@ -356,12 +356,12 @@ bool ViewHull::Measured(const Eigen::Vector3d& X) const {
   return u >= 0 && v >= 0 && u < measured_.width && v < measured_.height && measured_.at(u, v);
 }
 
-double ViewHull::TubeBeyond(const Eigen::Vector3d& X) const {
+double ViewHull::TubeBeyond(const DepthImage& tube_back, const Eigen::Vector3d& X) const {
   if (X.z() <= 1e-3) return 1.0;
   const Eigen::Vector2d uv = frame_.camera.Project(X);
   const int u = int(std::lround(uv.x())), v = int(std::lround(uv.y()));
-  if (u < 0 || v < 0 || u >= tube_back_.width || v >= tube_back_.height) return 1.0;
-  const float back = tube_back_.at(u, v);
+  if (u < 0 || v < 0 || u >= tube_back.width || v >= tube_back.height) return 1.0;
+  const float back = tube_back.at(u, v);
   return back > 0 ? X.z() - back : 1.0;
 }
 
@@ -504,6 +504,7 @@ Mesh SymmetricHullMesh(const ViewHull& view, const HullGeometry& g, const HullOp
   // is weighed against the columns as the symmetric hull would be.
   const bool tube = o.back == HullBack::kTube;
   const bool tube_half = tube_for_symmetry && !tube;
+  const DepthImage tube_back = tube || tube_half ? view.TubeBack() : DepthImage();
   std::vector<float> s_half(n), s_cols(n);
   std::vector<Eigen::Vector3d> c_half(n), c_cols(n);
   // One x slab per block, every voxel writes its own slot: the same grid
@@ -514,29 +515,33 @@ Mesh SymmetricHullMesh(const ViewHull& view, const HullGeometry& g, const HullOp
       for (int z = 0; z < res; ++z) {
         const size_t i = (size_t(x) * res + y) * res + z;
         const Eigen::Vector3d X = origin + voxel * Eigen::Vector3d(x + 0.5, y + 0.5, z + 0.5);
-        const Eigen::Vector3d Xm = g.Image(X);
         Eigen::Vector3d c1(128, 128, 128), c2 = c1;
-        double gap1, gap2;
+        double gap1, gap2 = 1e9;
         const double seen_hull = view.Distance(X, o.depth_tol_m, &c1, &gap1);
-        const double mirror = view.Distance(Xm, o.mirror_tol_m, &c2, &gap2);  // also its colour
-        // The inversion turns the back's texture upside down; a box is
-        // also symmetric under the half turn, whose image keeps it upright.
-        double gap_upright;  // the choice of colour below stays with the inversion's gap
-        if (g.Inverts()) view.Distance(upright.Image(X), o.mirror_tol_m, &c2, &gap_upright);
-        // The tube in the symmetry's place is weighed against the columns
-        // below as the symmetric hull would be.
-        double sh = std::max(seen_hull, tube_half     ? view.TubeBeyond(X)
-                                        : seen_radius ? seen_radius->Beyond(X, big)
-                                                      : mirror);
-        double sc = std::max(seen_hull, tube ? view.TubeBeyond(X) : columns(X));
+        // The tube in the symmetry's place makes no image; it is weighed
+        // against the columns below as the symmetric hull would be.
+        double sh;
+        if (tube_half) {
+          sh = std::max(seen_hull, view.TubeBeyond(tube_back, X));
+        } else {
+          const double mirror =
+              view.Distance(g.Image(X), o.mirror_tol_m, &c2, &gap2);  // also its colour
+          // The inversion turns the back's texture upside down; a box is
+          // also symmetric under the half turn, whose image keeps it upright.
+          double gap_upright;  // the choice of colour below stays with the inversion's gap
+          if (g.Inverts()) view.Distance(upright.Image(X), o.mirror_tol_m, &c2, &gap_upright);
+          sh = std::max(seen_hull, seen_radius ? seen_radius->Beyond(X, big) : mirror);
+        }
+        double sc = std::max(seen_hull, tube ? view.TubeBeyond(tube_back, X) : columns(X));
         // The outermost layer is outside, so the surface always closes.
         if (x == 0 || y == 0 || z == 0 || x == res - 1 || y == res - 1 || z == res - 1)
           sh = std::max(sh, trunc), sc = std::max(sc, trunc);
         s_half[i] = float(sh), s_cols[i] = float(sc);
         // Texture from the view where the point is nearest the measured
-        // surface: the front itself, or its mirror image for the back.
-        // The tube's back, like the columns', takes the colour of the front.
-        c_half[i] = gap1 <= gap2 || tube_half ? c1 : c2;
+        // surface: the front itself, or its mirror image for the back (the
+        // tube's back, like the columns', takes the front's: no image, gap2
+        // stays 1e9).
+        c_half[i] = gap1 <= gap2 ? c1 : c2;
         c_cols[i] = c1;
         counts[x][0] += sh < 0, counts[x][1] += sc < 0, counts[x][2] += sh < 0 && sc < 0;
       }

@@ -237,13 +237,17 @@ class ViewHull {
   // depth, or filled in where the trusted depths around it (within 6 px)
   // span at most HullOptions::filled_bound_spread_m.
   bool Measured(const Eigen::Vector3d& X) const;
-  // HullBack::kTube: how far [m] X lies beyond the back of the local round
-  // section along its ray (negative: in front of it), 1 m off the silhouette
-  // or where the pixel has no depth bound. The section at a silhouette pixel
-  // q at distance r from the boundary, inside the largest inscribed disc of
-  // radius R that covers q, is a circle of radius R: its chord along the ray
-  // is 2 sqrt(r (2R - r)) pixels, scaled to metres at the front depth.
-  double TubeBeyond(const Eigen::Vector3d& X) const;
+  // HullBack::kTube: the back of the local round section per silhouette
+  // pixel [m] (0: none). The section at a pixel q at distance r from the
+  // boundary, inside the largest inscribed disc of radius R that covers q,
+  // is a circle of radius R: its chord along the ray is 2 sqrt(r (2R - r))
+  // pixels, scaled to metres at the front depth. Computed on each call (a
+  // few ms), for the hulls that build the tube.
+  DepthImage TubeBack() const;
+  // How far [m] X lies beyond `tube_back` (TubeBack()) along its ray
+  // (negative: in front of it), 1 m off the silhouette or where the pixel
+  // has no depth bound.
+  double TubeBeyond(const DepthImage& tube_back, const Eigen::Vector3d& X) const;
   // The trusted measured points (camera frame).
   const std::vector<Eigen::Vector3d>& seen() const { return seen_; }
 
@@ -255,7 +259,6 @@ class ViewHull {
   Image<float> sd_;              // signed distance to the silhouette [px]
   DepthImage front_;             // depth bound per silhouette pixel
   MaskImage measured_;           // per pixel: the depth bound is evidence (Measured)
-  DepthImage tube_back_;         // per silhouette pixel: the round section's back [m] (0: none)
   std::vector<int> color_from_;  // per pixel: the trusted pixel its colour comes from (-1: itself)
   std::vector<Eigen::Vector3d> seen_;
 };
@@ -285,8 +288,8 @@ AxisPush PushAxisBack(const ViewHull& view, const HullGeometry& geometry, double
 
 // Returns a coloured mesh in the camera frame (empty when the hull is
 // empty). `built`, if given, receives the back that was built. With
-// `tube_for_symmetry` (HullOptions::tube_if_wrong), the tube is built where
-// the symmetric back would have been; the columns stay as they were chosen.
+// `tube_for_symmetry` (HullOptions::tube_if_wrong), the tube takes the
+// symmetric back's place, and is weighed against the columns as it would be.
 Mesh SymmetricHullMesh(const ViewHull& view, const HullGeometry& geometry,
                        const HullOptions& options, BuiltBack* built = nullptr,
                        bool tube_for_symmetry = false);

@@ -356,7 +356,6 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
     if (std::abs(obs.normals_[i].dot(up)) < 0.5) sides.push_back(foot.back());
   }
 
-  // Footprint centre (2-D, plane coordinates).
   // The seen top (e1, e2, height above the plane): the points whose normals
   // are within acos(top_normal_cos) of up.
   std::vector<Eigen::Vector3d> pts, top_pts;
@@ -366,6 +365,8 @@ ShapePriorResult BuildOne(const PointCloud& partial, const RgbdFrame& frame,
   }
   const bool flat_top = top_pts.size() >= 20 && TopIsFlat(top_pts, o.top_flat_tol_m);
   res.flat_top = flat_top;
+
+  // Footprint centre (2-D, plane coordinates).
   Rect2 rect = MinAreaRect(foot);
   Eigen::Vector2d centre = rect.center;
   res.footprint = Footprint::kRect;
